@@ -1,0 +1,31 @@
+# Test suite. Each module has its own folder with a CMakeLists.txt that calls slung_add_gtest.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Counts global operator new calls: link it into a test to prove a hot path allocates nothing.
+add_library(slung_alloc_counter OBJECT support/alloc_counter.cpp)
+target_include_directories(slung_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+# slung_add_gtest(NAME SOURCES a.cpp b.cpp LIBS slung::model [ALLOC_COUNTER])
+function(slung_add_gtest name)
+  cmake_parse_arguments(ARG "ALLOC_COUNTER" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(${name} PRIVATE
+    SLUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SLUNG_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  if(ARG_ALLOC_COUNTER)
+    target_sources(${name} PRIVATE $<TARGET_OBJECTS:slung_alloc_counter>)
+  endif()
+  slung_set_warnings(${name})
+  # PRE_TEST: discovery at ctest time, so building never runs a test binary.
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir IN LISTS test_dirs)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
