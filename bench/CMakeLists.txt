@@ -1,0 +1,14 @@
+# Google Benchmark executables (option SLUNG_BUILD_BENCH). They print median/min/max per case;
+# nothing here is a pass/fail test. Add one executable per module: slung_add_bench(name src...).
+find_package(benchmark REQUIRED)
+
+function(slung_add_bench name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE slung_core benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(${name} PRIVATE SLUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  slung_set_warnings(${name})
+endfunction()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_qp.cpp)
+  slung_add_bench(bench_qp bench_qp.cpp)
+endif()

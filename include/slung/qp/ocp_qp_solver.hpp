@@ -1,0 +1,90 @@
+#pragma once
+// Primal-dual interior-point solver for the OCP-QP of ocp_qp.hpp: Mehrotra predictor-corrector,
+// the Newton step by a Riccati recursion (cost linear in N, cubic in nx + nu). The box bounds add
+// only a diagonal to the stage Hessians; soft-bound slacks are eliminated row by row.
+// References: Frison & Diehl, "HPIPM: a high-performance quadratic programming framework for
+// model predictive control" (2020); Rao, Wright & Rawlings, "Application of interior-point
+// methods to model predictive control" (1998); Mehrotra (1992).
+//
+// Use: construct once from the dimensions (allocates the workspace), then call solve() every
+// tick; solve() allocates nothing, never throws and never writes NaN into the solution.
+#include "slung/qp/ocp_qp.hpp"
+
+#include <limits>
+#include <memory>
+
+namespace slung::qp {
+
+/// Outcome of a solve.
+enum class SolveStatus {
+  solved,          ///< all KKT residuals below the tolerances
+  max_iterations,  ///< iteration limit reached; solution holds the last (finite) iterate
+  time_limit,      ///< wall-time limit reached; solution holds the last (finite) iterate
+  step_failure,    ///< step length collapsed or the Riccati factorisation broke down
+  nan_in_data,     ///< NaN in the problem data (or x0); solution left at its previous values
+  infeasible,      ///< hard bounds inconsistent (lower > upper, or no trajectory meets them)
+  invalid_input,   ///< data sizes do not match the solver's dimensions (see checkData)
+};
+
+/// Name of a status, e.g. "max_iterations".
+const char* toString(SolveStatus s);
+
+/// Settings; every default is what the benchmarks use. checkSettings() gives the allowed ranges.
+struct OcpQpSettings {
+  int max_iterations = 50;     ///< ≥ 1
+  double tol_stat = 1e-8;      ///< stationarity residual (max-norm), > 0
+  double tol_eq = 1e-8;        ///< dynamics residual (max-norm), > 0
+  double tol_ineq = 1e-8;      ///< bound residual (max-norm), > 0
+  double tol_comp = 1e-8;      ///< complementarity lam·t (max), > 0
+  /// Initial barrier for a cold start: slacks and multipliers start at t·lam = mu0 (≈ HPIPM's
+  /// mu0). Larger is more robust, smaller faster when the bounds are far from active; > 0.
+  double mu0 = 1e2;
+  /// Barrier for a warm start: multipliers/slacks closer than this to 0 are pushed to it; > 0.
+  double warm_start_min = 1e-4;
+  double fraction_to_boundary = 0.995;  ///< step stays this fraction inside t, lam > 0; (0, 1)
+  double min_step = 1e-10;     ///< step length below this → step_failure; (0, 1)
+  double reg = 1e-12;          ///< added to the reduced input Hessians' diagonal; ≥ 0
+  /// Wall-time limit per solve [s]; the solve stops after the iteration that crosses it.
+  double time_limit = std::numeric_limits<double>::infinity();  ///< > 0
+};
+
+/// Checks the settings' ranges; the message names the field, its value and the allowed range.
+InputCheck checkSettings(const OcpQpSettings& s);
+
+/// What a solve did.
+struct SolveInfo {
+  SolveStatus status = SolveStatus::max_iterations;
+  int iterations = 0;
+  KktResiduals residuals;  ///< at the returned point
+  double objective = 0.0;  ///< objective at the returned point (incl. OcpQp::constant)
+  double solve_time = 0.0; ///< wall time of the solve [s]
+};
+
+class OcpQpSolver {
+ public:
+  /// Sizes the workspace for these dimensions. Throws std::invalid_argument with the message of
+  /// checkDims / checkSettings if they are invalid (call those first to avoid the exception).
+  explicit OcpQpSolver(const OcpQpDims& dims, const OcpQpSettings& settings = {});
+  ~OcpQpSolver();
+  OcpQpSolver(OcpQpSolver&&) noexcept;
+  OcpQpSolver& operator=(OcpQpSolver&&) noexcept;
+  OcpQpSolver(const OcpQpSolver&) = delete;
+  OcpQpSolver& operator=(const OcpQpSolver&) = delete;
+
+  const OcpQpDims& dims() const;
+  const OcpQpSettings& settings() const;
+  /// Replaces the settings (not allocating); returns the check, settings unchanged if invalid.
+  InputCheck setSettings(const OcpQpSettings& settings);
+
+  /// Solves qp from a cold start (mu0). sol must be sized for dims() (OcpQpSolution(dims)).
+  /// Cheap checks only (sizes, NaN); call checkData() once when the data change shape.
+  SolveInfo solve(const OcpQp& qp, OcpQpSolution& sol);
+  /// Solves qp starting from the primal-dual point in sol (e.g. the previous, shifted solution).
+  SolveInfo solveWarm(const OcpQp& qp, OcpQpSolution& sol);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace slung::qp

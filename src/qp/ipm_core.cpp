@@ -1,0 +1,639 @@
+// Interior-point iteration of OcpQpSolver (see ipm_core.hpp for the notation).
+#include "ipm_core.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace slung::qp::detail {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+template <class V>
+void sizeAll(std::vector<V>& v, std::size_t n, Eigen::Index rows) {
+  v.resize(n);
+  for (auto& e : v) e = V::Zero(rows);
+}
+
+template <class M>
+void sizeAll(std::vector<M>& v, std::size_t n, Eigen::Index rows, Eigen::Index cols) {
+  v.resize(n);
+  for (auto& e : v) e = M::Zero(rows, cols);
+}
+
+// Largest α ∈ (0, 1] with v + α·dv ≥ 0 elementwise (∞ when no component decreases).
+double boundaryStep(const Eigen::VectorXd& v, const Eigen::VectorXd& dv, double amax) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (dv[i] < 0.0) amax = std::min(amax, -v[i] / dv[i]);
+  return amax;
+}
+
+}  // namespace
+
+template <int NX, int NU>
+Core<NX, NU>::Core(const OcpQpDims& dims)
+    : dims_(dims), N_(dims.N), nx_(dims.nx), nu_(dims.nu) {
+  const auto n1 = static_cast<std::size_t>(N_ + 1);
+  const auto n = static_cast<std::size_t>(N_);
+  off_.assign(n1 + 1, 0);
+  soff_.assign(n1 + 1, 0);
+  for (int k = 0; k <= N_; ++k) {
+    off_[k + 1] = off_[k] + dims.nbAt(k);
+    soff_[k + 1] = soff_[k] + dims.nsAt(k);
+  }
+  nrows_ = off_[n1];
+  nsoft_ = soff_[n1];
+  const auto nr = static_cast<std::size_t>(nrows_), ns = static_cast<std::size_t>(nsoft_);
+  comp_.assign(nr, 0);
+  is_u_.assign(nr, 0);
+  sidx_.assign(nr, -1);
+  lb_.assign(nr, -kInf);
+  ub_.assign(nr, kInf);
+  ml_.assign(nr, 0.0);
+  mu_.assign(nr, 0.0);
+  Zl_.assign(ns, 0.0);
+  Zu_.assign(ns, 0.0);
+  zl_.assign(ns, 0.0);
+  zu_.assign(ns, 0.0);
+
+  sizeAll(x_, n1, nx_);
+  sizeAll(pi_, n, nx_);
+  sizeAll(u_, n, nu_);
+  for (auto* v : {&lam_l_, &lam_u_, &t_l_, &t_u_, &rpl_, &rpu_, &rcl_, &rcu_, &Wl_, &Wu_, &rhol_,
+                  &rhou_, &dlam_l_, &dlam_u_, &dt_l_, &dt_u_})
+    *v = Eigen::VectorXd::Zero(nrows_);
+  for (auto* v : {&s_l_, &s_u_, &lam_sl_, &lam_su_, &rsl_, &rsu_, &rcsl_, &rcsu_, &cl_, &cu_,
+                  &gsl_, &gsu_, &ds_l_, &ds_u_, &dlam_sl_, &dlam_su_})
+    *v = Eigen::VectorXd::Zero(nsoft_);
+  sizeAll(rx_, n1, nx_);
+  sizeAll(rdyn_, n, nx_);
+  sizeAll(ru_, n, nu_);
+  sizeAll(dQ_, n1, nx_);
+  sizeAll(gx_, n1, nx_);
+  sizeAll(p_, n1, nx_);
+  sizeAll(dR_, n, nu_);
+  sizeAll(gu_, n, nu_);
+  sizeAll(kff_, n, nu_);
+  sizeAll(P_, n1, nx_, nx_);
+  sizeAll(K_, n, nu_, nx_);
+  llt_.resize(n);
+  for (auto& l : llt_) l.compute(MUU::Identity(nu_, nu_));  // sizes the factor's storage
+  PA_ = MXX::Zero(nx_, nx_);
+  PB_ = MXU::Zero(nx_, nu_);
+  Rb_ = MUU::Zero(nu_, nu_);
+  Sb_ = MUX::Zero(nu_, nx_);
+  w_ = VX::Zero(nx_);
+  rb_ = VU::Zero(nu_);
+  sizeAll(dx_, n1, nx_);
+  sizeAll(dpi_, n, nx_);
+  sizeAll(du_, n, nu_);
+}
+
+// ---- data -----------------------------------------------------------------------------------
+
+template <int NX, int NU>
+typename Core<NX, NU>::Load Core<NX, NU>::loadData(const OcpQp& qp) {
+  const auto& d = qp.dims;
+  if (d.N != N_ || d.nx != nx_ || d.nu != nu_ || qp.stage.size() != static_cast<std::size_t>(N_ + 1) ||
+      qp.x0.size() != nx_)
+    return Load::invalid;
+  if (qp.x0.hasNaN() || std::isnan(qp.constant)) return Load::nan;
+  npairs_ = 0;
+  bool infeasible = false;
+  for (int k = 0; k <= N_; ++k) {
+    const auto& s = qp.stage[k];
+    const int nu = d.nuAt(k);
+    const int nxn = k < N_ ? nx_ : 0;
+    if (d.nbu[k] != dims_.nbu[k] || d.nbx[k] != dims_.nbx[k] || d.nsu[k] != dims_.nsu[k] ||
+        d.nsx[k] != dims_.nsx[k])
+      return Load::invalid;
+    if (s.A.rows() != nxn || s.A.cols() != (nxn ? nx_ : 0) || s.B.rows() != nxn ||
+        s.B.cols() != (nxn ? nu : 0) || s.b.size() != nxn || s.Q.rows() != nx_ ||
+        s.Q.cols() != nx_ || s.S.rows() != nu || s.S.cols() != nx_ || s.R.rows() != nu ||
+        s.R.cols() != nu || s.q.size() != nx_ || s.r.size() != nu)
+      return Load::invalid;
+    if (s.A.hasNaN() || s.B.hasNaN() || s.b.hasNaN() || s.Q.hasNaN() || s.S.hasNaN() ||
+        s.R.hasNaN() || s.q.hasNaN() || s.r.hasNaN())
+      return Load::nan;
+    int row = off_[k], srow = soff_[k];
+    auto addRows = [&](const Eigen::VectorXi& idx, const Eigen::VectorXd& lo,
+                       const Eigen::VectorXd& up, int count, bool isU, const SoftBox* soft) {
+      if (idx.size() != count || lo.size() != count || up.size() != count) return false;
+      if (soft && (soft->Zl.size() != count || soft->Zu.size() != count ||
+                   soft->zl.size() != count || soft->zu.size() != count))
+        return false;
+      const int n = isU ? nu : nx_;
+      for (int j = 0; j < count; ++j, ++row) {
+        if (idx[j] < 0 || idx[j] >= n) return false;
+        comp_[row] = idx[j];
+        is_u_[row] = isU ? 1 : 0;
+        lb_[row] = lo[j];
+        ub_[row] = up[j];
+        ml_[row] = std::isfinite(lo[j]) ? 1.0 : 0.0;
+        mu_[row] = std::isfinite(up[j]) ? 1.0 : 0.0;
+        npairs_ += static_cast<int>(ml_[row] + mu_[row]);
+        if (soft) {
+          sidx_[row] = srow;
+          Zl_[srow] = soft->Zl[j];
+          Zu_[srow] = soft->Zu[j];
+          zl_[srow] = soft->zl[j];
+          zu_[srow] = soft->zu[j];
+          npairs_ += 2;
+          ++srow;
+        } else {
+          sidx_[row] = -1;
+          if (lo[j] > up[j]) infeasible = true;  // an empty box: no point can satisfy it
+        }
+      }
+      return true;
+    };
+    if (!addRows(s.bu.idx, s.bu.lower, s.bu.upper, d.nbu[k], true, nullptr) ||
+        !addRows(s.bx.idx, s.bx.lower, s.bx.upper, d.nbx[k], false, nullptr) ||
+        !addRows(s.su.idx, s.su.lower, s.su.upper, d.nsu[k], true, &s.su) ||
+        !addRows(s.sx.idx, s.sx.lower, s.sx.upper, d.nsx[k], false, &s.sx))
+      return Load::invalid;
+  }
+  for (int i = 0; i < nrows_; ++i)
+    if (std::isnan(lb_[i]) || std::isnan(ub_[i])) return Load::nan;
+  for (int i = 0; i < nsoft_; ++i)
+    if (!std::isfinite(Zl_[i] + Zu_[i] + zl_[i] + zu_[i])) return Load::nan;
+  return infeasible ? Load::infeasible : Load::ok;
+}
+
+// ---- initial points -------------------------------------------------------------------------
+
+template <int NX, int NU>
+void Core<NX, NU>::initCold(const OcpQp& qp, const OcpQpSettings& set) {
+  // Inputs at 0 moved inside their hard boxes, states by a rollout of the dynamics (so the
+  // equality residual starts at 0), slacks t ≥ thr and lam = mu0 / t (HPIPM-like).
+  for (int k = 0; k < N_; ++k) u_[k].setZero();
+  for (int k = 0; k < N_; ++k) {
+    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+      if (!is_u_[i] || sidx_[i] >= 0) continue;
+      double& v = u_[k][comp_[i]];
+      if (ml_[i] > 0 && mu_[i] > 0) {
+        if (!(v > lb_[i] && v < ub_[i])) v = 0.5 * (lb_[i] + ub_[i]);
+      } else if (ml_[i] > 0 && !(v > lb_[i])) {
+        v = lb_[i] + 1.0;
+      } else if (mu_[i] > 0 && !(v < ub_[i])) {
+        v = ub_[i] - 1.0;
+      }
+    }
+  }
+  x_[0] = qp.x0;
+  for (int k = 0; k < N_; ++k)
+    x_[k + 1].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + qp.stage[k].b;
+  for (int k = 0; k < N_; ++k) pi_[k].setZero();
+  const double thr = 1.0;
+  for (int k = 0; k <= N_; ++k) {
+    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+      const double v = is_u_[i] ? u_[k][comp_[i]] : x_[k][comp_[i]];
+      const int si = sidx_[i];
+      double sl = 0.0, su = 0.0;
+      if (si >= 0) {
+        sl = s_l_[si] = thr;
+        su = s_u_[si] = thr;
+        lam_sl_[si] = set.mu0 / thr;
+        lam_su_[si] = set.mu0 / thr;
+      }
+      t_l_[i] = ml_[i] > 0 ? std::max(v + sl - lb_[i], thr) : 1.0;
+      t_u_[i] = mu_[i] > 0 ? std::max(ub_[i] + su - v, thr) : 1.0;
+      lam_l_[i] = ml_[i] * set.mu0 / t_l_[i];
+      lam_u_[i] = mu_[i] * set.mu0 / t_u_[i];
+    }
+  }
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::initWarm(const OcpQp& qp, const OcpQpSolution& sol, const OcpQpSettings& set) {
+  x_[0] = qp.x0;
+  for (int k = 1; k <= N_; ++k) x_[k] = sol.x[k];
+  for (int k = 0; k < N_; ++k) {
+    u_[k] = sol.u[k];
+    pi_[k] = sol.pi[k];
+  }
+  const double m = set.warm_start_min;
+  for (int k = 0; k <= N_; ++k) {
+    for (int i = off_[k], j = 0; i < off_[k + 1]; ++i, ++j) {
+      t_l_[i] = ml_[i] > 0 ? std::max(sol.t_lb[k][j], m) : 1.0;
+      t_u_[i] = mu_[i] > 0 ? std::max(sol.t_ub[k][j], m) : 1.0;
+      lam_l_[i] = ml_[i] * std::max(sol.lam_lb[k][j], m);
+      lam_u_[i] = mu_[i] * std::max(sol.lam_ub[k][j], m);
+    }
+    for (int i = soff_[k], j = 0; i < soff_[k + 1]; ++i, ++j) {
+      s_l_[i] = std::max(sol.sl[k][j], m);
+      s_u_[i] = std::max(sol.su[k][j], m);
+      lam_sl_[i] = std::max(sol.lam_ls[k][j], m);
+      lam_su_[i] = std::max(sol.lam_us[k][j], m);
+    }
+  }
+  // A warm start must not bring NaN in: fall back to a cold start if the point is not finite.
+  bool finite = lam_l_.allFinite() && lam_u_.allFinite() && t_l_.allFinite() && t_u_.allFinite() &&
+                s_l_.allFinite() && s_u_.allFinite() && lam_sl_.allFinite() && lam_su_.allFinite();
+  for (int k = 0; k <= N_ && finite; ++k) finite = x_[k].allFinite();
+  for (int k = 0; k < N_ && finite; ++k) finite = u_[k].allFinite() && pi_[k].allFinite();
+  if (!finite) initCold(qp, set);
+}
+
+// ---- residuals ------------------------------------------------------------------------------
+
+template <int NX, int NU>
+void Core<NX, NU>::residuals(const OcpQp& qp) {
+  double stat = 0.0, eq = 0.0, ineq = 0.0, comp = 0.0, musum = 0.0;
+  for (int k = 0; k <= N_; ++k) {
+    const auto& s = qp.stage[k];
+    if (k < N_) {
+      ru_[k].noalias() = R(qp, k) * u_[k] + S(qp, k) * x_[k] + s.r + B(qp, k).transpose() * pi_[k];
+      rdyn_[k].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + s.b - x_[k + 1];
+      eq = std::max(eq, rdyn_[k].cwiseAbs().maxCoeff());
+    }
+    if (k > 0) {
+      rx_[k].noalias() = Q(qp, k) * x_[k] + s.q - pi_[k - 1];
+      if (k < N_) {
+        rx_[k].noalias() += S(qp, k).transpose() * u_[k];
+        rx_[k].noalias() += A(qp, k).transpose() * pi_[k];
+      }
+    }
+    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+      const int c = comp_[i];
+      double& g = is_u_[i] ? ru_[k][c] : rx_[k][c];
+      const double v = is_u_[i] ? u_[k][c] : x_[k][c];
+      g -= lam_l_[i] - lam_u_[i];
+      const int si = sidx_[i];
+      const double sl = si >= 0 ? s_l_[si] : 0.0, su = si >= 0 ? s_u_[si] : 0.0;
+      rpl_[i] = ml_[i] > 0 ? v + sl - lb_[i] - t_l_[i] : 0.0;
+      rpu_[i] = mu_[i] > 0 ? ub_[i] - v + su - t_u_[i] : 0.0;
+      ineq = std::max({ineq, std::abs(rpl_[i]), std::abs(rpu_[i])});
+      const double cl = lam_l_[i] * t_l_[i], cu = lam_u_[i] * t_u_[i];
+      comp = std::max({comp, cl, cu});
+      musum += cl + cu;
+      if (si >= 0) {
+        rsl_[si] = Zl_[si] * sl + zl_[si] - lam_l_[i] - lam_sl_[si];
+        rsu_[si] = Zu_[si] * su + zu_[si] - lam_u_[i] - lam_su_[si];
+        stat = std::max({stat, std::abs(rsl_[si]), std::abs(rsu_[si])});
+        const double c1 = lam_sl_[si] * sl, c2 = lam_su_[si] * su;
+        comp = std::max({comp, c1, c2});
+        musum += c1 + c2;
+      }
+    }
+    if (k < N_) stat = std::max(stat, ru_[k].cwiseAbs().maxCoeff());
+    if (k > 0) stat = std::max(stat, rx_[k].cwiseAbs().maxCoeff());
+  }
+  res_stat_ = stat;
+  res_eq_ = eq;
+  res_ineq_ = ineq;
+  res_comp_ = comp;
+  mu_avg_ = npairs_ > 0 ? musum / npairs_ : 0.0;
+}
+
+// ---- Newton step ----------------------------------------------------------------------------
+
+template <int NX, int NU>
+bool Core<NX, NU>::factorize(const OcpQp& qp, double reg) {
+  for (int k = 0; k <= N_; ++k) {
+    dQ_[k].setZero();
+    if (k < N_) dR_[k].setConstant(reg);
+    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+      const double wl = ml_[i] * lam_l_[i] / t_l_[i], wu = mu_[i] * lam_u_[i] / t_u_[i];
+      Wl_[i] = wl;
+      Wu_[i] = wu;
+      double h = wl + wu;
+      const int si = sidx_[i];
+      if (si >= 0) {
+        // Eliminate the slacks: [W, ±W; ±W, Z + W + lam_s/s] → W − W² / (Z + W + lam_s/s).
+        cl_[si] = Zl_[si] + wl + lam_sl_[si] / s_l_[si];
+        cu_[si] = Zu_[si] + wu + lam_su_[si] / s_u_[si];
+        h = wl - wl * wl / cl_[si] + wu - wu * wu / cu_[si];
+      }
+      (is_u_[i] ? dR_[k][comp_[i]] : dQ_[k][comp_[i]]) += h;
+    }
+  }
+  // Backward Riccati recursion on the reduced Hessians.
+  P_[N_] = Q(qp, N_);
+  P_[N_].diagonal() += dQ_[N_];
+  for (int k = N_ - 1; k >= 0; --k) {
+    const auto Ak = A(qp, k);
+    const auto Bk = B(qp, k);
+    PB_.noalias() = P_[k + 1] * Bk;
+    Rb_ = R(qp, k);
+    Rb_.diagonal() += dR_[k];
+    Rb_.noalias() += Bk.transpose() * PB_;
+    llt_[k].compute(Rb_);
+    if (llt_[k].info() != Eigen::Success) return false;
+    PA_.noalias() = P_[k + 1] * Ak;
+    Sb_ = S(qp, k);
+    Sb_.noalias() += PB_.transpose() * Ak;  // Bᵀ P A (P symmetric)
+    K_[k] = -llt_[k].solve(Sb_);
+    if (k > 0) {
+      P_[k] = Q(qp, k);
+      P_[k].diagonal() += dQ_[k];
+      P_[k].noalias() += Ak.transpose() * PA_;
+      P_[k].noalias() += Sb_.transpose() * K_[k];
+      // Keep P exactly symmetric against round-off drift over long horizons.
+      P_[k] = 0.5 * (P_[k] + P_[k].transpose()).eval();
+    }
+  }
+  return true;
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::step(const OcpQp& qp) {
+  // Reduced gradients: g = r_d + Cᵀ T⁻¹(r_c + Λ r_p), with the slacks eliminated.
+  for (int k = 0; k <= N_; ++k) {
+    if (k < N_) gu_[k] = ru_[k];
+    if (k > 0) gx_[k] = rx_[k];
+    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+      const double rl = ml_[i] * (rcl_[i] + lam_l_[i] * rpl_[i]) / t_l_[i];
+      const double rr = mu_[i] * (rcu_[i] + lam_u_[i] * rpu_[i]) / t_u_[i];
+      rhol_[i] = rl;
+      rhou_[i] = rr;
+      double g = rl - rr;
+      const int si = sidx_[i];
+      if (si >= 0) {
+        gsl_[si] = rsl_[si] + rl + rcsl_[si] / s_l_[si];
+        gsu_[si] = rsu_[si] + rr + rcsu_[si] / s_u_[si];
+        g += -Wl_[i] * gsl_[si] / cl_[si] + Wu_[i] * gsu_[si] / cu_[si];
+      }
+      (is_u_[i] ? gu_[k][comp_[i]] : gx_[k][comp_[i]]) += g;
+    }
+  }
+  // Backward pass for the linear terms.
+  p_[N_] = gx_[N_];
+  for (int k = N_ - 1; k >= 0; --k) {
+    w_.noalias() = P_[k + 1] * rdyn_[k];
+    w_ += p_[k + 1];
+    rb_ = gu_[k];
+    rb_.noalias() += B(qp, k).transpose() * w_;
+    kff_[k] = -llt_[k].solve(rb_);
+    if (k > 0) {
+      p_[k] = gx_[k];
+      p_[k].noalias() += A(qp, k).transpose() * w_;
+      p_[k].noalias() += K_[k].transpose() * rb_;
+    }
+  }
+  // Forward pass.
+  dx_[0].setZero();
+  for (int k = 0; k < N_; ++k) {
+    du_[k] = kff_[k];
+    du_[k].noalias() += K_[k] * dx_[k];
+    dx_[k + 1] = rdyn_[k];
+    dx_[k + 1].noalias() += A(qp, k) * dx_[k];
+    dx_[k + 1].noalias() += B(qp, k) * du_[k];
+    dpi_[k] = p_[k + 1];
+    dpi_[k].noalias() += P_[k + 1] * dx_[k + 1];
+  }
+  // Bound rows.
+  for (int k = 0; k <= N_; ++k) {
+    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+      const double dv = is_u_[i] ? du_[k][comp_[i]] : dx_[k][comp_[i]];
+      const int si = sidx_[i];
+      double dsl = 0.0, dsu = 0.0;
+      if (si >= 0) {
+        dsl = ds_l_[si] = -(gsl_[si] + Wl_[i] * dv) / cl_[si];
+        dsu = ds_u_[si] = -(gsu_[si] - Wu_[i] * dv) / cu_[si];
+        dlam_sl_[si] = -(rcsl_[si] + lam_sl_[si] * dsl) / s_l_[si];
+        dlam_su_[si] = -(rcsu_[si] + lam_su_[si] * dsu) / s_u_[si];
+      }
+      dt_l_[i] = ml_[i] * (dv + dsl + rpl_[i]);
+      dt_u_[i] = mu_[i] * (-dv + dsu + rpu_[i]);
+      dlam_l_[i] = -ml_[i] * (rcl_[i] + lam_l_[i] * dt_l_[i]) / t_l_[i];
+      dlam_u_[i] = -mu_[i] * (rcu_[i] + lam_u_[i] * dt_u_[i]) / t_u_[i];
+    }
+  }
+}
+
+template <int NX, int NU>
+double Core<NX, NU>::maxStep() const {
+  double a = kInf;
+  a = boundaryStep(t_l_, dt_l_, a);
+  a = boundaryStep(t_u_, dt_u_, a);
+  a = boundaryStep(lam_l_, dlam_l_, a);
+  a = boundaryStep(lam_u_, dlam_u_, a);
+  a = boundaryStep(s_l_, ds_l_, a);
+  a = boundaryStep(s_u_, ds_u_, a);
+  a = boundaryStep(lam_sl_, dlam_sl_, a);
+  a = boundaryStep(lam_su_, dlam_su_, a);
+  return a;
+}
+
+// ---- infeasibility --------------------------------------------------------------------------
+
+template <int NX, int NU>
+bool Core<NX, NU>::infeasibilityCertificate(const OcpQp& qp) {
+  // Farkas: the hard rows C y ≥ d and the dynamics E y = e have no solution iff some lam ≥ 0,
+  // pi give Cᵀlam = Eᵀpi (dual residual without the cost) and dᵀlam − eᵀpi > 0. When the
+  // iterates diverge, (lam, pi) / ‖(lam, pi)‖ tends to such a certificate.
+  double scale = 0.0;
+  for (int i = 0; i < nrows_; ++i) scale = std::max({scale, lam_l_[i], lam_u_[i]});
+  for (int k = 0; k < N_; ++k) scale = std::max(scale, pi_[k].cwiseAbs().maxCoeff());
+  if (!(scale > 1e6)) return false;
+  double res = 0.0, val = 0.0;
+  for (int k = 0; k <= N_; ++k) {
+    // Reuse w_/rb_ as scratch: they are rebuilt by every step().
+    if (k < N_) {
+      rb_.noalias() = B(qp, k).transpose() * pi_[k];
+      w_ = qp.stage[k].b;
+      if (k == 0) w_.noalias() += A(qp, 0) * qp.x0;
+      val += pi_[k].dot(w_);
+    }
+    if (k > 0) {
+      w_ = -pi_[k - 1];
+      if (k < N_) w_.noalias() += A(qp, k).transpose() * pi_[k];
+    }
+    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+      const double net = lam_l_[i] - lam_u_[i];
+      (is_u_[i] ? rb_[comp_[i]] : w_[comp_[i]]) -= net;
+      if (ml_[i] > 0) val += lam_l_[i] * lb_[i];
+      if (mu_[i] > 0) val -= lam_u_[i] * ub_[i];
+      if (sidx_[i] >= 0) res = std::max({res, lam_l_[i], lam_u_[i]});  // soft rows cannot certify
+    }
+    if (k < N_) res = std::max(res, rb_.cwiseAbs().maxCoeff());
+    if (k > 0) res = std::max(res, w_.cwiseAbs().maxCoeff());
+  }
+  return val > 1e-6 * scale && res < 1e-6 * scale;
+}
+
+// ---- output ---------------------------------------------------------------------------------
+
+template <int NX, int NU>
+double Core<NX, NU>::objectiveValue(const OcpQp& qp) const {
+  double f = qp.constant;
+  for (int k = 0; k <= N_; ++k) {
+    const auto& s = qp.stage[k];
+    f += 0.5 * x_[k].dot(Q(qp, k) * x_[k]) + s.q.dot(x_[k]);
+    if (k < N_)
+      f += 0.5 * u_[k].dot(R(qp, k) * u_[k]) + u_[k].dot(S(qp, k) * x_[k]) + s.r.dot(u_[k]);
+  }
+  for (int i = 0; i < nsoft_; ++i)
+    f += 0.5 * Zl_[i] * s_l_[i] * s_l_[i] + zl_[i] * s_l_[i] + 0.5 * Zu_[i] * s_u_[i] * s_u_[i] +
+         zu_[i] * s_u_[i];
+  return f;
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::writeSolution(const OcpQp& qp, OcpQpSolution& sol) const {
+  for (int k = 0; k <= N_; ++k) sol.x[k] = x_[k];
+  for (int k = 0; k < N_; ++k) {
+    sol.u[k] = u_[k];
+    sol.pi[k] = pi_[k];
+  }
+  for (int k = 0; k <= N_; ++k) {
+    for (int i = off_[k], j = 0; i < off_[k + 1]; ++i, ++j) {
+      sol.lam_lb[k][j] = lam_l_[i];
+      sol.lam_ub[k][j] = lam_u_[i];
+      sol.t_lb[k][j] = ml_[i] > 0 ? t_l_[i] : kInf;
+      sol.t_ub[k][j] = mu_[i] > 0 ? t_u_[i] : kInf;
+    }
+    for (int i = soff_[k], j = 0; i < soff_[k + 1]; ++i, ++j) {
+      sol.sl[k][j] = s_l_[i];
+      sol.su[k][j] = s_u_[i];
+      sol.lam_ls[k][j] = lam_sl_[i];
+      sol.lam_us[k][j] = lam_su_[i];
+      sol.t_ls[k][j] = s_l_[i];
+      sol.t_us[k][j] = s_u_[i];
+    }
+  }
+  sol.K0 = K_[0];
+  sol.objective = objectiveValue(qp);
+}
+
+// ---- the iteration --------------------------------------------------------------------------
+
+template <int NX, int NU>
+SolveInfo Core<NX, NU>::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
+                              const OcpQpSettings& set) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  SolveInfo info;
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  auto finish = [&](SolveStatus st) {
+    info.status = st;
+    info.solve_time = elapsed();
+    return info;
+  };
+
+  // The solution must be sized for these dimensions (it is written without allocating).
+  bool sized = sol.x.size() == static_cast<std::size_t>(N_ + 1) &&
+               sol.u.size() == static_cast<std::size_t>(N_) &&
+               sol.pi.size() == static_cast<std::size_t>(N_) && sol.K0.rows() == nu_ &&
+               sol.K0.cols() == nx_ && sol.lam_lb.size() == static_cast<std::size_t>(N_ + 1) &&
+               sol.sl.size() == static_cast<std::size_t>(N_ + 1);
+  for (int k = 0; sized && k <= N_; ++k) {
+    const int nb = dims_.nbAt(k), ns = dims_.nsAt(k);
+    sized = sol.x[k].size() == nx_ && (k == N_ || (sol.u[k].size() == nu_ && sol.pi[k].size() == nx_)) &&
+            sol.lam_lb[k].size() == nb && sol.lam_ub[k].size() == nb && sol.t_lb[k].size() == nb &&
+            sol.t_ub[k].size() == nb && sol.sl[k].size() == ns && sol.su[k].size() == ns &&
+            sol.lam_ls[k].size() == ns && sol.lam_us[k].size() == ns &&
+            sol.t_ls[k].size() == ns && sol.t_us[k].size() == ns;
+  }
+  if (!sized) return finish(SolveStatus::invalid_input);
+  switch (loadData(qp)) {
+    case Load::invalid: return finish(SolveStatus::invalid_input);
+    case Load::nan: return finish(SolveStatus::nan_in_data);
+    case Load::infeasible: return finish(SolveStatus::infeasible);
+    case Load::ok: break;
+  }
+
+  if (warm) initWarm(qp, sol, set);
+  else initCold(qp, set);
+
+  SolveStatus status = SolveStatus::max_iterations;
+  bool factorized = false;
+  for (int it = 0;; ++it) {
+    residuals(qp);
+    if (res_stat_ <= set.tol_stat && res_eq_ <= set.tol_eq && res_ineq_ <= set.tol_ineq &&
+        res_comp_ <= set.tol_comp) {
+      status = SolveStatus::solved;
+      break;
+    }
+    if (it >= set.max_iterations) {
+      status = infeasibilityCertificate(qp) ? SolveStatus::infeasible : SolveStatus::max_iterations;
+      break;
+    }
+    if (it > 0 && elapsed() > set.time_limit) {
+      status = SolveStatus::time_limit;
+      break;
+    }
+    if (it > 0 && nrows_ > nsoft_ && infeasibilityCertificate(qp)) {
+      status = SolveStatus::infeasible;
+      break;
+    }
+    if (!factorize(qp, set.reg)) {
+      status = SolveStatus::step_failure;
+      break;
+    }
+    factorized = true;
+    // Predictor (affine scaling): r_c = lam∘t.
+    rcl_ = lam_l_.cwiseProduct(t_l_);
+    rcu_ = lam_u_.cwiseProduct(t_u_);
+    rcsl_ = lam_sl_.cwiseProduct(s_l_);
+    rcsu_ = lam_su_.cwiseProduct(s_u_);
+    step(qp);
+    double alpha = std::min(1.0, maxStep());
+    if (npairs_ > 0) {
+      // Mehrotra's centring σ = (mu_aff / mu)³ and second-order correction Δlam_aff∘Δt_aff.
+      double muaff = 0.0;
+      for (int i = 0; i < nrows_; ++i)
+        muaff += (lam_l_[i] + alpha * dlam_l_[i]) * (t_l_[i] + alpha * dt_l_[i]) +
+                 (lam_u_[i] + alpha * dlam_u_[i]) * (t_u_[i] + alpha * dt_u_[i]);
+      for (int i = 0; i < nsoft_; ++i)
+        muaff += (lam_sl_[i] + alpha * dlam_sl_[i]) * (s_l_[i] + alpha * ds_l_[i]) +
+                 (lam_su_[i] + alpha * dlam_su_[i]) * (s_u_[i] + alpha * ds_u_[i]);
+      muaff /= npairs_;
+      const double ratio = mu_avg_ > 0 ? std::clamp(muaff / mu_avg_, 0.0, 1.0) : 0.0;
+      const double smu = ratio * ratio * ratio * mu_avg_;
+      for (int i = 0; i < nrows_; ++i) {
+        rcl_[i] = ml_[i] * (rcl_[i] + dlam_l_[i] * dt_l_[i] - smu);
+        rcu_[i] = mu_[i] * (rcu_[i] + dlam_u_[i] * dt_u_[i] - smu);
+      }
+      for (int i = 0; i < nsoft_; ++i) {
+        rcsl_[i] += dlam_sl_[i] * ds_l_[i] - smu;
+        rcsu_[i] += dlam_su_[i] * ds_u_[i] - smu;
+      }
+      step(qp);
+      alpha = std::min(1.0, set.fraction_to_boundary * maxStep());
+    }
+    if (!(alpha >= set.min_step)) {
+      status = SolveStatus::step_failure;
+      break;
+    }
+    // Never take a non-finite step (would put NaN in the output).
+    bool finite = std::isfinite(dlam_l_.sum() + dlam_u_.sum() + dt_l_.sum() + dt_u_.sum() +
+                                ds_l_.sum() + ds_u_.sum() + dlam_sl_.sum() + dlam_su_.sum());
+    for (int k = 0; finite && k < N_; ++k)
+      finite = std::isfinite(du_[k].sum() + dx_[k + 1].sum() + dpi_[k].sum());
+    if (!finite) {
+      status = SolveStatus::step_failure;
+      break;
+    }
+    for (int k = 0; k < N_; ++k) {
+      u_[k] += alpha * du_[k];
+      x_[k + 1] += alpha * dx_[k + 1];
+      pi_[k] += alpha * dpi_[k];
+    }
+    lam_l_ += alpha * dlam_l_;
+    lam_u_ += alpha * dlam_u_;
+    t_l_ += alpha * dt_l_;
+    t_u_ += alpha * dt_u_;
+    s_l_ += alpha * ds_l_;
+    s_u_ += alpha * ds_u_;
+    lam_sl_ += alpha * dlam_sl_;
+    lam_su_ += alpha * dlam_su_;
+    ++info.iterations;
+  }
+  if (!factorized) {
+    // Converged at the start point: factorise once so K0 belongs to this point.
+    if (!factorize(qp, set.reg)) K_[0].setZero();
+  }
+  info.residuals = {res_stat_, res_eq_, res_ineq_, res_comp_};
+  writeSolution(qp, sol);
+  info.objective = sol.objective;
+  return finish(status);
+}
+
+template class Core<Eigen::Dynamic, Eigen::Dynamic>;
+template class Core<12, 3>;
+
+}  // namespace slung::qp::detail

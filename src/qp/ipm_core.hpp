@@ -1,0 +1,118 @@
+#pragma once
+// Private: the interior-point iteration, templated on the state and input sizes so the per-stage
+// kernels (12×12 and 12×3 products, 3×3 Cholesky) run on fixed-size Eigen types; NX = NU =
+// Eigen::Dynamic is the general fallback. Every buffer is sized in the constructor.
+//
+// Notation (one stage k, v = [u; x]): a bound row is c(v, s) = ±(v_j) + s − d ≥ 0 written as
+// c − t = 0, t ≥ 0, with multiplier lam ≥ 0. The Newton system is reduced by eliminating t, lam
+// and the soft slacks s row by row, which adds W = lam/t to the diagonal of the stage Hessian
+// (Schur-complemented through s for soft rows); the remaining equality-constrained LQ problem is
+// solved by a Riccati recursion (Rao, Wright & Rawlings 1998; Frison & Diehl 2020, sec. 3).
+#include "slung/qp/ocp_qp_solver.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace slung::qp::detail {
+
+class CoreBase {
+ public:
+  virtual ~CoreBase() = default;
+  virtual SolveInfo solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
+                          const OcpQpSettings& set) = 0;
+};
+
+template <int NX, int NU>
+class Core final : public CoreBase {
+ public:
+  using VX = Eigen::Matrix<double, NX, 1>;
+  using VU = Eigen::Matrix<double, NU, 1>;
+  using MXX = Eigen::Matrix<double, NX, NX>;
+  using MUX = Eigen::Matrix<double, NU, NX>;
+  using MXU = Eigen::Matrix<double, NX, NU>;
+  using MUU = Eigen::Matrix<double, NU, NU>;
+
+  explicit Core(const OcpQpDims& dims);
+  SolveInfo solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
+                  const OcpQpSettings& set) override;
+
+ private:
+  enum class Load { ok, invalid, nan, infeasible };
+  Load loadData(const OcpQp& qp);
+  void initCold(const OcpQp& qp, const OcpQpSettings& set);
+  void initWarm(const OcpQp& qp, const OcpQpSolution& sol, const OcpQpSettings& set);
+  /// Residuals of the current iterate; fills the norms and mu.
+  void residuals(const OcpQp& qp);
+  bool factorize(const OcpQp& qp, double reg);
+  /// Newton step for the complementarity right-hand sides rcl_, rcu_, rcsl_, rcsu_.
+  void step(const OcpQp& qp);
+  double maxStep() const;
+  bool infeasibilityCertificate(const OcpQp& qp);
+  void writeSolution(const OcpQp& qp, OcpQpSolution& sol) const;
+  double objectiveValue(const OcpQp& qp) const;
+
+  // Stage data views (column-major MatrixXd storage of the user's data).
+  Eigen::Map<const MXX> A(const OcpQp& qp, int k) const {
+    return {qp.stage[k].A.data(), nx_, nx_};
+  }
+  Eigen::Map<const MXU> B(const OcpQp& qp, int k) const {
+    return {qp.stage[k].B.data(), nx_, nu_};
+  }
+  Eigen::Map<const MXX> Q(const OcpQp& qp, int k) const {
+    return {qp.stage[k].Q.data(), nx_, nx_};
+  }
+  Eigen::Map<const MUX> S(const OcpQp& qp, int k) const {
+    return {qp.stage[k].S.data(), nu_, nx_};
+  }
+  Eigen::Map<const MUU> R(const OcpQp& qp, int k) const {
+    return {qp.stage[k].R.data(), nu_, nu_};
+  }
+
+  OcpQpDims dims_;
+  int N_, nx_, nu_;
+  int nrows_ = 0, nsoft_ = 0, npairs_ = 0;
+
+  // Flattened bound rows: stage k owns rows off_[k]..off_[k+1]-1, ordered as OcpQpDims::nbAt.
+  std::vector<int> off_, soff_;
+  std::vector<int> comp_;   // component index within u (is_u_) or x
+  std::vector<char> is_u_;
+  std::vector<int> sidx_;   // soft index or -1
+  std::vector<double> lb_, ub_, ml_, mu_;  // bounds and open-side masks (1: bound present)
+  std::vector<double> Zl_, Zu_, zl_, zu_;  // per soft row
+
+  // Iterate.
+  std::vector<VX> x_, pi_;
+  std::vector<VU> u_;
+  Eigen::VectorXd lam_l_, lam_u_, t_l_, t_u_;         // [nrows]
+  Eigen::VectorXd s_l_, s_u_, lam_sl_, lam_su_;       // [nsoft]
+  // Residuals.
+  std::vector<VX> rx_, rdyn_;
+  std::vector<VU> ru_;
+  Eigen::VectorXd rpl_, rpu_, rsl_, rsu_;
+  Eigen::VectorXd rcl_, rcu_, rcsl_, rcsu_;  // complementarity right-hand sides of the step
+  // Reduction and Riccati.
+  Eigen::VectorXd Wl_, Wu_, cl_, cu_, gsl_, gsu_, rhol_, rhou_;
+  std::vector<VX> dQ_, gx_, p_;
+  std::vector<VU> dR_, gu_, kff_;
+  std::vector<MXX> P_;
+  std::vector<MUX> K_;
+  std::vector<Eigen::LLT<MUU>> llt_;
+  MXX PA_;
+  MXU PB_;
+  MUU Rb_;
+  MUX Sb_;
+  VX w_;
+  VU rb_;
+  // Step.
+  std::vector<VX> dx_, dpi_;
+  std::vector<VU> du_;
+  Eigen::VectorXd dlam_l_, dlam_u_, dt_l_, dt_u_, ds_l_, ds_u_, dlam_sl_, dlam_su_;
+
+ public:
+  // Norms of the current residuals.
+  double res_stat_ = 0, res_eq_ = 0, res_ineq_ = 0, res_comp_ = 0, mu_avg_ = 0;
+};
+
+}  // namespace slung::qp::detail
