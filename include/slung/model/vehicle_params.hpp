@@ -1,19 +1,20 @@
 #pragma once
 // Physical parameters of UAV + cable + payload and of the closed inner attitude loop.
 // Defaults are the thesis's vehicle: 2 kg F450-class UAV, 0.5 kg payload on a 1 m cable.
+// Allowed ranges are enforced by validate() in validation.hpp (every field must be finite).
 #include <string>
 
 namespace slung::model {
 
 /// First-order closed-loop response of one attitude axis: G(s) = K / (T·s + 1) (thesis 2.7).
 struct InnerLoopAxis {
-  double gain = 1.0;            ///< K [-], steady-state gain
+  double gain = 1.0;            ///< K [-], steady-state gain, > 0
   double time_constant = 0.15;  ///< T [s], > 0
 };
 
 struct VehicleParams {
   double uav_mass = 2.0;      ///< m_uav [kg], > 0
-  double payload_mass = 0.5;  ///< m_l [kg], ≥ 0 (0: no payload attached)
+  double payload_mass = 0.5;  ///< m_l [kg], > 0 (the load angles have no inertia without a load)
   double cable_length = 1.0;  ///< l [m], > 0
   double payload_drag = 0.0;  ///< d [N·s/m], ≥ 0: linear air drag on the payload, f = −d·v_l
   double gravity = 9.81;      ///< g [m/s²], > 0

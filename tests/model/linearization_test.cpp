@@ -1,0 +1,153 @@
+// Hover linearisation against DESIGN.md's reference equations entry by entry, and the exact
+// (automatic-differentiation) Jacobians against central finite differences of the model.
+#include "slung/model/helpers.hpp"
+#include "slung/model/linearization.hpp"
+
+#include <gtest/gtest.h>
+
+namespace slung::model {
+namespace {
+
+VehicleParams withDrag() {
+  VehicleParams p;
+  p.payload_drag = 0.3;
+  p.pitch = {0.9, 0.12};
+  p.roll = {1.1, 0.18};
+  return p;
+}
+
+// Every entry written out from DESIGN.md with the numbers of the vehicle (2 kg, 0.5 kg, 1 m,
+// d = 0.3); all other entries must be zero.
+TEST(HoverLinearization, EqualsDesignReferenceEntryByEntry) {
+  const VehicleParams p = withDrag();
+  const LinearModel m = hoverLinearization(p);
+  const double g = 9.81, mt = 2.5, mu = 2.0, ml = 0.5, l = 1.0, d = 0.3;
+  LinearModel ref;
+  auto& A = ref.A;
+  A(0, 5) = A(1, 6) = A(2, 7) = A(3, 8) = A(4, 9) = 1.0;
+  A(ix::VX, ix::THETA) = mt * g / mu;        // 12.2625
+  A(ix::VX, ix::THETA_L) = -ml * g / mu;     // −2.4525
+  A(ix::VY, ix::PHI) = -mt * g / mu;
+  A(ix::VY, ix::PHI_L) = ml * g / mu;
+  A(ix::VZ, ix::VZ) = -d / mt;
+  A(ix::DTHETA_L, ix::THETA) = mt * g / (mu * l);
+  A(ix::DTHETA_L, ix::THETA_L) = -mt * g / (mu * l);
+  A(ix::DTHETA_L, ix::VX) = d / (ml * l);
+  A(ix::DTHETA_L, ix::DTHETA_L) = -d / ml;
+  A(ix::DPHI_L, ix::PHI) = mt * g / (mu * l);
+  A(ix::DPHI_L, ix::PHI_L) = -mt * g / (mu * l);
+  A(ix::DPHI_L, ix::VY) = -d / (ml * l);
+  A(ix::DPHI_L, ix::DPHI_L) = -d / ml;
+  A(ix::THETA, ix::THETA) = -1.0 / 0.12;
+  A(ix::PHI, ix::PHI) = -1.0 / 0.18;
+  ref.B(ix::VZ, iu::F) = 1.0 / mt;
+  ref.B(ix::THETA, iu::THETA_D) = 0.9 / 0.12;
+  ref.B(ix::PHI, iu::PHI_D) = 1.1 / 0.18;
+  ref.c(ix::VZ) = -g;  // the absolute thrust input's affine term
+  EXPECT_NEAR(A(ix::VX, ix::THETA), 12.2625, 1e-12);
+  for (int i = 0; i < ix::N; ++i) {
+    for (int j = 0; j < ix::N; ++j) EXPECT_NEAR(m.A(i, j), A(i, j), 1e-12) << "A(" << i << "," << j << ")";
+    for (int j = 0; j < iu::N; ++j) EXPECT_NEAR(m.B(i, j), ref.B(i, j), 1e-12) << "B(" << i << "," << j << ")";
+    EXPECT_NEAR(m.c(i), ref.c(i), 1e-12) << "c(" << i << ")";
+  }
+  // Hover input in, no acceleration out.
+  const State hover_rate = m.A * State::Zero() + m.B * hoverInput(p) + m.c;
+  EXPECT_LT(hover_rate.norm(), 1e-12);
+  const LinearModelYaw my = hoverLinearizationYaw(p);
+  EXPECT_EQ((my.A.topLeftCorner<ix::N, ix::N>()), m.A);
+  EXPECT_DOUBLE_EQ(my.A(ix::PSI, ix::PSI), -1.0 / 0.15);
+  EXPECT_DOUBLE_EQ(my.B(ix::PSI, iu::PSI_D), 1.0 / 0.15);
+}
+
+// Central differences with step h: truncation error h²/6·|f'''| ≈ 1e-10·|f'''| and rounding
+// ε·|f|/h ≈ 1e-16·30/1e-5 ≈ 3e-10 for |f| ≲ 30; 1e-6 leaves a margin of ~10³ while a wrong
+// entry (all are ≥ 1e-2 or exactly 0) fails by orders of magnitude.
+template <int NX, int NU, class X, class U>
+void expectMatchesFiniteDifferences(const Dynamics& model, const X& x0, const U& u0,
+                                    const ContinuousLinear<NX, NU>& lin) {
+  const double h = 1e-5, tol = 1e-6;
+  X fp, fm, f0;
+  ASSERT_TRUE(hasResult(model.derivative(x0, u0, f0)));
+  for (int j = 0; j < NX; ++j) {
+    X xp = x0, xm = x0;
+    xp(j) += h;
+    xm(j) -= h;
+    ASSERT_TRUE(hasResult(model.derivative(xp, u0, fp)));
+    ASSERT_TRUE(hasResult(model.derivative(xm, u0, fm)));
+    const X col = (fp - fm) / (2 * h);
+    for (int i = 0; i < NX; ++i) EXPECT_NEAR(lin.A(i, j), col(i), tol) << "A(" << i << "," << j << ")";
+  }
+  for (int j = 0; j < NU; ++j) {
+    U up = u0, um = u0;
+    up(j) += h;
+    um(j) -= h;
+    ASSERT_TRUE(hasResult(model.derivative(x0, up, fp)));
+    ASSERT_TRUE(hasResult(model.derivative(x0, um, fm)));
+    const X col = (fp - fm) / (2 * h);
+    for (int i = 0; i < NX; ++i) EXPECT_NEAR(lin.B(i, j), col(i), tol) << "B(" << i << "," << j << ")";
+  }
+  // The affine model reproduces f at the operating point.
+  EXPECT_LT((lin.A * x0 + lin.B * u0 + lin.c - f0).norm(), 1e-10);
+}
+
+TEST(Linearize, HoverEqualsAnalyticAndFiniteDifferences) {
+  const VehicleParams p = withDrag();
+  const Dynamics model(p);
+  LinearModel lin;
+  ASSERT_EQ(linearize(model, State::Zero(), hoverInput(p), lin), ModelStatus::Ok);
+  const LinearModel ref = hoverLinearization(p);
+  EXPECT_LT((lin.A - ref.A).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((lin.B - ref.B).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((lin.c - ref.c).cwiseAbs().maxCoeff(), 1e-12);
+  expectMatchesFiniteDifferences(model, State::Zero().eval(), hoverInput(p), ref);
+}
+
+TEST(Linearize, MatchesFiniteDifferencesAwayFromHover) {
+  const Dynamics model(withDrag());
+  struct Point {
+    const char* name;
+    State x;
+    Input u;
+  };
+  std::vector<Point> points(3);
+  points[0].name = "tilted";
+  points[0].x << 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0.3, -0.2;
+  points[0].u << 0.3, -0.2, 26.0;
+  points[1].name = "swinging";
+  points[1].x << 0, 0, 1, 0.4, -0.5, 0, 0, 0, 1.2, -0.8, 0, 0;
+  points[1].u << 0.0, 0.0, 24.5;
+  points[2].name = "moving";
+  points[2].x << 1, 2, 3, -0.3, 0.6, 2.0, -1.5, 0.5, -0.4, 0.9, 0.2, 0.25;
+  points[2].u << -0.1, 0.3, 30.0;
+  for (const auto& pt : points) {
+    SCOPED_TRACE(pt.name);
+    LinearModel lin;
+    ASSERT_EQ(linearize(model, pt.x, pt.u, lin), ModelStatus::Ok);
+    expectMatchesFiniteDifferences(model, pt.x, pt.u, lin);
+  }
+}
+
+TEST(Linearize, YawVariantMatchesFiniteDifferences) {
+  const Dynamics model(withDrag());
+  StateYaw x;
+  x << 1, 2, 3, -0.3, 0.6, 2.0, -1.5, 0.5, -0.4, 0.9, 0.2, 0.25, 0.8;
+  const InputYaw u(-0.1, 0.3, 30.0, 1.0);
+  LinearModelYaw lin;
+  ASSERT_EQ(linearize(model, x, u, lin), ModelStatus::Ok);
+  expectMatchesFiniteDifferences(model, x, u, lin);
+  // At ψ ≠ 0 yaw couples into the horizontal acceleration.
+  EXPECT_GT(std::abs(lin.A(ix::VX, ix::PSI)), 0.1);
+}
+
+TEST(Linearize, ReportsSingularAndLeavesOutputUnchanged) {
+  const Dynamics model(VehicleParams{});
+  State x = State::Zero();
+  x(ix::THETA_L) = -M_PI / 2;
+  LinearModel lin;
+  lin.c.setConstant(7.0);
+  EXPECT_EQ(linearize(model, x, hoverInput(model.params()), lin), ModelStatus::Singular);
+  EXPECT_EQ(lin.c, State::Constant(7.0));
+}
+
+}  // namespace
+}  // namespace slung::model
