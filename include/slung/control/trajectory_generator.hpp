@@ -1,0 +1,206 @@
+#pragma once
+// Sway-free trajectory generator (thesis 5.3.2, 5.3.5, 5.3.7, 5.3.8; experiment 6.3): a QP optimal
+// control problem over a long horizon that turns timestamped waypoints into a feasible reference
+// x_ref (12 states, DESIGN.md order) and feed-forward inputs u_ff = [θ_d, φ_d, F] (absolute
+// thrust [N]) on a uniform grid, written into a ReferenceTrajectory.
+//
+// Usage (the MPC, the simulator and `slung plan` do this):
+//
+//   #include "slung/control/trajectory_generator.hpp"
+//   slung::model::VehicleParams vehicle;                 // validated in the constructor
+//   slung::control::TrajectoryGeneratorSettings s;       // thesis defaults (Table 5.3, 5.4)
+//   s.q_diag(ix::PHI_L) = s.q_diag(ix::THETA_L) = 1.0;    // e.g. the figure-8's lighter swing weights
+//   slung::control::TrajectoryGenerator tg(vehicle, s);  // throws std::invalid_argument (field,
+//                                                         // value, allowed range); allocates
+//   std::vector<Waypoint> wps = {{0.0, {0, 0, 2}, 0.0}, {7.5, {2, 0, 2}, 0.0}};
+//   if (!tg.setWaypoints(wps, t_now)) std::cerr << tg.lastError() << '\n';   // setup path
+//   PlanInfo info = tg.plan(t_now, x_hat);   // noexcept, allocation-free; ~tens of ms at N = 250
+//   if (info.ok()) { const ReferenceTrajectory& ref = tg.trajectory(); ref.sample(t, x, u, yaw); }
+//   // on failure tg.trajectory() still holds the previous plan; info.status says why.
+//
+// Deployment beside the 100 Hz loop: see trajectory_planner.hpp (worker thread, double-buffered plans,
+// or a deterministic synchronous mode for the simulator).
+//
+// The optimal control problem (time grid t_k = t + k·T, k = 0..N):
+//   min Σ_k ½(x_k − x̄_k)ᵀQ(x_k − x̄_k) + ½(u_k − u_h)ᵀR(u_k − u_h)
+//       + Σ_waypoints ½·w_a·|p(x_{k_i}) − p_i|²                    (arrival cost, see below)
+//       + ½(x_N − x̄_N)ᵀQ_N(x_N − x̄_N) + exact-penalty slack costs
+//   s.t. x_0 = x0 (the current estimate), x_{k+1} = A_d x_k + B_d u_k + c_d (hover model, ZOH),
+//        F_min ≤ F_k ≤ F_max (hard),  |θ_d|, |φ_d| ≤ tilt_max, |θ|, |φ| ≤ tilt_max,
+//        |ẋ|, |ẏ| ≤ speed_max (soft, ℓ1 + ℓ2 penalised slacks: exact when no slack is needed).
+//   x̄_k: the target at t_k (position of the latest waypoint whose time has come — a step
+//   reference, before the first waypoint the position where the waypoints were received — with
+//   the cable at rest); u_h = hover input (0, 0, M_t·g). Q = diag(q_diag), R = diag(r_diag)
+//   (thesis Table 5.3 defaults), Q_N = terminal_scale·Q + terminal velocity weights (plan ends
+//   at rest).
+// Preview (5.3.8): a waypoint is where the UAV should BE at its time. The step target alone
+// would put the plan halfway at t_i (a quadratic cost splits the error), so each waypoint also
+// adds the arrival cost w_a at the knot of its (re-timed) arrival time.
+// Re-timing: a waypoint the limits cannot reach in time gets a later arrival time (its target
+// switch stays at the requested time, so the cost still tracks what the user asked for):
+//   t'_i = max(t_i, t'_{i−1} + T_min(d_i)),  d_i the distance from the previous point,
+//   T_min = d/v_nom when the previous segment is a move (dense waypoints: speed limit only),
+//   T_min = rest-to-rest time of a trapezoidal profile with a_nom = retime_accel·g·tan(tilt_max)
+//           and v_nom = speed_max horizontally (and vz_nominal vertically) when it starts from
+//           rest (first waypoint, or after a hold), plus retime_settle·T_l so the swing can settle.
+// PlanInfo reports how many waypoints were re-timed and the largest delay.
+//
+// The linear model is the hover linearisation at ψ = 0, so x_ref and u_ff are world-frame
+// quantities at zero heading (θ tilts toward +x, φ toward −y); the heading reference is in the
+// trajectory's `yaw` (rate-limited step of the waypoints' yaw). The speed limit is per axis
+// (a box: the solver has no general linear rows), so a diagonal flight may reach √2·speed_max.
+//
+// Allocation: the constructor and setWaypoints()/setSettings() allocate; plan() does not, and
+// never throws. Not thread-safe (trajectory_planner.hpp adds the threading).
+#include "slung/control/controller.hpp"
+#include "slung/control/reference_trajectory.hpp"
+#include "slung/model/discretization.hpp"
+#include "slung/model/state.hpp"
+#include "slung/model/vehicle_params.hpp"
+#include "slung/qp/ocp_qp.hpp"
+#include "slung/qp/ocp_qp_solver.hpp"
+
+#include <Eigen/Core>
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace slung::control {
+
+/// Settings of the generator. Every field is validated in the constructor (validationError).
+struct TrajectoryGeneratorSettings {
+  int horizon = 250;  ///< N, knots 0..N [-], in [10, 2000] (thesis Table 5.2: 250)
+  /// T [s]: > 0 a fixed step in [0.01, 0.5] (default 0.1 s: N·T = 25 s covers a 30 m step at
+  /// 4 m/s with time to settle); 0 = automatic, T = clamp((t'_last − t + settle)/N, step_min,
+  /// step_max) with settle = retime_settle·T_l + 2·T_l so the horizon covers all waypoints.
+  double step = 0.1;
+  double step_min = 0.04;  ///< [s] lower clamp of the automatic step, > 0
+  double step_max = 0.2;   ///< [s] upper clamp of the automatic step, ≥ step_min, ≤ 0.5
+  /// Diagonal of Q on x = [x, y, z, φ_l, θ_l, ẋ, ẏ, ż, φ̇_l, θ̇_l, θ, φ] (Table 5.3: 1 1 100 100 100 0…).
+  /// ≥ 0. The figure-8 of the thesis used 1 instead of 100 on φ_l, θ_l.
+  Eigen::Matrix<double, model::ix::N, 1> q_diag =
+      (Eigen::Matrix<double, model::ix::N, 1>() << 1, 1, 100, 100, 100, 0, 0, 0, 0, 0, 0, 0).finished();
+  /// Diagonal of R on (θ_d, φ_d, F − M_t·g) (Table 5.3: 0.01 0.01 0.001), > 0.
+  Eigen::Vector3d r_diag{0.01, 0.01, 0.001};
+  double terminal_scale = 10.0;  ///< Q_N = terminal_scale·Q + terminal_rate_weight on rates, ≥ 0
+  /// Weight on the velocities, cable rates and tilt at the last knot, ≥ 0: the plan ends at rest.
+  double terminal_rate_weight = 100.0;
+  double arrival_weight = 100.0;  ///< w_a [1/m²] on the position at each waypoint's arrival knot, ≥ 0
+  double tilt_max = 0.3;          ///< soft limit on |θ_d|, |φ_d|, |θ|, |φ| [rad], in (0, 1.2]
+  double speed_max = 4.0;         ///< soft limit on |ẋ|, |ẏ| [m/s], > 0
+  double thrust_min_ratio = 0.5;  ///< hard F ≥ ratio·M_t·g, in [0, 1)
+  double thrust_max_ratio = 1.5;  ///< hard F ≤ ratio·M_t·g, > 1
+  /// Exact-penalty slack weights of every soft row: linear (ℓ1, must exceed the row's multiplier)
+  /// and quadratic (ℓ2, keeps the slack problem strictly convex), ≥ 0.
+  double slack_linear = 1e4;
+  double slack_quadratic = 1e2;
+  double retime_accel = 0.5;    ///< fraction of g·tan(tilt_max) used for re-timing, in (0, 1]
+  double retime_settle = 0.5;   ///< swing settling margin in pendulum periods T_l, ≥ 0
+  double vz_nominal = 1.5;      ///< vertical speed used for re-timing [m/s], > 0
+  double yaw_rate_max = 1.0;    ///< heading reference rate limit [rad/s], > 0
+  model::Discretization discretization = model::kDefaultDiscretization;
+  qp::OcpQpSettings solver{};   ///< interior-point settings (max_iterations raised to 100)
+  /// Waypoints kept at most (setWaypoints rejects longer lists), in [1, 100000].
+  int max_waypoints = 10000;
+
+  TrajectoryGeneratorSettings() { solver.max_iterations = 100; }
+};
+
+/// "" when valid, else a message naming the field, its value and the allowed range.
+std::string validationError(const TrajectoryGeneratorSettings& s);
+
+/// Outcome of plan().
+enum class PlanStatus {
+  Ok,              ///< new plan written to trajectory()
+  NoWaypoints,     ///< setWaypoints() never succeeded: nothing to plan; previous plan kept
+  BadState,        ///< x0 or t not finite; previous plan kept
+  SolverFailed,    ///< the QP did not converge (see PlanInfo::solver_status); previous plan kept
+};
+/// "ok", "no_waypoints", "bad_state", "solver_failed".
+std::string_view toString(PlanStatus s) noexcept;
+
+/// What a plan() call did.
+struct PlanInfo {
+  PlanStatus status = PlanStatus::NoWaypoints;
+  qp::SolveStatus solver_status = qp::SolveStatus::max_iterations;
+  int iterations = 0;
+  double solve_time = 0.0;   ///< wall time of the QP solve [s]
+  double plan_time = 0.0;    ///< wall time of the whole plan() (set-up + solve + output) [s]
+  double step = 0.0;         ///< T used [s]
+  bool warm_started = false; ///< the solve started from the previous plan, shifted
+  int retimed = 0;           ///< waypoints whose arrival was moved later
+  double max_delay = 0.0;    ///< largest arrival delay t'_i − t_i [s]
+  bool ok() const { return status == PlanStatus::Ok; }
+};
+
+class TrajectoryGenerator {
+ public:
+  /// Throws model::InvalidParameters / std::invalid_argument on bad vehicle or settings.
+  /// Allocates every buffer (QP data, solver workspace, two trajectories of N+1 knots).
+  explicit TrajectoryGenerator(const model::VehicleParams& vehicle,
+                               const TrajectoryGeneratorSettings& settings = {});
+
+  /// Replaces the waypoints (setup path: allocates). Rejects an empty or too long list, NaN/∞,
+  /// times that do not strictly increase and times before t_now [s]. On rejection returns
+  /// false, keeps the old waypoints and sets lastError() (names the index, the value and the
+  /// allowed range). The next plan() anchors the pre-waypoint target at its x0 and starts cold.
+  bool setWaypoints(std::span<const Waypoint> waypoints, double t_now);
+  const std::string& lastError() const { return error_; }
+  /// The same checks without side effects; "" when acceptable.
+  static std::string checkWaypoints(std::span<const Waypoint> waypoints, double t_now,
+                                    int max_waypoints);
+
+  /// Plans from state x0 at time t [s]: writes the new plan into trajectory() on success (knot 0
+  /// at t, = x0). Warm-starts from the previous plan shifted to t when the waypoints did not
+  /// change and the step is the same. noexcept, allocation-free.
+  PlanInfo plan(double t, const model::State& x0) noexcept;
+
+  /// The latest successful plan (empty before the first). Valid until the next plan().
+  const ReferenceTrajectory& trajectory() const { return traj_; }
+  bool hasPlan() const { return !traj_.empty(); }
+
+  /// Requested target position at time t [m] (step reference; before the first waypoint the
+  /// anchor, i.e. the x0 position of the first plan after setWaypoints).
+  Eigen::Vector3d target(double t) const noexcept;
+  /// Waypoints in use and their (re-timed) arrival times t'_i [s].
+  const std::vector<Waypoint>& waypoints() const { return waypoints_; }
+  const std::vector<double>& arrivalTimes() const { return arrival_; }
+
+  /// Replaces the settings (weights and limits while running, thesis 6.6). horizon and
+  /// max_waypoints must stay the same (they size the buffers). Returns false with lastError()
+  /// when invalid; the next plan() uses them (cold start).
+  bool setSettings(const TrajectoryGeneratorSettings& settings);
+  const TrajectoryGeneratorSettings& settings() const { return s_; }
+  const model::VehicleParams& vehicle() const { return vehicle_; }
+
+ private:
+  void retime() noexcept;
+  double chooseStep(double t) const noexcept;
+  void fillProblem(double t, double dt) noexcept;
+  void writeTrajectory(double t, double dt) noexcept;
+  int waypointIndexAt(double t) const noexcept;
+
+  model::VehicleParams vehicle_;
+  TrajectoryGeneratorSettings s_;
+  model::ModelDiscretizer discretizer_;
+  model::DiscreteModel model_d_;
+  qp::OcpQpDims dims_;
+  qp::OcpQp qp_;
+  qp::OcpQpSolver solver_;
+  qp::OcpQpSolution sol_;       // working solution (warm start in, result out)
+  qp::OcpQpSolution sol_prev_;  // last successful solution (kept when a solve fails)
+  ReferenceTrajectory traj_;
+  std::vector<Waypoint> waypoints_;
+  std::vector<double> arrival_;
+  std::vector<int> arrival_knot_;  // scratch: knot of each arrival in the current plan
+  Eigen::Vector3d anchor_ = Eigen::Vector3d::Zero();
+  double anchor_yaw_ = 0.0;
+  bool anchored_ = false;
+  bool have_prev_ = false;      // sol_prev_ valid for warm start
+  double prev_t0_ = 0.0, prev_dt_ = 0.0;
+  std::string error_;
+};
+
+}  // namespace slung::control
