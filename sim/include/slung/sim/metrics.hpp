@@ -1,0 +1,45 @@
+#pragma once
+// Figures of merit of a run, computed from the log (ground truth vs the requested target).
+#include "slung/sim/log.hpp"
+#include "slung/sim/reference.hpp"
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace slung::sim {
+
+/// Thresholds of the settling criterion.
+struct SettleCriterion {
+  double position_tolerance = 0.1;  ///< UAV and payload within this of the target [m]
+  double swing_tolerance = 0.05;    ///< swing below this [rad]
+};
+
+struct Metrics {
+  double pos_err_mean = 0, pos_err_std = 0, pos_err_max = 0;  ///< |p_uav − target| [m]
+  double swing_mean = 0, swing_std = 0, swing_max = 0;        ///< sqrt(φ_l² + θ_l²) [rad]
+  /// Time after the last target change until, for good, the UAV is within the tolerance of the
+  /// target, the payload's hanging point (payload + l·e_z) likewise, and the swing is below its
+  /// tolerance [s]; empty if never (or not before the end).
+  std::optional<double> settle_time;
+  /// Largest distance past the final target along the last move, UAV and payload hanging point
+  /// [m] (≥ 0; 0 when there was no move).
+  double overshoot_uav = 0, overshoot_payload = 0;
+  int nan_commands = 0;      ///< ticks with a non-finite command
+  double min_altitude = 0;   ///< lowest true UAV height [m]
+  double sim_time = 0;       ///< [s] simulated
+  double wall_time = 0;      ///< [s] spent
+  double real_time_factor = 0;  ///< sim_time / wall_time
+};
+
+/// Computes the metrics of a log; cable_length [m] gives the payload's hanging point.
+Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& reference,
+                       double cable_length, double wall_time, const SettleCriterion& c = {});
+
+/// metrics.json: exactly the keys of Metrics, settle_time null when never.
+std::string metricsJson(const Metrics& m);
+/// A short human table.
+void printMetricsTable(std::ostream& out, const Metrics& m, const std::string& title);
+
+}  // namespace slung::sim

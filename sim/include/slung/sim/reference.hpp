@@ -1,0 +1,55 @@
+#pragma once
+// What the UAV is asked to do: timestamped waypoints (a step is two of them) or the fixed
+// figure-8 of the thesis (6.5.1). It gives both the waypoint list the controller receives
+// (preview) and the requested target at any time, which the metrics measure against.
+#include "slung/control/controller.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace slung::sim {
+
+struct Figure8 {
+  Eigen::Vector3d centre{0.0, 0.0, 2.0};  ///< [m]; flown at the centre's height
+  double amplitude_x = 10.0;  ///< x = centre.x + a_x·sin(2πτ/P) [m]
+  double amplitude_y = 5.0;   ///< y = centre.y + a_y·sin(4πτ/P) [m]
+  double period = 20.0;       ///< P [s], one lap
+  int laps = 2;
+  double start = 0.0;         ///< time the figure starts [s] (τ = t − start); holds the centre before
+  double sample_interval = 0.1;  ///< waypoint spacing given to the controller [s]
+};
+
+class Reference {
+ public:
+  enum class Kind { Waypoints, Figure8 };
+
+  /// Waypoints with arrival times, strictly increasing, at least one; the target is held at
+  /// the latest waypoint whose time has come (a step reference). Throws std::invalid_argument.
+  static Reference fromWaypoints(std::vector<control::Waypoint> waypoints);
+  /// The figure-8; after the last lap the target holds the centre. Throws std::invalid_argument.
+  static Reference fromFigure8(const Figure8& f);
+
+  Kind kind() const { return kind_; }
+  /// Requested target position at time t [m].
+  Eigen::Vector3d target(double t) const;
+  /// Desired heading at time t [rad].
+  double yaw(double t) const;
+  /// The waypoints handed to Controller::setWaypoints (the figure-8 sampled densely).
+  const std::vector<control::Waypoint>& waypoints() const { return waypoints_; }
+  /// Time of the last change of the target [s] (the last waypoint; the figure-8's end).
+  double lastChangeTime() const;
+  /// The target before the last change, and after it (the last move, for overshoot metrics).
+  Eigen::Vector3d previousTarget() const;
+  Eigen::Vector3d finalTarget() const { return waypoints_.back().position; }
+  /// Where the vehicle starts: the target at t = 0.
+  Eigen::Vector3d initialPosition() const { return target(0.0); }
+  const Figure8& figure8() const { return figure8_; }
+
+ private:
+  Kind kind_ = Kind::Waypoints;
+  std::vector<control::Waypoint> waypoints_;
+  Figure8 figure8_;
+};
+
+}  // namespace slung::sim

@@ -1,0 +1,126 @@
+#include "slung/sim/metrics.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <ostream>
+
+namespace slung::sim {
+namespace {
+
+struct Stats {
+  double mean = 0, std = 0, max = 0;
+};
+
+Stats stats(const std::vector<double>& v) {
+  Stats s;
+  if (v.empty()) return s;
+  double sum = 0;
+  for (double x : v) { sum += x; s.max = std::max(s.max, x); }
+  s.mean = sum / static_cast<double>(v.size());
+  double var = 0;
+  for (double x : v) var += (x - s.mean) * (x - s.mean);
+  s.std = std::sqrt(var / static_cast<double>(v.size()));
+  return s;
+}
+
+}  // namespace
+
+Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& reference,
+                       double cable_length, double wall_time, const SettleCriterion& c) {
+  Metrics m;
+  m.wall_time = wall_time;
+  if (log.empty()) return m;
+  std::vector<double> err, swing;
+  err.reserve(log.size());
+  swing.reserve(log.size());
+  m.min_altitude = std::numeric_limits<double>::infinity();
+  const double t_change = reference.lastChangeTime();
+  const Eigen::Vector3d p1 = reference.finalTarget();
+  const Eigen::Vector3d move = p1 - reference.previousTarget();
+  const bool has_move = move.norm() > 1e-9;
+  const Eigen::Vector3d u = has_move ? Eigen::Vector3d(move.normalized()) : Eigen::Vector3d::Zero();
+  std::optional<double> settled_since;
+  for (const auto& r : log) {
+    const Eigen::Vector3d p(r.x, r.y, r.z), target(r.target_x, r.target_y, r.target_z);
+    const Eigen::Vector3d hang(r.payload_x, r.payload_y, r.payload_z + cable_length);
+    err.push_back((p - target).norm());
+    const double sw = std::hypot(r.phi_l, r.theta_l);
+    swing.push_back(sw);
+    if (!(std::isfinite(r.cmd_roll) && std::isfinite(r.cmd_pitch) && std::isfinite(r.cmd_yaw) &&
+          std::isfinite(r.cmd_thrust))) {
+      ++m.nan_commands;
+    }
+    m.min_altitude = std::min(m.min_altitude, r.z);
+    if (r.t + 1e-9 >= t_change) {
+      const bool ok = (p - target).norm() < c.position_tolerance &&
+                      (hang - target).norm() < c.position_tolerance && sw < c.swing_tolerance;
+      if (!ok) settled_since.reset();
+      else if (!settled_since) settled_since = r.t;
+      if (has_move) {
+        m.overshoot_uav = std::max(m.overshoot_uav, (p - p1).dot(u));
+        m.overshoot_payload = std::max(m.overshoot_payload, (hang - p1).dot(u));
+      }
+    }
+  }
+  // "For good" needs a little time at the end to mean something: a run ending in the band
+  // right after entering it counts (the log ends there), an empty tail does not.
+  if (settled_since) m.settle_time = std::max(0.0, *settled_since - t_change);
+  const Stats e = stats(err), s = stats(swing);
+  m.pos_err_mean = e.mean; m.pos_err_std = e.std; m.pos_err_max = e.max;
+  m.swing_mean = s.mean; m.swing_std = s.std; m.swing_max = s.max;
+  m.sim_time = log.back().t;
+  m.real_time_factor = wall_time > 0 ? m.sim_time / wall_time : 0.0;
+  return m;
+}
+
+std::string metricsJson(const Metrics& m) {
+  nlohmann::ordered_json j;
+  j["pos_err_mean"] = m.pos_err_mean;
+  j["pos_err_std"] = m.pos_err_std;
+  j["pos_err_max"] = m.pos_err_max;
+  j["swing_mean"] = m.swing_mean;
+  j["swing_std"] = m.swing_std;
+  j["swing_max"] = m.swing_max;
+  j["settle_time"] = m.settle_time ? nlohmann::ordered_json(*m.settle_time) : nlohmann::ordered_json(nullptr);
+  j["overshoot_uav"] = m.overshoot_uav;
+  j["overshoot_payload"] = m.overshoot_payload;
+  j["nan_commands"] = m.nan_commands;
+  j["min_altitude"] = m.min_altitude;
+  j["sim_time"] = m.sim_time;
+  j["wall_time"] = m.wall_time;
+  j["real_time_factor"] = m.real_time_factor;
+  return j.dump(2) + "\n";
+}
+
+void printMetricsTable(std::ostream& out, const Metrics& m, const std::string& title) {
+  char buf[160];
+  out << title << "\n";
+  auto line = [&](const char* name, const char* fmt, double a, double b, double c) {
+    std::snprintf(buf, sizeof buf, fmt, name, a, b, c);
+    out << buf;
+  };
+  out << "  metric                       mean      std      max\n";
+  line("position error [m]", "  %-24s %8.3f %8.3f %8.3f\n", m.pos_err_mean, m.pos_err_std, m.pos_err_max);
+  line("payload swing [rad]", "  %-24s %8.3f %8.3f %8.3f\n", m.swing_mean, m.swing_std, m.swing_max);
+  if (m.settle_time) {
+    std::snprintf(buf, sizeof buf, "  %-24s %8.2f\n", "settle time [s]", *m.settle_time);
+  } else {
+    std::snprintf(buf, sizeof buf, "  %-24s %8s\n", "settle time [s]", "never");
+  }
+  out << buf;
+  std::snprintf(buf, sizeof buf, "  %-24s %8.3f (UAV)  %.3f (payload)\n", "overshoot [m]", m.overshoot_uav, m.overshoot_payload);
+  out << buf;
+  std::snprintf(buf, sizeof buf, "  %-24s %8.3f\n", "min altitude [m]", m.min_altitude);
+  out << buf;
+  std::snprintf(buf, sizeof buf, "  %-24s %8d\n", "NaN commands", m.nan_commands);
+  out << buf;
+  std::snprintf(buf, sizeof buf, "  %-24s %8.1f s in %.2f s wall (%.0fx real time)\n", "simulated",
+                m.sim_time, m.wall_time, m.real_time_factor);
+  out << buf;
+}
+
+}  // namespace slung::sim

@@ -1,0 +1,83 @@
+#include "slung/sim/reference.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace slung::sim {
+
+Reference Reference::fromWaypoints(std::vector<control::Waypoint> waypoints) {
+  if (waypoints.empty()) throw std::invalid_argument("reference: at least one waypoint is required");
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const auto& w = waypoints[i];
+    if (!std::isfinite(w.t) || !w.position.allFinite() || !std::isfinite(w.yaw) || w.t < 0.0) {
+      std::ostringstream msg;
+      msg << "reference: waypoint " << i << " is not finite or has t < 0 (t = " << w.t << ")";
+      throw std::invalid_argument(msg.str());
+    }
+    if (i > 0 && !(w.t > waypoints[i - 1].t)) {
+      std::ostringstream msg;
+      msg << "reference: waypoint " << i << " has t = " << w.t
+          << " s: times must increase strictly (previous t = " << waypoints[i - 1].t << " s)";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+  Reference r;
+  r.kind_ = Kind::Waypoints;
+  r.waypoints_ = std::move(waypoints);
+  return r;
+}
+
+Reference Reference::fromFigure8(const Figure8& f) {
+  if (!(f.period > 0.0) || f.laps < 1 || !(f.sample_interval > 0.0) || !(f.start >= 0.0) ||
+      !f.centre.allFinite() || !std::isfinite(f.amplitude_x) || !std::isfinite(f.amplitude_y)) {
+    throw std::invalid_argument(
+        "reference: figure8 needs period > 0, laps >= 1, sample_interval > 0, start >= 0 and finite "
+        "centre and amplitudes");
+  }
+  Reference r;
+  r.kind_ = Kind::Figure8;
+  r.figure8_ = f;
+  const double end = f.start + f.laps * f.period;
+  if (f.start > 0.0) r.waypoints_.push_back({0.0, f.centre, 0.0});
+  const auto n = static_cast<long>(std::llround((end - f.start) / f.sample_interval));
+  for (long k = 0; k <= n; ++k) {
+    const double t = f.start + (end - f.start) * static_cast<double>(k) / static_cast<double>(n);
+    r.waypoints_.push_back({t, r.target(t), 0.0});
+  }
+  return r;
+}
+
+Eigen::Vector3d Reference::target(double t) const {
+  if (kind_ == Kind::Figure8) {
+    const Figure8& f = figure8_;
+    const double tau = t - f.start;
+    if (tau <= 0.0 || tau >= f.laps * f.period) return f.centre;
+    const double w = 2.0 * M_PI / f.period;
+    return f.centre + Eigen::Vector3d(f.amplitude_x * std::sin(w * tau),
+                                      f.amplitude_y * std::sin(2.0 * w * tau), 0.0);
+  }
+  // Held at the latest waypoint whose time has come; before the first, the first.
+  std::size_t i = 0;
+  while (i + 1 < waypoints_.size() && waypoints_[i + 1].t <= t) ++i;
+  return waypoints_[i].position;
+}
+
+double Reference::yaw(double t) const {
+  if (kind_ == Kind::Figure8) return 0.0;
+  std::size_t i = 0;
+  while (i + 1 < waypoints_.size() && waypoints_[i + 1].t <= t) ++i;
+  return waypoints_[i].yaw;
+}
+
+double Reference::lastChangeTime() const {
+  if (kind_ == Kind::Figure8) return figure8_.start + figure8_.laps * figure8_.period;
+  return waypoints_.back().t;
+}
+
+Eigen::Vector3d Reference::previousTarget() const {
+  if (kind_ == Kind::Figure8 || waypoints_.size() < 2) return finalTarget();
+  return waypoints_[waypoints_.size() - 2].position;
+}
+
+}  // namespace slung::sim

@@ -1,0 +1,122 @@
+#include "slung/sim/runner.hpp"
+
+#include "slung/sim/disturbances.hpp"
+#include "slung/sim/inner_loop.hpp"
+#include "slung/sim/sensors.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+namespace slung::sim {
+namespace {
+
+void fillTruth(LogRow& row, const TruthState& s) {
+  row.x = s.uav_position.x(); row.y = s.uav_position.y(); row.z = s.uav_position.z();
+  row.vx = s.uav_velocity.x(); row.vy = s.uav_velocity.y(); row.vz = s.uav_velocity.z();
+  row.roll = s.uav_attitude.x(); row.pitch = s.uav_attitude.y(); row.yaw = s.uav_attitude.z();
+  row.p = s.uav_body_rates.x(); row.q = s.uav_body_rates.y(); row.r = s.uav_body_rates.z();
+  row.payload_x = s.payload_position.x(); row.payload_y = s.payload_position.y();
+  row.payload_z = s.payload_position.z();
+  row.payload_vx = s.payload_velocity.x(); row.payload_vy = s.payload_velocity.y();
+  row.payload_vz = s.payload_velocity.z();
+  row.phi_l = s.payload_angles.x(); row.theta_l = s.payload_angles.y();
+  row.dphi_l = s.payload_angle_rates.x(); row.dtheta_l = s.payload_angle_rates.y();
+  row.cable_tension = s.cable_tension; row.cable_taut = s.cable_taut ? 1.0 : 0.0;
+  row.rotor0 = s.rotor_thrust[0]; row.rotor1 = s.rotor_thrust[1];
+  row.rotor2 = s.rotor_thrust[2]; row.rotor3 = s.rotor_thrust[3];
+}
+
+}  // namespace
+
+Result runScenario(const Scenario& scenario, control::Controller& controller,
+                   const RunOptions& options) {
+  scenario.validate();
+  const auto wall_start = std::chrono::steady_clock::now();
+  Result result;
+  result.controller = std::string(controller.name());
+
+  Plant plant(scenario.plant);
+  const Eigen::Vector3d start = scenario.initial_position.value_or(scenario.reference.initialPosition());
+  plant.reset(start, scenario.reference.yaw(0.0), scenario.initial_payload_angles);
+  InnerLoop inner(scenario.inner_loop, scenario.plant);
+  Sensors sensors(scenario.sensors, scenario.seed);
+  Wind wind(scenario.wind, scenario.seed * 0x9E3779B97F4A7C15ULL + 3);
+
+  result.waypoints_accepted = controller.setWaypoints(scenario.reference.waypoints());
+
+  const double dt = scenario.plant.timestep;
+  const int inner_every = scenario.physicsStepsPerInnerTick();
+  const int ctrl_every = scenario.physicsStepsPerControllerTick();
+  const auto steps = static_cast<long>(std::llround(scenario.duration / dt));
+  const auto frame_every = static_cast<long>(std::max(1.0, std::round(options.frame_interval / dt)));
+  result.log.reserve(static_cast<std::size_t>(steps / ctrl_every + 2));
+
+  // The flight controller flies on its own estimate: true attitude rotated by the offset.
+  const Eigen::Matrix3d offset = rotationFromEuler(scenario.sensors.attitude_offset);
+  // Hover set-point until the controller's first tick (which comes at t = 0).
+  control::Command command{0.0, 0.0, scenario.reference.yaw(0.0),
+                           (scenario.plant.uav_mass + scenario.plant.suspendedMass()) * scenario.plant.gravity};
+  control::Output out;
+  Eigen::Vector3d f_uav, f_payload;
+  int progress_decile = 0;
+
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * dt;  // exact tick times, no drift
+    const TruthState truth = plant.truth();
+    const Eigen::Quaterniond fc_attitude(truth.uav_orientation.toRotationMatrix() * offset);
+    sensors.sample(t, truth.uav_position, eulerFromRotation(fc_attitude.toRotationMatrix()));
+
+    if (k % ctrl_every == 0) {
+      const control::Measurement m = sensors.measure(t);
+      out = controller.update(m);
+      command = out.command;
+      LogRow row;
+      row.t = t;
+      fillTruth(row, truth);
+      row.meas_x = m.position.x(); row.meas_y = m.position.y(); row.meas_z = m.position.z();
+      row.meas_roll = m.attitude.x(); row.meas_pitch = m.attitude.y(); row.meas_yaw = m.attitude.z();
+      row.meas_position_valid = m.position_valid; row.meas_attitude_valid = m.attitude_valid;
+      row.est_phi_l = out.payload_angles_estimate.x(); row.est_theta_l = out.payload_angles_estimate.y();
+      const Eigen::Vector3d target = scenario.reference.target(t);
+      row.target_x = target.x(); row.target_y = target.y(); row.target_z = target.z();
+      row.ref_x = out.reference_position.x(); row.ref_y = out.reference_position.y();
+      row.ref_z = out.reference_position.z();
+      row.cmd_roll = command.roll; row.cmd_pitch = command.pitch; row.cmd_yaw = command.yaw;
+      row.cmd_thrust = command.thrust;
+      row.status = static_cast<double>(static_cast<int>(out.status));
+      row.solve_time_us = out.solve_time_us;
+      row.wind_x = wind.velocity().x(); row.wind_y = wind.velocity().y(); row.wind_z = wind.velocity().z();
+      result.log.push_back(row);
+    }
+    if (options.on_frame && k % frame_every == 0) options.on_frame(plant);
+    if (k == steps) break;
+
+    if (k % inner_every == 0) {
+      plant.setRotorCommands(inner.update(command, fc_attitude, truth.uav_body_rates));
+    }
+    const Eigen::Vector3d& w = wind.step(dt);
+    plant.setWind(w, w);
+    scriptedForces(scenario.forces, t, dt, f_uav, f_payload);
+    plant.setExternalForces(f_uav, f_payload);
+    plant.step();
+
+    if (options.progress && steps >= 10) {
+      const int decile = static_cast<int>(10 * (k + 1) / steps);
+      if (decile > progress_decile) {
+        progress_decile = decile;
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "  %3d %%  t = %6.1f / %.1f s\n", 10 * decile, t + dt, scenario.duration);
+        *options.progress << buf << std::flush;
+      }
+    }
+  }
+  result.physics_warnings = plant.warningCount();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.metrics = computeMetrics(result.log, scenario.reference, scenario.plant.cable_length, wall);
+  return result;
+}
+
+}  // namespace slung::sim
