@@ -1,0 +1,77 @@
+#pragma once
+// Tuning of the swing estimator (swing_estimator.hpp). Every field has its unit and default;
+// validate() lists what is out of range. Defaults are tuned for the shipped vehicle
+// (config/f450.yaml) with the simulator's default sensors (RTK GPS 10 Hz / 1 cm / 50 ms,
+// attitude 100 Hz / 0.005 rad); README "State estimation" gives the figures.
+//
+// Noise is given as standard deviations: the measurement noise R = diag(std²) and the process
+// noise as continuous-time white-noise intensities Q_c = diag(std²) on each state's derivative
+// (units per √s), so the tuning does not depend on the step (thesis 5.2.1 tuned a per-step Q;
+// its Table 5.1 ratios are the starting point: velocities and swing rates carry the noise).
+#include "slung/model/discretization.hpp"
+#include "slung/model/state.hpp"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace slung::estimation {
+
+struct EstimatorSettings {
+  /// Process noise on ẋ for the 12 model states in state.hpp order
+  /// [x y z φ_l θ_l ẋ ẏ ż φ̇_l θ̇_l θ φ]; units [m, rad, m/s, rad/s] per √s, each ≥ 0.
+  /// Velocities: unmodelled accelerations; swing rates: unmodelled load dynamics (the largest,
+  /// as in the thesis); attitude: inner-loop mismatch.
+  model::State process_std = (model::State() << 1e-3, 1e-3, 1e-3, 1e-3, 1e-3,  //
+                              0.3, 0.3, 0.5, 1.0, 1.0, 0.05, 0.05).finished();
+
+  /// Position fix noise per axis [m], > 0 (RTK GPS ≈ 0.01, motion capture ≈ 0.001).
+  Eigen::Vector3d position_std = Eigen::Vector3d::Constant(0.01);
+  /// Attitude estimate noise (θ, φ) [rad], > 0.
+  Eigen::Vector2d attitude_std = Eigen::Vector2d::Constant(0.005);
+  /// Age of a position fix when it arrives [s], ≥ 0 and < 1: the fix is modelled as
+  /// p(t − τ) ≈ p(t) − τ·v(t), which removes the lag error at constant velocity.
+  double position_latency = 0.0;
+
+  /// Estimate a slowly varying force on the UAV in W [N] (wind, mass/thrust error, and an
+  /// attitude offset the flight controller flies on, which acts exactly like a horizontal force).
+  bool estimate_force = true;
+  /// Random-walk intensity of that force (x, y, z) [N/√s], > 0 when enabled.
+  Eigen::Vector3d force_std = Eigen::Vector3d(0.3, 0.3, 0.3);
+  /// Estimate a constant bias of the reported attitude (θ, φ) relative to the attitude the
+  /// inner loop achieves (reported = true + bias) [rad]. Off by default: see the README.
+  bool estimate_attitude_bias = false;
+  /// Random-walk intensity of that bias [rad/√s], > 0 when enabled.
+  Eigen::Vector2d attitude_bias_std = Eigen::Vector2d::Constant(0.002);
+
+  /// Initial standard deviations (also used after a gap or a covariance reset), each > 0.
+  double initial_position_std = 1.0;    ///< [m] (replaced by position_std at the first fix)
+  double initial_swing_std = 0.3;       ///< φ_l, θ_l [rad]
+  double initial_velocity_std = 1.0;    ///< ẋ, ẏ, ż [m/s]
+  double initial_swing_rate_std = 1.0;  ///< φ̇_l, θ̇_l [rad/s]
+  double initial_attitude_std = 0.1;    ///< θ, φ [rad] (replaced by attitude_std at the first sample)
+  double initial_force_std = 2.0;       ///< [N]
+  double initial_attitude_bias_std = 0.05;  ///< [rad]
+
+  /// A step longer than this [s] (> 0) is a gap: the prediction over it is not trusted, the swing
+  /// and velocities are reset (status GapReset).
+  double max_gap = 0.5;
+  /// The transition matrix and Q_d are reused while the step differs from the previous one by
+  /// at most this [s] (≥ 0; 0: recompute every time the step changes at all).
+  double dt_reuse_tolerance = 1e-6;
+  /// How each time update discretises the continuous model (ZOH is exact for a held input).
+  model::Discretization discretization = model::Discretization::ZeroOrderHold;
+};
+
+/// One rejected field: e.g. {"position_std[2]", -1, "position_std[2] = -1 is out of range: must be > 0 m"}.
+struct SettingsError {
+  std::string field;
+  double value;
+  std::string message;
+};
+
+/// Every violation of the ranges above (empty: valid). Setup path (allocates).
+std::vector<SettingsError> validate(const EstimatorSettings& s);
+
+}  // namespace slung::estimation

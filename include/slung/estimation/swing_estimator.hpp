@@ -1,0 +1,185 @@
+#pragma once
+// Asynchronous linear Kalman filter for the payload swing and the disturbances (thesis ch. 3 and
+// 5.2, DESIGN.md; disturbance estimation is what the thesis's 5.2.3 could not finish).
+//
+// State (kNumStates = 17): the 12 model states of state.hpp, then the disturbances
+//   z = [x y z φ_l θ_l ẋ ẏ ż φ̇_l θ̇_l θ φ | f_x f_y f_z | b_θ b_φ]
+//   f [N]   force on the UAV in W, a random walk (wind, mass or thrust error, and an attitude
+//           offset the flight controller flies on: with true tilt = measured − b the thrust's
+//           horizontal part changes by M_t·g·(−b_θ, +b_φ), exactly a force in the linear model);
+//   b [rad] bias of the reported attitude: reported = (inner-loop attitude) + b (optional).
+// Continuous model: ż = A_z·z + B_z·u + c_z with the model's hover linearisation
+// (hoverLinearization, absolute thrust, c = −g at ż) and the force entering like thrust tilt:
+//   ∂ẋ_dot/∂f_x = 1/m_uav, ∂θ̈_l/∂f_x = 1/(m_uav·l), ∂ÿ/∂f_y = 1/m_uav, ∂φ̈_l/∂f_y = −1/(m_uav·l),
+//   ∂z̈/∂f_z = 1/M_t  (the Lagrange equations at hover; forceInputMatrix()).
+// A force on the payload was considered and left out: at hover a steady payload force is
+// indistinguishable from a UAV force plus a swing offset (the pair is unobservable), and the
+// MPC needs only the UAV-equivalent force.
+//
+// Time update (thesis 5.2.2): every call carries a time stamp; the model is discretised for the
+// actual interval (ZOH of [A B c], the input held since the previous call), process noise
+// Q_d = ∫₀ᵀ (I + Aτ) Q_c (I + Aτ)ᵀ dτ (second-order in T, positive semi-definite by
+// construction). Measurement updates fuse each sensor when it arrives, with its own noise, in
+// Joseph form, and re-symmetrise: the covariance stays symmetric positive definite.
+// Measurements: position y_p = p − τ·v (latency τ), attitude y_a = (θ_W, φ_W) + b (heading.hpp).
+//
+// For the MPC: state() is x̂ in model coordinates (θ, φ = world-aligned tilt without the bias),
+// and disturbanceTerm() = G·f̂ is an extra continuous affine term: predict with
+// ẋ = A x + B u + (c + G·f̂), i.e. add it to c before discretising (or add the discretised
+// c_d-equivalent to every stage's affine term).
+//
+// Lifetime: the constructor validates and sizes everything (may throw); every other member is
+// noexcept and allocation-free. Before the first position fix and the first attitude sample the
+// filter is not ready(); those first samples initialise their states directly.
+#include "slung/estimation/estimator_settings.hpp"
+#include "slung/estimation/estimator_status.hpp"
+#include "slung/model/discretization.hpp"
+#include "slung/model/state.hpp"
+#include "slung/model/vehicle_params.hpp"
+
+#include <Eigen/Core>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace slung::estimation {
+
+/// Layout of the augmented state.
+namespace iz {
+enum : int { FX = model::ix::N, FY, FZ, B_THETA, B_PHI, N };
+}  // namespace iz
+inline constexpr int kNumStates = iz::N;  ///< 17
+
+/// Thrown by the constructor; what() lists every message.
+class InvalidEstimatorSettings : public std::invalid_argument {
+ public:
+  explicit InvalidEstimatorSettings(std::vector<SettingsError> errors);
+  const std::vector<SettingsError>& errors() const noexcept { return errors_; }
+
+ private:
+  std::vector<SettingsError> errors_;
+};
+
+/// Counts of every status returned since construction (for logs and health checks).
+struct EstimatorCounters {
+  long ok = 0, initialised = 0, rejected_non_finite = 0, rejected_time_backwards = 0,
+       repeated_timestamp = 0, gap_reset = 0, covariance_reset = 0;
+};
+
+class SwingEstimator {
+ public:
+  using AugState = Eigen::Matrix<double, kNumStates, 1>;
+  using Covariance = Eigen::Matrix<double, kNumStates, kNumStates>;
+  using ForceMatrix = Eigen::Matrix<double, model::ix::N, 3>;
+
+  /// Validates params (model::requireValid) and settings; throws model::InvalidParameters or
+  /// InvalidEstimatorSettings naming each bad field.
+  SwingEstimator(const model::VehicleParams& params, const EstimatorSettings& settings = {});
+
+  /// Back to the state after construction (not ready, no time, hover input held).
+  void reset() noexcept;
+
+  /// Time update to t [s] with the input held since the previous call, then holds `u` from t on.
+  /// u = (θ_W,d, φ_W,d, F): world-aligned tilt command [rad] and absolute thrust [N]
+  /// (commandToInput converts a flight-controller command). The first call only sets the time.
+  /// Same t as the filter's time: just replaces the held input.
+  EstimatorStatus predict(double t, const model::Input& u) noexcept;
+  /// Time update to t [s] with the held input.
+  EstimatorStatus predict(double t) noexcept;
+
+  /// Fuses a UAV position fix p [m] in W stamped t [s] (time update to t first).
+  EstimatorStatus updatePosition(double t, const Eigen::Vector3d& p) noexcept;
+  /// Fuses an attitude sample (roll φ, pitch θ, yaw ψ) [rad] stamped t [s]; the heading is kept
+  /// for commandToInput and the tilt converted to world-aligned tilt (heading.hpp).
+  EstimatorStatus updateAttitude(double t, double roll, double pitch, double yaw) noexcept;
+
+  /// Flight-controller command (roll_d, pitch_d [rad], thrust [N]) → model input at the last
+  /// measured heading.
+  model::Input commandToInput(double roll_d, double pitch_d, double thrust) const noexcept;
+
+  /// x̂ in model coordinates (state.hpp order).
+  model::State state() const noexcept { return z_.head<model::ix::N>(); }
+  /// Estimated payload angles (φ_l, θ_l) [rad].
+  Eigen::Vector2d payloadAngles() const noexcept {
+    return {z_(model::ix::PHI_L), z_(model::ix::THETA_L)};
+  }
+  /// f̂ [N] in W (zero when estimate_force is off).
+  Eigen::Vector3d force() const noexcept { return z_.segment<3>(iz::FX); }
+  /// b̂ (θ, φ) [rad] (zero when estimate_attitude_bias is off).
+  Eigen::Vector2d attitudeBias() const noexcept { return z_.segment<2>(iz::B_THETA); }
+  /// f̂ read as the attitude offset (θ, φ) [rad] of a flight controller that flies on an offset
+  /// estimate: (−f̂_x, f̂_y)/(M_t·g). Only one of "wind" and "offset" can be told apart from the
+  /// measurements at hover; this is the offset reading of the same force.
+  Eigen::Vector2d equivalentAttitudeOffset() const noexcept;
+  /// G·f̂: the continuous affine term the force adds to ẋ = A x + B u + c (12, state.hpp order).
+  model::State disturbanceTerm() const noexcept { return force_matrix_ * force(); }
+  /// G [12×3]: how a force on the UAV [N] enters ẋ.
+  const ForceMatrix& forceInputMatrix() const noexcept { return force_matrix_; }
+
+  const AugState& augmentedState() const noexcept { return z_; }
+  const Covariance& covariance() const noexcept { return P_; }
+  /// Filter time [s] (NaN before the first call).
+  double time() const noexcept { return t_; }
+  /// True once a position fix and an attitude sample have been fused.
+  bool ready() const noexcept { return position_init_ && attitude_init_; }
+  /// Last measured heading ψ [rad].
+  double yaw() const noexcept { return yaw_; }
+  const EstimatorCounters& counters() const noexcept { return counters_; }
+  const EstimatorSettings& settings() const noexcept { return settings_; }
+  const model::VehicleParams& params() const noexcept { return params_; }
+
+  /// Starts from a known estimate at time t [s] (tests, a known start): sets the time, marks
+  /// both sensors initialised and holds `u`. Not checked.
+  void setEstimate(double t, const AugState& z, const Covariance& P, const model::Input& u) noexcept {
+    z_ = z;
+    P_ = P;
+    u_ = u;
+    t_ = t;
+    has_time_ = position_init_ = attitude_init_ = true;
+  }
+
+ private:
+  EstimatorStatus count(EstimatorStatus s) noexcept;
+  EstimatorStatus advance(double t) noexcept;  // time update to t (t ≥ t_ checked by caller)
+  void discretiseFor(double dt) noexcept;
+  void resetSwingAndVelocity() noexcept;
+  template <int M>
+  bool fuse(const Eigen::Matrix<double, M, 1>& innovation,
+            const Eigen::Matrix<double, M, kNumStates>& H,
+            const Eigen::Matrix<double, M, 1>& r_diag) noexcept;
+  bool covarianceHealthy() const noexcept;
+
+  model::VehicleParams params_;
+  EstimatorSettings settings_;
+  ForceMatrix force_matrix_ = ForceMatrix::Zero();
+  model::Discretizer<kNumStates, model::iu::N> discretizer_;
+  model::DiscreteLinear<kNumStates, model::iu::N> step_;  // Φ, Γ, c_d for step_.dt
+  Covariance A_ = Covariance::Zero();   // continuous augmented A
+  Covariance Qc_ = Covariance::Zero();  // continuous process noise intensity
+  Covariance Qd_ = Covariance::Zero();  // discrete process noise for step_.dt
+  Covariance P0_ = Covariance::Zero();  // initial covariance
+  Covariance tmp_ = Covariance::Zero();
+  Covariance ikh_ = Covariance::Zero();
+  Eigen::Matrix<double, 3, kNumStates> Hp_ = Eigen::Matrix<double, 3, kNumStates>::Zero();
+  Eigen::Matrix<double, 2, kNumStates> Ha_ = Eigen::Matrix<double, 2, kNumStates>::Zero();
+  Eigen::Vector3d r_position_ = Eigen::Vector3d::Zero();
+  Eigen::Vector2d r_attitude_ = Eigen::Vector2d::Zero();
+
+  AugState z_ = AugState::Zero();
+  Covariance P_ = Covariance::Zero();
+  model::Input u_ = model::Input::Zero();
+  double t_ = 0.0;
+  double t_position_ = 0.0;
+  double t_attitude_ = 0.0;
+  double yaw_ = 0.0;
+  bool has_time_ = false;
+  bool has_step_ = false;
+  bool position_init_ = false;
+  bool attitude_init_ = false;
+  bool position_seen_ = false;
+  bool attitude_seen_ = false;
+  EstimatorCounters counters_;
+};
+
+}  // namespace slung::estimation

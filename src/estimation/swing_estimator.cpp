@@ -1,0 +1,282 @@
+#include "slung/estimation/swing_estimator.hpp"
+
+#include "slung/estimation/heading.hpp"
+#include "slung/model/helpers.hpp"
+#include "slung/model/linearization.hpp"
+#include "slung/model/validation.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <cmath>
+#include <limits>
+
+namespace slung::estimation {
+
+namespace ix = model::ix;
+namespace iu = model::iu;
+
+namespace {
+
+std::string joinMessages(const std::vector<SettingsError>& errors) {
+  std::string out = "invalid estimator settings: ";
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    if (i) out += "; ";
+    out += errors[i].message;
+  }
+  return out;
+}
+
+}  // namespace
+
+InvalidEstimatorSettings::InvalidEstimatorSettings(std::vector<SettingsError> errors)
+    : std::invalid_argument(joinMessages(errors)), errors_(std::move(errors)) {}
+
+SwingEstimator::SwingEstimator(const model::VehicleParams& params, const EstimatorSettings& settings)
+    : params_(params), settings_(settings) {
+  model::requireValid(params);
+  if (auto errors = validate(settings); !errors.empty()) throw InvalidEstimatorSettings(std::move(errors));
+
+  const double m_uav = params.uav_mass, l = params.cable_length, m_t = params.totalMass();
+  // A force f on the UAV at hover (Lagrange equations, generalised force [f; 0] on q = [s; φ_l, θ_l]):
+  // the UAV accelerates by f/m_uav horizontally and the cable angles by ±f/(m_uav·l) — the same
+  // columns as the thrust tilt M_t·g·θ, M_t·g·(−φ). Vertically both bodies move: f_z/M_t.
+  force_matrix_(ix::VX, 0) = 1.0 / m_uav;
+  force_matrix_(ix::DTHETA_L, 0) = 1.0 / (m_uav * l);
+  force_matrix_(ix::VY, 1) = 1.0 / m_uav;
+  force_matrix_(ix::DPHI_L, 1) = -1.0 / (m_uav * l);
+  force_matrix_(ix::VZ, 2) = 1.0 / m_t;
+
+  const model::LinearModel lin = model::hoverLinearization(params);
+  model::ContinuousLinear<kNumStates, iu::N> aug;
+  aug.A.topLeftCorner<ix::N, ix::N>() = lin.A;
+  if (settings.estimate_force) aug.A.block<ix::N, 3>(0, iz::FX) = force_matrix_;
+  aug.B.topRows<ix::N>() = lin.B;
+  aug.c.head<ix::N>() = lin.c;
+  A_ = aug.A;
+  discretizer_ = model::Discretizer<kNumStates, iu::N>(aug, settings.discretization);
+
+  Qc_.setZero();
+  Qc_.diagonal().head<ix::N>() = settings.process_std.cwiseAbs2();
+  if (settings.estimate_force) Qc_.diagonal().segment<3>(iz::FX) = settings.force_std.cwiseAbs2();
+  if (settings.estimate_attitude_bias)
+    Qc_.diagonal().segment<2>(iz::B_THETA) = settings.attitude_bias_std.cwiseAbs2();
+
+  Eigen::Matrix<double, kNumStates, 1> p0 = Eigen::Matrix<double, kNumStates, 1>::Zero();
+  p0.segment<3>(ix::X).setConstant(settings.initial_position_std);
+  p0.segment<2>(ix::PHI_L).setConstant(settings.initial_swing_std);
+  p0.segment<3>(ix::VX).setConstant(settings.initial_velocity_std);
+  p0.segment<2>(ix::DPHI_L).setConstant(settings.initial_swing_rate_std);
+  p0.segment<2>(ix::THETA).setConstant(settings.initial_attitude_std);
+  if (settings.estimate_force) p0.segment<3>(iz::FX).setConstant(settings.initial_force_std);
+  if (settings.estimate_attitude_bias)
+    p0.segment<2>(iz::B_THETA).setConstant(settings.initial_attitude_bias_std);
+  P0_.setZero();
+  P0_.diagonal() = p0.cwiseAbs2();
+
+  // Position fix taken τ ago: p(t − τ) ≈ p(t) − τ·v(t).
+  Hp_.setZero();
+  Hp_.block<3, 3>(0, ix::X).setIdentity();
+  Hp_.block<3, 3>(0, ix::VX) = -settings.position_latency * Eigen::Matrix3d::Identity();
+  Ha_.setZero();
+  Ha_(0, ix::THETA) = 1.0;
+  Ha_(1, ix::PHI) = 1.0;
+  if (settings.estimate_attitude_bias) {
+    Ha_(0, iz::B_THETA) = 1.0;
+    Ha_(1, iz::B_PHI) = 1.0;
+  }
+  r_position_ = settings.position_std.cwiseAbs2();
+  r_attitude_ = settings.attitude_std.cwiseAbs2();
+  reset();
+}
+
+void SwingEstimator::reset() noexcept {
+  z_.setZero();
+  P_ = P0_;
+  u_ = model::hoverInput(params_);
+  t_ = std::numeric_limits<double>::quiet_NaN();
+  t_position_ = t_attitude_ = t_;
+  yaw_ = 0.0;
+  has_time_ = has_step_ = false;
+  position_init_ = attitude_init_ = false;
+  position_seen_ = attitude_seen_ = false;
+  counters_ = {};
+}
+
+EstimatorStatus SwingEstimator::count(EstimatorStatus s) noexcept {
+  switch (s) {
+    case EstimatorStatus::Ok: ++counters_.ok; break;
+    case EstimatorStatus::Initialised: ++counters_.initialised; break;
+    case EstimatorStatus::RejectedNonFinite: ++counters_.rejected_non_finite; break;
+    case EstimatorStatus::RejectedTimeBackwards: ++counters_.rejected_time_backwards; break;
+    case EstimatorStatus::RepeatedTimestamp: ++counters_.repeated_timestamp; break;
+    case EstimatorStatus::GapReset: ++counters_.gap_reset; break;
+    case EstimatorStatus::CovarianceReset: ++counters_.covariance_reset; break;
+  }
+  return s;
+}
+
+void SwingEstimator::discretiseFor(double dt) noexcept {
+  if (has_step_ && std::abs(dt - step_.dt) <= settings_.dt_reuse_tolerance) return;
+  discretizer_.discretize(dt, step_);
+  // Q_d = ∫₀ᵀ (I + Aτ) Q_c (I + Aτ)ᵀ dτ = Q_c T + (A Q_c + Q_c Aᵀ) T²/2 + A Q_c Aᵀ T³/3:
+  // an integral of PSD terms, so PSD for any T; its error is O(T⁴‖A‖²).
+  tmp_.noalias() = A_ * Qc_;
+  Qd_ = Qc_ * dt;
+  Qd_ += (tmp_ + tmp_.transpose()) * (0.5 * dt * dt);
+  Qd_.noalias() += (tmp_ * A_.transpose()) * (dt * dt * dt / 3.0);
+  has_step_ = true;
+}
+
+void SwingEstimator::resetSwingAndVelocity() noexcept {
+  // After a gap the open-loop prediction is meaningless: forget velocities and swing, keep the
+  // last position, attitude and disturbance estimates as the mean, and start the covariance over.
+  z_.segment<2>(ix::PHI_L).setZero();
+  z_.segment<3>(ix::VX).setZero();
+  z_.segment<2>(ix::DPHI_L).setZero();
+  P_ = P0_;
+}
+
+EstimatorStatus SwingEstimator::advance(double t) noexcept {
+  if (!has_time_) {
+    t_ = t;
+    has_time_ = true;
+    return EstimatorStatus::Ok;
+  }
+  const double dt = t - t_;
+  if (dt <= 0.0) return EstimatorStatus::Ok;
+  t_ = t;
+  if (dt > settings_.max_gap) {
+    resetSwingAndVelocity();
+    return EstimatorStatus::GapReset;
+  }
+  discretiseFor(dt);
+  tmp_.col(0) = z_;  // z⁺ = Φ z + Γ u + c_d, via a temporary to avoid aliasing
+  z_.noalias() = step_.A * tmp_.col(0);
+  z_.noalias() += step_.B * u_;
+  z_ += step_.c;
+  tmp_.noalias() = step_.A * P_;
+  P_.noalias() = tmp_ * step_.A.transpose();
+  P_ += Qd_;
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  if (!covarianceHealthy()) {
+    P_ = P0_;
+    if (!z_.allFinite()) z_.setZero();
+    return EstimatorStatus::CovarianceReset;
+  }
+  return EstimatorStatus::Ok;
+}
+
+bool SwingEstimator::covarianceHealthy() const noexcept {
+  if (!P_.allFinite() || !z_.allFinite()) return false;
+  for (int i = 0; i < kNumStates; ++i)
+    if (P0_(i, i) > 0.0 && !(P_(i, i) > 0.0)) return false;
+  return true;
+}
+
+template <int M>
+bool SwingEstimator::fuse(const Eigen::Matrix<double, M, 1>& innovation,
+                          const Eigen::Matrix<double, M, kNumStates>& H,
+                          const Eigen::Matrix<double, M, 1>& r_diag) noexcept {
+  const Eigen::Matrix<double, kNumStates, M> PHt = P_ * H.transpose();
+  Eigen::Matrix<double, M, M> S = H * PHt;
+  S.diagonal() += r_diag;
+  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
+  if (llt.info() != Eigen::Success) return false;
+  // K = P Hᵀ S⁻¹ (S symmetric): solve S Kᵀ = H P.
+  const Eigen::Matrix<double, kNumStates, M> K = llt.solve(PHt.transpose()).transpose();
+  z_.noalias() += K * innovation;
+  // Joseph form P = (I − K H) P (I − K H)ᵀ + K R Kᵀ: stays PSD even with rounding in K.
+  ikh_.setIdentity();
+  ikh_.noalias() -= K * H;
+  tmp_.noalias() = ikh_ * P_;
+  P_.noalias() = tmp_ * ikh_.transpose();
+  P_.noalias() += K * r_diag.asDiagonal() * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  return true;
+}
+
+EstimatorStatus SwingEstimator::predict(double t, const model::Input& u) noexcept {
+  if (!std::isfinite(t) || !u.allFinite()) return count(EstimatorStatus::RejectedNonFinite);
+  if (has_time_ && t < t_) return count(EstimatorStatus::RejectedTimeBackwards);
+  const EstimatorStatus s = advance(t);
+  u_ = u;
+  return count(s);
+}
+
+EstimatorStatus SwingEstimator::predict(double t) noexcept {
+  if (!std::isfinite(t)) return count(EstimatorStatus::RejectedNonFinite);
+  if (has_time_ && t < t_) return count(EstimatorStatus::RejectedTimeBackwards);
+  return count(advance(t));
+}
+
+EstimatorStatus SwingEstimator::updatePosition(double t, const Eigen::Vector3d& p) noexcept {
+  if (!std::isfinite(t) || !p.allFinite()) return count(EstimatorStatus::RejectedNonFinite);
+  if (position_seen_ && t == t_position_) return count(EstimatorStatus::RepeatedTimestamp);
+  if (has_time_ && t < t_) return count(EstimatorStatus::RejectedTimeBackwards);
+  EstimatorStatus s = advance(t);
+  position_seen_ = true;
+  t_position_ = t;
+  if (!position_init_) {
+    // First fix: take it as the position (with the fix's own variance), uncorrelated.
+    z_.segment<3>(ix::X) = p - Hp_.block<3, 3>(0, ix::VX) * z_.segment<3>(ix::VX);
+    P_.middleRows<3>(ix::X).setZero();
+    P_.middleCols<3>(ix::X).setZero();
+    P_.diagonal().segment<3>(ix::X) = r_position_;
+    position_init_ = true;
+    return count(s == EstimatorStatus::Ok ? EstimatorStatus::Initialised : s);
+  }
+  const Eigen::Vector3d innovation = p - Hp_ * z_;
+  if (!fuse<3>(innovation, Hp_, r_position_) || !covarianceHealthy()) {
+    P_ = P0_;
+    if (!z_.allFinite()) z_.setZero();
+    return count(EstimatorStatus::CovarianceReset);
+  }
+  return count(s);
+}
+
+EstimatorStatus SwingEstimator::updateAttitude(double t, double roll, double pitch, double yaw) noexcept {
+  if (!std::isfinite(t) || !std::isfinite(roll) || !std::isfinite(pitch) || !std::isfinite(yaw))
+    return count(EstimatorStatus::RejectedNonFinite);
+  if (attitude_seen_ && t == t_attitude_) return count(EstimatorStatus::RepeatedTimestamp);
+  if (has_time_ && t < t_) return count(EstimatorStatus::RejectedTimeBackwards);
+  EstimatorStatus s = advance(t);
+  attitude_seen_ = true;
+  t_attitude_ = t;
+  yaw_ = yaw;
+  const Eigen::Vector2d y = worldTiltFromBody(roll, pitch, yaw);  // (θ_W, φ_W)
+  if (!attitude_init_) {
+    z_(ix::THETA) = y(0) - z_(iz::B_THETA);
+    z_(ix::PHI) = y(1) - z_(iz::B_PHI);
+    for (int i : {static_cast<int>(ix::THETA), static_cast<int>(ix::PHI)}) {
+      P_.row(i).setZero();
+      P_.col(i).setZero();
+    }
+    P_(ix::THETA, ix::THETA) = r_attitude_(0);
+    P_(ix::PHI, ix::PHI) = r_attitude_(1);
+    attitude_init_ = true;
+    return count(s == EstimatorStatus::Ok ? EstimatorStatus::Initialised : s);
+  }
+  const Eigen::Vector2d innovation = y - Ha_ * z_;
+  if (!fuse<2>(innovation, Ha_, r_attitude_) || !covarianceHealthy()) {
+    P_ = P0_;
+    if (!z_.allFinite()) z_.setZero();
+    return count(EstimatorStatus::CovarianceReset);
+  }
+  return count(s);
+}
+
+model::Input SwingEstimator::commandToInput(double roll_d, double pitch_d, double thrust) const noexcept {
+  const Eigen::Vector2d tilt = worldTiltFromBody(roll_d, pitch_d, yaw_);
+  model::Input u;
+  u(iu::THETA_D) = tilt(0);
+  u(iu::PHI_D) = tilt(1);
+  u(iu::F) = thrust;
+  return u;
+}
+
+Eigen::Vector2d SwingEstimator::equivalentAttitudeOffset() const noexcept {
+  const double w = params_.hoverThrust();
+  return {-z_(iz::FX) / w, z_(iz::FY) / w};
+}
+
+}  // namespace slung::estimation
