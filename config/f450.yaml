@@ -1,0 +1,14 @@
+# The thesis's vehicle (Jiroušek 2023, ch. 2 and 6): a 2 kg F450-class quadrotor carrying a
+# 0.5 kg payload on a 1 m cable. SI units. Format: io/include/slung/io/vehicle_yaml.hpp and the
+# README's "Model" section. Every key of `vehicle:` is required.
+vehicle:
+  uav_mass: 2.0          # m_uav [kg]
+  payload_mass: 0.5      # m_l [kg]
+  cable_length: 1.0      # l [m]
+  payload_drag: 0.0      # d [N*s/m], linear drag on the payload (the thesis gives no value)
+  gravity: 9.81          # g [m/s^2]
+  # Closed inner attitude loop G(s) = K/(T*s + 1) (thesis 2.7). The thesis identifies K, T by
+  # regression on flight data but prints no values: K = 1, T = 0.15 s until identified.
+  pitch: {gain: 1.0, time_constant: 0.15}
+  roll: {gain: 1.0, time_constant: 0.15}
+  yaw: {gain: 1.0, time_constant: 0.15}
