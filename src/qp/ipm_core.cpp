@@ -325,14 +325,14 @@ bool Core<NX, NU>::factorize(const OcpQp& qp, double reg) {
     PA_.noalias() = P_[k + 1] * Ak;
     Sb_ = S(qp, k);
     Sb_.noalias() += PB_.transpose() * Ak;  // Bᵀ P A (P symmetric)
-    K_[k] = -llt_[k].solve(Sb_);
+    // Square-root form: Ls = L⁻¹S̄, P = Q̄ − LsᵀLs (symmetric by construction), K = −L⁻ᵀLs.
+    llt_[k].matrixL().solveInPlace(Sb_);
+    K_[k] = -llt_[k].matrixU().solve(Sb_);
     if (k > 0) {
       P_[k] = Q(qp, k);
       P_[k].diagonal() += dQ_[k];
       P_[k].noalias() += Ak.transpose() * PA_;
-      P_[k].noalias() += Sb_.transpose() * K_[k];
-      // Keep P exactly symmetric against round-off drift over long horizons.
-      P_[k] = 0.5 * (P_[k] + P_[k].transpose()).eval();
+      P_[k].noalias() -= Sb_.transpose() * Sb_;
     }
   }
   return true;
@@ -560,7 +560,9 @@ SolveInfo Core<NX, NU>::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
       status = SolveStatus::infeasible;
       break;
     }
-    if (!factorize(qp, set.reg)) {
+    // Near convergence W = lam/t spans many decades and round-off can make a reduced input
+    // Hessian lose definiteness: retry once with a stronger regularisation before giving up.
+    if (!factorize(qp, set.reg) && !factorize(qp, std::max(1e-8, 1e3 * set.reg))) {
       status = SolveStatus::step_failure;
       break;
     }

@@ -1,0 +1,87 @@
+// The shipped reference problem (UAV + payload MPC, N = 100) against HPIPM's solution.
+#include "qp_problem_json.hpp"
+#include "slung/qp/ocp_qp_solver.hpp"
+
+#include <gtest/gtest.h>
+
+namespace slung::qp {
+namespace {
+
+const std::string kDir = std::string(SLUNG_SOURCE_DIR) + "/tests/qp/data/";
+
+class ReferenceProblem : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    qp_ = new OcpQp(json::loadProblem(kDir + "uav_payload_N100.json"));
+    ref_ = new json::ReferenceSolution(json::loadSolution(kDir + "hpipm_solution_N100.json"));
+  }
+  static void TearDownTestSuite() {
+    delete qp_;
+    delete ref_;
+  }
+  static OcpQp* qp_;
+  static json::ReferenceSolution* ref_;
+};
+OcpQp* ReferenceProblem::qp_ = nullptr;
+json::ReferenceSolution* ReferenceProblem::ref_ = nullptr;
+
+TEST_F(ReferenceProblem, DataIsValid) { EXPECT_TRUE(checkData(*qp_).ok()) << checkData(*qp_).message; }
+
+TEST_F(ReferenceProblem, ObjectiveInputAndActiveSetsMatchHpipm) {
+  const OcpQp& qp = *qp_;
+  OcpQpSolver solver(qp.dims);
+  OcpQpSolution sol(qp.dims);
+  const SolveInfo info = solver.solve(qp, sol);
+  ASSERT_EQ(info.status, SolveStatus::solved);
+  EXPECT_NEAR(info.objective, 171825.15252504576, 1e-6 * 171825.15252504576);
+  EXPECT_NEAR(ref_->obj_full, 171825.15252504576, 1e-9);
+  const Eigen::Vector3d u0(0.5, -0.5, 12.2625);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(sol.u[0][i], u0[i], 1e-6 * std::abs(u0[i])) << i;
+
+  // Whole trajectories.
+  for (int k = 0; k < qp.dims.N; ++k)
+    EXPECT_LT((sol.u[k] - ref_->u[k]).lpNorm<Eigen::Infinity>(), 1e-5) << "u_" << k;
+  for (int k = 0; k <= qp.dims.N; ++k)
+    EXPECT_LT((sol.x[k] - ref_->x[k]).lpNorm<Eigen::Infinity>(), 1e-5) << "x_" << k;
+
+  // Active sets: 100 input-bound rows (of 300), 15 soft velocity bounds (upper slacks > 0), the
+  // same rows as HPIPM's.
+  const auto& lb = qp.stage[0].bu.lower;
+  const auto& ub = qp.stage[0].bu.upper;
+  int activeU = 0, agreeU = 0, activeS = 0, agreeS = 0;
+  for (int k = 0; k < qp.dims.N; ++k) {
+    for (int j = 0; j < 3; ++j) {
+      auto atBound = [&](double v) { return std::abs(v - lb[j]) < 1e-6 || std::abs(v - ub[j]) < 1e-6; };
+      const bool a = atBound(sol.u[k][j]);
+      activeU += a;
+      agreeU += a == atBound(ref_->u[k][j]);
+    }
+  }
+  for (int k = 1; k <= qp.dims.N; ++k) {
+    for (int j = 0; j < 2; ++j) {
+      const bool a = sol.su[k][j] > 1e-6 || sol.sl[k][j] > 1e-6;
+      activeS += a;
+      agreeS += a == (ref_->su[k][j] > 1e-6 || ref_->sl[k][j] > 1e-6);
+    }
+  }
+  EXPECT_EQ(activeU, 100);
+  EXPECT_EQ(agreeU, 300);
+  EXPECT_EQ(activeS, 15);
+  EXPECT_EQ(agreeS, 200);
+}
+
+TEST_F(ReferenceProblem, RediscretisedModelMatchesTheFile) {
+  // The loader's --horizon path rebuilds A, B with slung::model's exact ZOH; at the file's own
+  // step it must reproduce the file's matrices.
+  const nlohmann::json j = json::readFile(kDir + "uav_payload_N100.json");
+  Eigen::MatrixXd A, B;
+  json::hoverModel(j.at("physics"), j.at("Ts").get<double>(), A, B);
+  EXPECT_LT((A - json::matrix(j.at("A"))).lpNorm<Eigen::Infinity>(), 1e-10);
+  EXPECT_LT((B - json::matrix(j.at("B"))).lpNorm<Eigen::Infinity>(), 1e-10);
+  const OcpQp q250 = json::loadProblem(kDir + "uav_payload_N100.json", 250);
+  EXPECT_EQ(q250.dims.N, 250);
+  EXPECT_TRUE(checkData(q250).ok());
+}
+
+}  // namespace
+}  // namespace slung::qp
