@@ -8,5 +8,6 @@ slung_add_gtest(se3_baseline_test
     se3_attitude_test.cpp
     se3_velocity_estimator_test.cpp
     se3_controller_test.cpp
+    se3_closed_loop_test.cpp
   LIBS slung::control
   ALLOC_COUNTER)

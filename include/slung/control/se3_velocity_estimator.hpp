@@ -19,7 +19,9 @@ struct Se3VelocityEstimatorParams {
   /// noise. Default: the cable's pull during a swing (≈ m_l·g·sin θ_l / m_uav ≈ 1 m/s²) is
   /// tracked within ≈ 0.1 s (filter bandwidth (q/(σ_p²·dt))^¼ ≈ 19 rad/s at 100 Hz fixes).
   double accel_noise_psd = 0.5;
-  double initial_velocity_std = 1.0;  ///< σ_v [m/s] at the first fix, > 0
+  /// σ_v [m/s] at the first fix, > 0: the vehicle is expected to be about still when the
+  /// controller starts; larger values let the first noisy fixes kick the velocity estimate.
+  double initial_velocity_std = 0.3;
   bool use_thrust_input = true;  ///< false: constant-velocity model (input a_k ignored)
 };
 
