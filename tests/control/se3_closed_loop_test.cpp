@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -120,6 +121,13 @@ TEST(Se3ClosedLoop, ReachesAFiveMetreStep) {
     if (f.t[k] >= kReachTime) max_err_after = std::max(max_err_after, (f.p[k] - goal).norm());
     ASSERT_TRUE(std::isfinite(f.out[k].command.thrust));
   }
+  double t_in = f.t.back();  // from when on it stays within 0.1 m
+  for (std::size_t k = f.p.size(); k-- > 0;) {
+    if ((f.p[k] - goal).norm() > 0.1) break;
+    t_in = f.t[k];
+  }
+  std::printf("[ figures  ] 5 m step: within 0.1 m from t = %.2f s, overshoot %.3f m\n", t_in,
+              x_max - goal.x());
   EXPECT_LT(max_err_after, 0.1);
   EXPECT_LT(x_max - goal.x(), 0.3);  // overshoot [m]
   EXPECT_LT((f.p.back() - goal).norm(), 0.05);
@@ -140,6 +148,8 @@ TEST(Se3ClosedLoop, AggressiveStepMakesThePayloadSwingLarge) {
     max_swing = std::max(max_swing, f.swing[k]);
     if (f.t[k] > 3.0 && f.t[k] < 5.0) late_swing = std::max(late_swing, f.swing[k]);
   }
+  std::printf("[ figures  ] 5 m step: swing max %.3f rad, max in 3-5 s %.3f rad\n", max_swing,
+              late_swing);
   EXPECT_GT(max_swing, 0.5);   // [rad]
   EXPECT_GT(late_swing, 0.15);  // still swinging after the reference has arrived
 }
