@@ -67,7 +67,7 @@ struct Se3Params {
   /// Largest angle between the commanded body z axis and vertical [rad], in (0, 1.4].
   double tilt_max = 0.6;
   double thrust_min = 1.0;   ///< [N], ≥ 0, below hover thrust
-  double thrust_max = 34.3;  ///< [N], > hover thrust (F450 class: ≈ 3.5 kg of lift)
+  double thrust_max = 38.0;  ///< [N], > hover thrust (F450 class: 4 × 9.5 N, as the simulator)
   /// Consecutive unusable ticks (bad time stamp) that repeat the last command before it is
   /// replaced by a level hover command, ≥ 0.
   int bad_measurement_hold_ticks = 10;
