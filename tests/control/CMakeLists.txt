@@ -11,3 +11,10 @@ slung_add_gtest(se3_baseline_test
     se3_closed_loop_test.cpp
   LIBS slung::control
   ALLOC_COUNTER)
+
+# MPC: DARE, LQR equivalence, closed loops on the nonlinear model, fallbacks, runtime tuning,
+# no allocation in the tick.
+slung_add_gtest(mpc_controller_test
+  SOURCES mpc_controller_test.cpp
+  LIBS slung::control
+  ALLOC_COUNTER)

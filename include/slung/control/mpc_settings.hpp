@@ -1,0 +1,75 @@
+#pragma once
+// Settings of the tracking MPC (thesis ch. 4 and 5.3): horizon, step, weights (Table 5.3), soft
+// limits (Table 5.4), hard input limits, solver budget and fallback policy.
+//
+// MpcTuning (weights + limits) may be changed while the controller runs (thesis 6.6, see
+// MpcController::setTuning); the rest is fixed at construction because it sizes the problem.
+#include "slung/model/state.hpp"
+#include "slung/model/vehicle_params.hpp"
+
+#include <Eigen/Core>
+
+#include <string>
+
+namespace slung::control {
+
+/// Diagonal stage weights of the tracking cost ½‖x − x_ref‖²_Q + ½‖u − u_ff‖²_R per MPC step.
+struct MpcWeights {
+  /// Q diagonal, state order of DESIGN.md [x y z φ_l θ_l ẋ ẏ ż φ̇_l θ̇_l θ φ]; ≥ 0, finite.
+  /// Default: thesis Table 5.3, diag(100, 100, 1000, 100, 100, 0…0).
+  model::State q = (model::State() << 100, 100, 1000, 100, 100, 0, 0, 0, 0, 0, 0, 0).finished();
+  /// R diagonal on (θ_d, φ_d, F); > 0, finite. Default: thesis Table 5.3, diag(50, 50, 0.01).
+  model::Input r = model::Input(50.0, 50.0, 0.01);
+  /// Terminal cost ½‖x_N − x_ref,N‖²_P with P = terminal_scale · P_LQR, P_LQR the solution of the
+  /// discrete algebraic Riccati equation for (A, B, Q, R) at step T_d: the infinite-horizon
+  /// cost-to-go, so the unconstrained MPC equals the LQR. 0 → no terminal cost beyond Q. ≥ 0.
+  double terminal_scale = 1.0;
+};
+
+/// Constraints. Soft rows are exact-penalty slacks (cost ½·soft_quadratic·s² + soft_linear·s),
+/// so the QP is always feasible (thesis 5.3.7).
+struct MpcLimits {
+  double tilt_max = 0.5;   ///< soft |θ_d|, |φ_d| ≤ tilt_max [rad] (Table 5.4), in (0, 1.2]
+  double speed_max = 5.0;  ///< soft |ẋ|, |ẏ| ≤ speed_max [m/s] in the heading frame (Table 5.4), > 0
+  /// Hard thrust range [thrust_min_ratio, thrust_max_ratio]·M_t·g [N]; 0 ≤ min < 1 < max.
+  /// Default 0.3–1.5: the simulated F450 gives 38 N at most, 1.55 × its 24.5 N hover thrust.
+  double thrust_min_ratio = 0.3;
+  double thrust_max_ratio = 1.5;
+  double soft_quadratic = 1e3;  ///< Z of every soft row, > 0 (1e4 made the interior point stall on long steps)
+  double soft_linear = 1e3;     ///< z of every soft row (exact penalty when larger than the multiplier), ≥ 0
+};
+
+/// What can change while running (MpcController::setTuning).
+struct MpcTuning {
+  MpcWeights weights;
+  MpcLimits limits;
+};
+
+struct MpcSettings {
+  int horizon = 100;  ///< N, stages; in [2, 400]
+  /// Model step T_d [s] for stages 1..N−1; 0 → thesis rule T_d = clamp(2.5·T_l/N, 20 ms, 150 ms).
+  double step = 0.0;
+  /// Controller tick [s] (100 Hz). Stage 0 lasts exactly one tick, so u_0 is the input that is
+  /// applied until the next solve; the rest of the horizon uses T_d. In (0, 0.1].
+  double tick = 0.01;
+  MpcTuning tuning;
+  /// Put the disturbance estimate d̂ into the prediction (affine term b_k): offset-free tracking.
+  bool use_disturbance = true;
+  /// Warm-start each solve from the previous solution (false: cold start every tick).
+  bool warm_start = false;
+  int max_iterations = 30;     ///< QP iterations per tick, ≥ 1
+  double time_limit = 0.008;   ///< QP wall-time budget per tick [s] (thesis: 9 ms incl. filter), > 0
+  double tolerance = 1e-6;     ///< QP KKT tolerances (stationarity, dynamics, bounds, complementarity), > 0
+  /// How long the previous plan may stand in for failed solves (SolverFallback) before the
+  /// hover-safe command takes over (HoverFallback) [s]; in [0, horizon length].
+  double fallback_max_age = 0.5;
+};
+
+/// Empty when `t` is usable, otherwise a message naming the field, its value and the range.
+std::string checkTuning(const MpcTuning& t);
+/// Same for the settings (and the tuning inside them).
+std::string checkSettings(const MpcSettings& s);
+/// The step T_d the settings give for this vehicle [s].
+double mpcStepFor(const MpcSettings& s, const model::VehicleParams& p) noexcept;
+
+}  // namespace slung::control

@@ -1,0 +1,325 @@
+#include "slung/control/mpc_controller.hpp"
+
+#include "slung/model/helpers.hpp"
+#include "slung/model/linearization.hpp"
+#include "slung/model/validation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace slung::control {
+namespace {
+
+namespace ix = model::ix;
+namespace iu = model::iu;
+
+constexpr int kNx = ix::N;
+constexpr int kNu = iu::N;
+
+qp::OcpQpDims makeDims(const MpcSettings& s) {
+  const std::string err = checkSettings(s);
+  if (!err.empty()) throw std::invalid_argument(err);
+  // Hard: thrust. Soft: θ_d, φ_d on every input; ẋ, ẏ on x_1..x_N.
+  return qp::OcpQpDims::uniform(s.horizon, kNx, kNu, /*nbu=*/1, /*nbx=*/0, /*nsu=*/2, /*nsx=*/2);
+}
+
+qp::OcpQpSettings solverSettingsFor(const MpcSettings& s) {
+  qp::OcpQpSettings q;
+  q.max_iterations = s.max_iterations;
+  q.tol_stat = q.tol_eq = q.tol_ineq = q.tol_comp = s.tolerance;
+  q.time_limit = s.time_limit;
+  return q;
+}
+
+/// Rotates a tilt-like pair (θ, φ) — the small-angle vector (θ, −φ) of the thrust or cable
+/// direction's horizontal part — by the yaw angle `gamma` (from the frame it refers to into the
+/// target frame: gamma = yaw_from − yaw_to).
+inline void rotateTilt(double& theta, double& phi, double gamma) noexcept {
+  const double c = std::cos(gamma), s = std::sin(gamma);
+  const double th = c * theta + s * phi;
+  const double ph = -s * theta + c * phi;
+  theta = th;
+  phi = ph;
+}
+
+/// Rotates a horizontal vector (a, b) of W into the frame yawed by psi.
+inline void rotateXY(double& a, double& b, double psi) noexcept {
+  const double c = std::cos(psi), s = std::sin(psi);
+  const double x = c * a + s * b;
+  const double y = -s * a + c * b;
+  a = x;
+  b = y;
+}
+
+}  // namespace
+
+MpcController::MpcController(const model::VehicleParams& vehicle, const MpcSettings& settings)
+    : vehicle_(vehicle),
+      settings_(settings),
+      tuning_(settings.tuning),
+      pending_(settings.tuning),
+      qp_(makeDims(settings)),
+      sol_(qp_.dims),
+      solver_(qp_.dims, solverSettingsFor(settings)) {
+  model::requireValid(vehicle_);
+  td_ = mpcStepFor(settings_, vehicle_);
+  const model::LinearModel lin = model::hoverLinearization(vehicle_);
+  model::ModelDiscretizer disc(lin);
+  disc.discretize(settings_.tick, model0_);
+  disc.discretize(td_, model_);
+  model::ContinuousLinear<kNx, kNx> dist;
+  dist.A = lin.A;
+  dist.B.setIdentity();
+  model::Discretizer<kNx, kNx> ddisc(dist);
+  ddisc.discretize(settings_.tick, gamma0_);
+  ddisc.discretize(td_, gamma_);
+  u_hover_ = model::hoverInput(vehicle_);
+
+  const int N = settings_.horizon;
+  for (int k = 0; k < N; ++k) {
+    auto& st = qp_.stage[k];
+    const model::DiscreteModel& m = k == 0 ? model0_ : model_;
+    st.A = m.A;
+    st.B = m.B;
+    st.b = m.c;
+    st.bu.idx(0) = iu::F;
+    st.su.idx(0) = iu::THETA_D;
+    st.su.idx(1) = iu::PHI_D;
+  }
+  for (int k = 1; k <= N; ++k) {
+    qp_.stage[k].sx.idx(0) = ix::VX;
+    qp_.stage[k].sx.idx(1) = ix::VY;
+  }
+  plan_t_.assign(N + 1, 0.0);
+  knot_t_.assign(N + 1, 0.0);
+  plan_x_.assign(N + 1, model::State::Zero());
+  plan_u_.assign(N, model::Input::Zero());
+  plan_K0_ = Eigen::MatrixXd::Zero(kNu, kNx);
+  ref_x_.assign(N + 1, model::State::Zero());
+  ref_u_.assign(N + 1, model::Input::Zero());
+  applyTuning();
+  const qp::InputCheck check = qp::checkData(qp_);
+  if (!check.ok()) throw std::invalid_argument("MPC problem data: " + check.message);
+}
+
+bool MpcController::setTuning(const MpcTuning& tuning, std::string* why) noexcept {
+  try {
+    const std::string err = checkTuning(tuning);
+    if (!err.empty()) {
+      if (why) *why = err;
+      return false;
+    }
+  } catch (...) {  // only the message's allocation can throw
+    return false;
+  }
+  pending_ = tuning;
+  pending_valid_ = true;
+  return true;
+}
+
+void MpcController::applyTuning() noexcept {
+  tuning_ = pending_;
+  pending_valid_ = false;
+  const MpcWeights& w = tuning_.weights;
+  const MpcLimits& l = tuning_.limits;
+  const MatrixXX Q = w.q.asDiagonal();
+  const MatrixUU R = w.r.asDiagonal();
+  const DareResult d = solveDare(model_.A, model_.B, Q, R);
+  if (d.ok) {
+    lqr_ = d;
+  } else if (!lqr_.ok) {
+    lqr_.P = Q;  // no stabilising solution: fall back to the stage weight, no feedback
+    lqr_.K.setZero();
+  }
+  const int N = settings_.horizon;
+  const double first = settings_.tick / td_;
+  for (int k = 0; k <= N; ++k) {
+    auto& st = qp_.stage[k];
+    if (k < N) {
+      const double scale = k == 0 ? first : 1.0;
+      st.Q = Q * scale;
+      st.R = R * scale;
+      st.bu.lower(0) = l.thrust_min_ratio * vehicle_.hoverThrust();
+      st.bu.upper(0) = l.thrust_max_ratio * vehicle_.hoverThrust();
+      st.su.lower.setConstant(-l.tilt_max);
+      st.su.upper.setConstant(l.tilt_max);
+      st.su.Zl.setConstant(l.soft_quadratic);
+      st.su.Zu.setConstant(l.soft_quadratic);
+      st.su.zl.setConstant(l.soft_linear);
+      st.su.zu.setConstant(l.soft_linear);
+    } else {
+      st.Q = w.terminal_scale > 0.0 ? MatrixXX(w.terminal_scale * lqr_.P) : Q;
+    }
+    if (k >= 1) {
+      st.sx.lower.setConstant(-l.speed_max);
+      st.sx.upper.setConstant(l.speed_max);
+      st.sx.Zl.setConstant(l.soft_quadratic);
+      st.sx.Zu.setConstant(l.soft_quadratic);
+      st.sx.zl.setConstant(l.soft_linear);
+      st.sx.zu.setConstant(l.soft_linear);
+    }
+  }
+}
+
+void MpcController::rotateStateToFrame(const model::State& w, double frame_yaw,
+                                       model::State& h) const noexcept {
+  h = w;
+  rotateXY(h(ix::X), h(ix::Y), frame_yaw);
+  rotateXY(h(ix::VX), h(ix::VY), frame_yaw);
+  rotateTilt(h(ix::THETA_L), h(ix::PHI_L), -frame_yaw);
+  rotateTilt(h(ix::DTHETA_L), h(ix::DPHI_L), -frame_yaw);
+  rotateTilt(h(ix::THETA), h(ix::PHI), -frame_yaw);
+}
+
+bool MpcController::buildProblem(const MpcInput& in, double frame_yaw) noexcept {
+  const int N = settings_.horizon;
+  const ReferenceTrajectory& ref = *in.reference;
+  model::State xh;
+  rotateStateToFrame(in.x, frame_yaw, xh);
+  qp_.x0 = xh;
+  model::State dh = model::State::Zero();
+  if (settings_.use_disturbance && in.disturbance.allFinite())
+    rotateStateToFrame(in.disturbance, frame_yaw, dh);
+  for (int k = 0; k <= N; ++k) {
+    const double tk = k == 0 ? in.t : in.t + settings_.tick + (k - 1) * td_;
+    knot_t_[k] = tk;
+    model::State xr = model::State::Zero();
+    model::Input ur = model::Input::Zero();
+    double yr = 0.0;
+    ref.sample(tk, xr, ur, yr);
+    model::State& xh_ref = ref_x_[k];
+    rotateStateToFrame(xr, frame_yaw, xh_ref);
+    model::Input& uh = ref_u_[k];
+    uh = ur;
+    rotateTilt(uh(iu::THETA_D), uh(iu::PHI_D), -frame_yaw);
+    if (!xh_ref.allFinite() || !uh.allFinite()) return false;
+  }
+  for (int k = 0; k <= N; ++k) {
+    auto& st = qp_.stage[k];
+    st.q.noalias() = -(st.Q * ref_x_[k]);
+    if (k < N) {
+      st.r.noalias() = -(st.R * ref_u_[k]);
+      const auto& g = k == 0 ? gamma0_ : gamma_;
+      const auto& m = k == 0 ? model0_ : model_;
+      st.b = m.c;
+      st.b.noalias() += g.B * dh;
+    }
+  }
+  return true;
+}
+
+Command MpcController::clampCommand(const model::Input& u, double frame_yaw) const noexcept {
+  const MpcLimits& l = tuning_.limits;
+  Command c;
+  const auto clampf = [](double v, double lo, double hi, double fallback) {
+    return std::isfinite(v) ? std::clamp(v, lo, hi) : fallback;
+  };
+  c.pitch = clampf(u(iu::THETA_D), -l.tilt_max, l.tilt_max, 0.0);
+  c.roll = clampf(u(iu::PHI_D), -l.tilt_max, l.tilt_max, 0.0);
+  c.thrust = clampf(u(iu::F), l.thrust_min_ratio * vehicle_.hoverThrust(),
+                    l.thrust_max_ratio * vehicle_.hoverThrust(), vehicle_.hoverThrust());
+  c.yaw = std::isfinite(frame_yaw) ? frame_yaw : 0.0;
+  return c;
+}
+
+void MpcController::reset() noexcept {
+  plan_valid_ = false;
+  hover_active_ = false;
+}
+
+MpcOutput MpcController::update(const MpcInput& in) noexcept {
+  if (pending_valid_) applyTuning();
+  MpcOutput out;
+  const bool have_ref = in.reference != nullptr && !in.reference->empty();
+  const bool state_ok = std::isfinite(in.t) && in.x.allFinite() && std::isfinite(in.yaw) &&
+                        std::abs(in.x(ix::THETA_L)) < 1.4 && std::abs(in.x(ix::PHI_L)) < 1.4;
+  if (!have_ref || !state_ok) {
+    out.status = have_ref ? Status::HoverFallback : Status::NotInitialised;
+    const Status s = out.status;
+    out = fallback(in, state_ok, out);
+    out.status = s;
+    return out;
+  }
+  model::State xr = model::State::Zero();
+  model::Input ur = model::Input::Zero();
+  double frame_yaw = 0.0;
+  in.reference->sample(in.t, xr, ur, frame_yaw);
+  out.x_ref = xr;
+  out.yaw_ref = frame_yaw;
+  if (!std::isfinite(frame_yaw)) frame_yaw = in.yaw;
+  out.frame_yaw = frame_yaw;
+
+  if (!buildProblem(in, frame_yaw)) {
+    out.solver_status = qp::SolveStatus::nan_in_data;
+    return fallback(in, state_ok, out);
+  }
+  const qp::SolveInfo info =
+      settings_.warm_start && plan_valid_ ? solver_.solveWarm(qp_, sol_) : solver_.solve(qp_, sol_);
+  out.solver_status = info.status;
+  out.iterations = info.iterations;
+  out.solve_time_us = info.solve_time * 1e6;
+  if (info.status == qp::SolveStatus::solved && sol_.u[0].allFinite() && sol_.K0.allFinite()) {
+    const int N = settings_.horizon;
+    std::copy(knot_t_.begin(), knot_t_.end(), plan_t_.begin());
+    for (int k = 0; k <= N; ++k) plan_x_[k] = sol_.x[k];
+    for (int k = 0; k < N; ++k) plan_u_[k] = sol_.u[k];
+    plan_K0_ = sol_.K0;
+    plan_frame_yaw_ = frame_yaw;
+    plan_valid_ = true;
+    hover_active_ = false;
+    last_good_frame_yaw_ = frame_yaw;
+    out.command = clampCommand(plan_u_[0], frame_yaw);
+    out.status = Status::Ok;
+    return out;
+  }
+  return fallback(in, state_ok, out);
+}
+
+MpcOutput MpcController::fallback(const MpcInput& in, bool state_ok, MpcOutput out) noexcept {
+  const int N = settings_.horizon;
+  // 1. The last good plan, with its first-stage feedback, while it is young enough.
+  if (state_ok && plan_valid_ && in.t >= plan_t_[0] &&
+      in.t - plan_t_[0] <= settings_.fallback_max_age) {
+    int j = 0;
+    while (j + 1 < N && plan_t_[j + 1] <= in.t) ++j;
+    const double span = plan_t_[j + 1] - plan_t_[j];
+    const double a = span > 0.0 ? std::clamp((in.t - plan_t_[j]) / span, 0.0, 1.0) : 0.0;
+    const model::State xp = (1.0 - a) * plan_x_[j] + a * plan_x_[j + 1];
+    model::State xh;
+    rotateStateToFrame(in.x, plan_frame_yaw_, xh);
+    model::Input u = plan_u_[j];
+    u.noalias() += plan_K0_ * (xh - xp);
+    if (u.allFinite()) {
+      out.command = clampCommand(u, plan_frame_yaw_);
+      out.frame_yaw = plan_frame_yaw_;
+      out.status = Status::SolverFallback;
+      return out;
+    }
+  }
+  // 2. Hover-safe: LQR hold of the position where the fallback began.
+  out.status = Status::HoverFallback;
+  plan_valid_ = false;
+  if (!state_ok) {
+    const double yaw = std::isfinite(in.yaw) ? in.yaw : last_good_frame_yaw_;
+    out.command = clampCommand(u_hover_, yaw);  // level, hover thrust
+    out.frame_yaw = out.command.yaw;
+    return out;
+  }
+  if (!hover_active_) {
+    hover_active_ = true;
+    hover_hold_ = in.x.head<3>();
+    hover_yaw_ = in.yaw;
+  }
+  model::State xh, target = model::State::Zero();
+  rotateStateToFrame(in.x, hover_yaw_, xh);
+  target.head<3>() = hover_hold_;
+  rotateXY(target(ix::X), target(ix::Y), hover_yaw_);
+  model::Input u = u_hover_;
+  u.noalias() += lqr_.K * (xh - target);
+  out.command = clampCommand(u, hover_yaw_);
+  out.frame_yaw = hover_yaw_;
+  return out;
+}
+
+}  // namespace slung::control

@@ -1,0 +1,361 @@
+// MpcController: DARE, LQR equivalence of the unconstrained problem, closed loops on the
+// nonlinear model (step, payload impulse, heading, disturbance), fallbacks, runtime tuning and
+// the allocation-free tick.
+#include "slung/control/mpc_controller.hpp"
+
+#include "alloc_counter.hpp"
+#include "mpc_test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+
+#include <cmath>
+
+namespace slung::control {
+namespace {
+
+namespace ix = model::ix;
+namespace iu = model::iu;
+using test::holdReference;
+using test::runLoop;
+
+auto noop = [](double, const model::StateYaw&) {};
+
+/// Short horizon for fast closed loops (T_d from the rule: 2.5·T_l/40 ≈ 125 ms).
+MpcSettings fastSettings() {
+  MpcSettings s;
+  s.horizon = 40;
+  s.time_limit = 1.0;  // deterministic in tests (no wall-time dependence)
+  return s;
+}
+
+TEST(MpcDare, SolvesRiccatiEquationAndMatchesValueIteration) {
+  const model::VehicleParams v;
+  MpcController mpc(v, fastSettings());
+  const DareResult& d = mpc.lqr();
+  ASSERT_TRUE(d.ok);
+  EXPECT_LT(d.residual, 1e-6 * d.P.cwiseAbs().maxCoeff());
+  // Independent check: plain Riccati recursion from P = Q until it stops changing.
+  const auto& m = mpc.stageModel(1);
+  const MatrixXX Q = mpc.tuning().weights.q.asDiagonal();
+  const MatrixUU R = mpc.tuning().weights.r.asDiagonal();
+  MatrixXX P = Q;
+  for (int i = 0; i < 20000; ++i) {
+    const MatrixUU S = R + m.B.transpose() * P * m.B;
+    const MatrixUX K = -S.lu().solve(m.B.transpose() * P * m.A);
+    P = Q + m.A.transpose() * P * (m.A + m.B * K);
+    P = 0.5 * (P + P.transpose()).eval();
+  }
+  EXPECT_LT((P - d.P).cwiseAbs().maxCoeff(), 1e-6 * P.cwiseAbs().maxCoeff());
+}
+
+/// Limits that never bind, so the MPC is the unconstrained LQ problem.
+MpcSettings unconstrained(MpcSettings s) {
+  s.tuning.limits.tilt_max = 1.2;
+  s.tuning.limits.speed_max = 1e3;
+  s.tuning.limits.thrust_min_ratio = 0.0;
+  s.tuning.limits.thrust_max_ratio = 100.0;
+  s.tolerance = 1e-9;
+  s.max_iterations = 100;
+  return s;
+}
+
+model::State smallOffset() {
+  model::State e = model::State::Zero();
+  e << 0.3, -0.2, 0.1, 0.05, -0.04, 0.1, 0.2, -0.1, 0.02, 0.03, 0.01, -0.02;
+  return e;
+}
+
+TEST(MpcFormulation, UniformGridFirstInputIsLqrFeedback) {
+  const model::VehicleParams v;
+  MpcSettings s = unconstrained(fastSettings());
+  s.step = 0.05;
+  s.tick = 0.05;  // every stage T_d: the MPC with the DARE terminal cost is the LQR
+  MpcController mpc(v, s);
+  const Eigen::Vector3d p(1, 2, 3);
+  const ReferenceTrajectory ref = holdReference(v, p);
+  MpcInput in;
+  in.reference = &ref;
+  in.x.setZero();
+  in.x.head<3>() = p;
+  const model::State e = smallOffset();
+  in.x += e;
+  const MpcOutput out = mpc.update(in);
+  ASSERT_EQ(out.status, Status::Ok);
+  const model::Input u(out.command.pitch, out.command.roll, out.command.thrust);
+  const model::Input expected = model::hoverInput(v) + mpc.lqr().K * e;
+  EXPECT_LT((u - expected).cwiseAbs().maxCoeff(), 1e-5) << u.transpose() << " vs " << expected.transpose();
+  // And the solver's first-stage Riccati gain is the LQR gain.
+  EXPECT_LT((mpc.firstStageGain() - mpc.lqr().K).cwiseAbs().maxCoeff(),
+            1e-5 * mpc.lqr().K.cwiseAbs().maxCoeff());
+}
+
+TEST(MpcFormulation, ShortFirstStageIsOneStepLqrOnThatGrid) {
+  const model::VehicleParams v;
+  MpcController mpc(v, unconstrained(fastSettings()));
+  ASSERT_GT(mpc.step(), mpc.settings().tick);
+  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d::Zero());
+  MpcInput in;
+  in.reference = &ref;
+  const model::State e = 0.1 * smallOffset();  // small: the thrust bound must stay inactive
+  in.x = e;
+  const MpcOutput out = mpc.update(in);
+  ASSERT_EQ(out.status, Status::Ok);
+  // u0 = argmin ½vᵀR0v + ½(A0e + B0v)ᵀP(A0e + B0v), R0 = R·tick/T_d.
+  const auto& m0 = mpc.stageModel(0);
+  const MatrixXX& P = mpc.lqr().P;
+  const MatrixUU R0 = mpc.tuning().weights.r.asDiagonal() * (mpc.settings().tick / mpc.step());
+  const MatrixUU S = R0 + m0.B.transpose() * P * m0.B;
+  const MatrixUX K = -S.lu().solve(m0.B.transpose() * P * m0.A);
+  const model::Input expected = model::hoverInput(v) + K * e;
+  const model::Input u(out.command.pitch, out.command.roll, out.command.thrust);
+  EXPECT_LT((u - expected).cwiseAbs().maxCoeff(), 1e-5) << u.transpose() << " vs " << expected.transpose();
+}
+
+TEST(MpcClosedLoop, StepReachesTargetAndDampsSwing) {
+  const model::VehicleParams v;
+  MpcController mpc(v, fastSettings());
+  const model::Dynamics plant(v);
+  const Eigen::Vector3d target(3.0, -2.0, 1.0);
+  const ReferenceTrajectory ref = holdReference(v, target);
+  model::StateYaw x = model::StateYaw::Zero();
+  double swing_late = 0.0;
+  const auto s = runLoop(mpc, plant, ref, x, 12.0, model::StateYaw::Zero(), model::State::Zero(),
+                         [&](double t, const model::StateYaw& xs) {
+                           if (t > 8.0)
+                             swing_late = std::max(swing_late,
+                                                   model::swing(xs(ix::PHI_L), xs(ix::THETA_L)));
+                         });
+  EXPECT_EQ(s.nonfinite, 0);
+  EXPECT_EQ(s.ok, s.ticks);
+  EXPECT_LT((s.x_end.head<3>() - target).norm(), 0.03);
+  EXPECT_GT(s.swing_peak, 0.02);  // the step does swing the load ...
+  EXPECT_LT(swing_late, 0.01);    // ... and the swing is damped
+  EXPECT_LE(s.max_tilt_cmd, 0.5 + 1e-12);
+}
+
+TEST(MpcClosedLoop, PayloadImpulseDampedWithinTwoPeriods) {
+  const model::VehicleParams v;
+  MpcController mpc(v, fastSettings());
+  const model::Dynamics plant(v);
+  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d::Zero());
+  model::StateYaw x = model::StateYaw::Zero();
+  x(ix::DTHETA_L) = 1.5;  // an impulse on the load: 1.5 m/s at the payload
+  x(ix::DPHI_L) = -0.8;
+  const double tl = model::pendulumPeriod(v);
+  double after = 0.0;
+  const auto s = runLoop(mpc, plant, ref, x, 2.5 * tl, model::StateYaw::Zero(),
+                         model::State::Zero(), [&](double t, const model::StateYaw& xs) {
+                           if (t >= 2.0 * tl)
+                             after = std::max(after, model::swing(xs(ix::PHI_L), xs(ix::THETA_L)));
+                         });
+  EXPECT_EQ(s.nonfinite, 0);
+  EXPECT_GT(s.swing_peak, 0.2);
+  EXPECT_LT(after, 0.1 * s.swing_peak) << "peak " << s.swing_peak;
+}
+
+TEST(MpcClosedLoop, FreeHeadingTracksInWorldFrame) {
+  const model::VehicleParams v;
+  MpcController mpc(v, fastSettings());
+  const model::Dynamics plant(v);
+  const Eigen::Vector3d target(2.0, 1.0, 0.5);
+  const double yaw = 2.2;
+  const ReferenceTrajectory ref = holdReference(v, target, yaw);
+  model::StateYaw x = model::StateYaw::Zero();
+  x(ix::PSI) = yaw;  // already at the heading: tilt commands must be read in that frame
+  const auto s = runLoop(mpc, plant, ref, x, 10.0, model::StateYaw::Zero(), model::State::Zero(), noop);
+  EXPECT_EQ(s.nonfinite, 0);
+  EXPECT_LT((s.x_end.head<3>() - target).norm(), 0.03);
+  EXPECT_NEAR(s.x_end(ix::PSI), yaw, 1e-3);
+  EXPECT_LT(model::swing(s.x_end(ix::PHI_L), s.x_end(ix::THETA_L)), 0.01);
+}
+
+TEST(MpcClosedLoop, HeadingChangeWhileHolding) {
+  const model::VehicleParams v;
+  MpcController mpc(v, fastSettings());
+  const model::Dynamics plant(v);
+  const Eigen::Vector3d target(0.0, 0.0, 0.0);
+  const ReferenceTrajectory ref = holdReference(v, target, -1.3);
+  model::StateYaw x = model::StateYaw::Zero();
+  x(ix::X) = 1.0;
+  const auto s = runLoop(mpc, plant, ref, x, 10.0, model::StateYaw::Zero(), model::State::Zero(), noop);
+  EXPECT_EQ(s.nonfinite, 0);
+  EXPECT_LT(s.x_end.head<3>().norm(), 0.03);
+  EXPECT_NEAR(s.x_end(ix::PSI), -1.3, 1e-3);
+}
+
+/// Wind-like force on the UAV: a constant acceleration in x and y (and a pitch-offset-like rate).
+model::StateYaw windRate() {
+  model::StateYaw d = model::StateYaw::Zero();
+  d(ix::VX) = 0.8;   // [m/s²] ≈ 2 N on the 2.5 kg vehicle
+  d(ix::VY) = -0.5;
+  d(ix::VZ) = -0.3;
+  return d;
+}
+
+TEST(MpcOffsetFree, DisturbanceInPredictionRemovesSteadyStateError) {
+  const model::VehicleParams v;
+  const model::Dynamics plant(v);
+  const Eigen::Vector3d target(1.0, 1.0, 1.0);
+  const ReferenceTrajectory ref = holdReference(v, target, 0.7);
+  const model::StateYaw d = windRate();
+  model::State d_hat = model::State::Zero();
+  // The MPC reads d̂ in its own world-frame convention (same rows).
+  d_hat(ix::VX) = d(ix::VX);
+  d_hat(ix::VY) = d(ix::VY);
+  d_hat(ix::VZ) = d(ix::VZ);
+  model::StateYaw x0 = model::StateYaw::Zero();
+  x0.head<3>() = target;
+  x0(ix::PSI) = 0.7;
+
+  MpcController with(v, fastSettings());
+  const auto a = runLoop(with, plant, ref, x0, 10.0, d, d_hat, noop);
+  MpcSettings off = fastSettings();
+  off.use_disturbance = false;
+  MpcController without(v, off);
+  const auto b = runLoop(without, plant, ref, x0, 10.0, d, d_hat, noop);
+  const double err_with = (a.x_end.head<3>() - target).norm();
+  const double err_without = (b.x_end.head<3>() - target).norm();
+  EXPECT_LT(err_with, 0.01);
+  EXPECT_GT(err_without, 0.05);  // the plain MPC keeps an offset
+}
+
+TEST(MpcFallback, NoReferenceOrBadStateGivesFiniteHoverCommand) {
+  const model::VehicleParams v;
+  MpcController mpc(v, fastSettings());
+  MpcInput in;
+  MpcOutput out = mpc.update(in);
+  EXPECT_EQ(out.status, Status::NotInitialised);
+  EXPECT_DOUBLE_EQ(out.command.thrust, v.hoverThrust());
+  EXPECT_DOUBLE_EQ(out.command.pitch, 0.0);
+  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d::Zero());
+  in.reference = &ref;
+  in.x(ix::VX) = std::numeric_limits<double>::quiet_NaN();
+  out = mpc.update(in);
+  EXPECT_EQ(out.status, Status::HoverFallback);
+  EXPECT_DOUBLE_EQ(out.command.thrust, v.hoverThrust());
+  EXPECT_DOUBLE_EQ(out.command.roll, 0.0);
+  in.x.setZero();
+  in.yaw = std::numeric_limits<double>::infinity();
+  out = mpc.update(in);
+  EXPECT_EQ(out.status, Status::HoverFallback);
+  EXPECT_TRUE(std::isfinite(out.command.yaw));
+}
+
+TEST(MpcFallback, SolverFailureUsesPreviousPlanThenHover) {
+  const model::VehicleParams v;
+  MpcSettings s = fastSettings();
+  s.fallback_max_age = 0.1;
+  MpcController mpc(v, s);
+  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(2, 0, 0));
+  MpcInput in;
+  in.reference = &ref;
+  MpcOutput out = mpc.update(in);
+  ASSERT_EQ(out.status, Status::Ok);
+  const double pitch_ok = out.command.pitch;
+  EXPECT_GT(pitch_ok, 0.0);  // pushes toward +x
+
+  qp::OcpQpSettings bad = mpc.solverSettings();
+  bad.max_iterations = 1;  // the solve cannot converge any more
+  ASSERT_TRUE(mpc.setSolverSettings(bad).ok());
+  for (int i = 1; i <= 10; ++i) {
+    in.t = 0.01 * i;
+    out = mpc.update(in);
+    EXPECT_EQ(out.status, Status::SolverFallback) << i;
+    EXPECT_EQ(out.solver_status, qp::SolveStatus::max_iterations);
+    EXPECT_TRUE(std::isfinite(out.command.pitch) && std::isfinite(out.command.thrust));
+    EXPECT_GT(out.command.pitch, 0.0);  // still the plan's direction
+  }
+  in.t = 0.2;  // plan older than fallback_max_age
+  out = mpc.update(in);
+  EXPECT_EQ(out.status, Status::HoverFallback);
+  EXPECT_TRUE(std::isfinite(out.command.pitch));
+  EXPECT_NEAR(out.command.pitch, 0.0, 1e-9);  // holds where it is (at rest): level
+  EXPECT_NEAR(out.command.thrust, v.hoverThrust(), 1e-9);
+
+  // A tiny time budget is a failure as well.
+  bad.max_iterations = 30;
+  bad.time_limit = 1e-9;
+  ASSERT_TRUE(mpc.setSolverSettings(bad).ok());
+  in.t = 0.21;
+  out = mpc.update(in);
+  EXPECT_EQ(out.solver_status, qp::SolveStatus::time_limit);
+  EXPECT_EQ(out.status, Status::HoverFallback);
+  // Recovery.
+  bad.time_limit = 1.0;
+  ASSERT_TRUE(mpc.setSolverSettings(bad).ok());
+  in.t = 0.22;
+  EXPECT_EQ(mpc.update(in).status, Status::Ok);
+}
+
+TEST(MpcTuning, InvalidTuningRejectedWithFieldName) {
+  const model::VehicleParams v;
+  MpcController mpc(v, fastSettings());
+  MpcTuning t = mpc.tuning();
+  t.weights.r(iu::PHI_D) = 0.0;
+  std::string why;
+  EXPECT_FALSE(mpc.setTuning(t, &why));
+  EXPECT_NE(why.find("mpc.weights.r.phi_d"), std::string::npos) << why;
+  t = mpc.tuning();
+  t.limits.tilt_max = std::nan("");
+  EXPECT_FALSE(mpc.setTuning(t, &why));
+  EXPECT_NE(why.find("mpc.limits.tilt_max"), std::string::npos) << why;
+  MpcSettings s = fastSettings();
+  s.horizon = 1;
+  try {
+    MpcController bad(v, s);
+    FAIL() << "horizon 1 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("mpc.horizon = 1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MpcTuning, RuntimeChangeTakesEffectAtNextTick) {
+  const model::VehicleParams v;
+  MpcController mpc(v, fastSettings());
+  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(10, 0, 0));
+  MpcInput in;
+  in.reference = &ref;
+  const MpcOutput a = mpc.update(in);
+  ASSERT_EQ(a.status, Status::Ok);
+  EXPECT_GT(a.command.pitch, 0.2);
+  MpcTuning t = mpc.tuning();
+  t.limits.tilt_max = 0.1;
+  t.weights.q(ix::X) = 10.0;
+  ASSERT_TRUE(mpc.setTuning(t));
+  EXPECT_DOUBLE_EQ(mpc.tuning().limits.tilt_max, 0.5);  // not before the next tick
+  in.t = 0.01;
+  const MpcOutput b = mpc.update(in);
+  ASSERT_EQ(b.status, Status::Ok);
+  EXPECT_DOUBLE_EQ(mpc.tuning().limits.tilt_max, 0.1);
+  EXPECT_LE(std::abs(b.command.pitch), 0.1 + 1e-12);
+  EXPECT_GT(b.command.pitch, 0.05);
+}
+
+TEST(MpcAllocation, TickAndTuningAllocateNothing) {
+  const model::VehicleParams v;
+  MpcSettings s;  // full N = 100 problem
+  s.time_limit = 1.0;  // a loaded machine must not turn this into a fallback test
+  MpcController mpc(v, s);
+  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(1, 0, 0), 0.3);
+  MpcInput in;
+  in.reference = &ref;
+  in.disturbance(ix::VX) = 0.1;
+  mpc.update(in);
+  MpcTuning t = mpc.tuning();
+  t.weights.q(ix::X) = 200.0;
+  test::AllocationScope scope;
+  for (int i = 1; i < 5; ++i) {
+    in.t = 0.01 * i;
+    if (i == 2) mpc.setTuning(t);
+    const MpcOutput out = mpc.update(in);
+    EXPECT_EQ(out.status, Status::Ok);
+  }
+  in.x(0) = std::nan("");
+  mpc.update(in);
+  EXPECT_EQ(scope.count(), 0u);
+}
+
+}  // namespace
+}  // namespace slung::control
