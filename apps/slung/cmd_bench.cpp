@@ -1,0 +1,127 @@
+// `slung bench qp [FILE.json] [--runs R] [--receding STEPS] [--horizon N]`: times the OCP-QP
+// solver on a problem in the reference JSON format (default: the shipped N = 100 UAV + payload
+// MPC problem) and prints one JSON line. Cold solves: median/min/max over R runs. --receding:
+// a closed loop on the nominal model (apply u_0, shift, warm start) with per-step median/max.
+// --horizon N rebuilds the problem for horizon N with T = 2.5·2π·sqrt(l/g)/N (exact ZOH).
+#include "command.hpp"
+
+#include "../../bench/qp_problem_json.hpp"
+#include "slung/qp/ocp_qp_solver.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <numeric>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Options {
+  std::string file = std::string(SLUNG_SOURCE_DIR) + "/tests/qp/data/uav_payload_N100.json";
+  int runs = 200;
+  int receding = 0;
+  int horizon = 0;
+  double mu0 = slung::qp::OcpQpSettings{}.mu0;
+};
+
+struct Stats {
+  double median = 0, min = 0, max = 0, mean = 0;
+};
+
+Stats stats(std::vector<double> v) {
+  Stats s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  s.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  s.min = v.front();
+  s.max = v.back();
+  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(n);
+  return s;
+}
+
+double microseconds(std::chrono::steady_clock::duration d) {
+  return std::chrono::duration<double, std::micro>(d).count();
+}
+
+int runQp(const Options& o) {
+  using namespace slung::qp;
+  using Clock = std::chrono::steady_clock;
+  const OcpQp qp0 = json::loadProblem(o.file, o.horizon);
+  if (const InputCheck c = checkData(qp0); !c.ok())
+    throw std::runtime_error(o.file + ": " + c.message);
+  OcpQpSettings set;
+  set.mu0 = o.mu0;
+  OcpQpSolver solver(qp0.dims, set);
+  OcpQpSolution sol(qp0.dims);
+
+  // Cold solves (a few untimed first, to warm the caches).
+  SolveInfo info;
+  for (int i = 0; i < std::min(o.runs, 5); ++i) info = solver.solve(qp0, sol);
+  std::vector<double> times;
+  times.reserve(static_cast<std::size_t>(o.runs));
+  for (int i = 0; i < o.runs; ++i) {
+    const auto t0 = Clock::now();
+    info = solver.solve(qp0, sol);
+    times.push_back(microseconds(Clock::now() - t0));
+  }
+  const Stats cold = stats(times);
+  nlohmann::json out = {{"problem", o.file},
+                        {"N", qp0.dims.N},
+                        {"nx", qp0.dims.nx},
+                        {"nu", qp0.dims.nu},
+                        {"runs", o.runs},
+                        {"mu0", o.mu0},
+                        {"median_us", cold.median},
+                        {"min_us", cold.min},
+                        {"max_us", cold.max},
+                        {"iterations", info.iterations},
+                        {"objective", info.objective},
+                        {"status", toString(info.status)}};
+
+  if (o.receding > 0) {
+    // Closed loop on the nominal model, warm-started from the shifted previous solution.
+    OcpQp qp = qp0;
+    solver.solve(qp, sol);
+    std::vector<double> step_us, iters;
+    int failures = 0;
+    for (int step = 0; step < o.receding; ++step) {
+      qp.x0 = qp.stage[0].A * qp.x0 + qp.stage[0].B * sol.u[0] + qp.stage[0].b;
+      shiftSolution(sol);
+      const auto t0 = Clock::now();
+      const SolveInfo w = solver.solveWarm(qp, sol);
+      step_us.push_back(microseconds(Clock::now() - t0));
+      iters.push_back(w.iterations);
+      failures += w.status != SolveStatus::solved;
+    }
+    const Stats s = stats(step_us), it = stats(iters);
+    out["receding"] = {{"steps", o.receding},       {"median_us", s.median},
+                       {"max_us", s.max},           {"min_us", s.min},
+                       {"mean_iterations", it.mean}, {"max_iterations", it.max},
+                       {"not_solved", failures}};
+  }
+  std::cout << out.dump() << "\n";
+  return info.status == SolveStatus::solved ? 0 : 2;
+}
+
+const bool registered = slung::app::registerCommand(
+    {"bench", "Benchmarks (qp: the OCP-QP solver on a JSON problem)",
+     [](CLI::App& sub) -> slung::app::RunFn {
+       auto o = std::make_shared<Options>();
+       sub.require_subcommand(1);
+       CLI::App* qp = sub.add_subcommand("qp", "Time the OCP-QP solver; prints one JSON line");
+       qp->add_option("file", o->file, "problem in the reference JSON format")->check(CLI::ExistingFile);
+       qp->add_option("--runs", o->runs, "timed cold solves")->check(CLI::Range(1, 1000000));
+       qp->add_option("--receding", o->receding, "closed-loop warm-started steps (0: none)")
+           ->check(CLI::Range(0, 1000000));
+       qp->add_option("--horizon", o->horizon,
+                      "rebuild for this horizon, T = 2.5*2*pi*sqrt(l/g)/N (0: the file's N)")
+           ->check(CLI::Range(0, 100000));
+       qp->add_option("--mu0", o->mu0, "initial barrier of the cold start")->check(CLI::PositiveNumber);
+       return [o, qp] { return qp->parsed() ? runQp(*o) : 1; };
+     }});
+
+}  // namespace
