@@ -27,7 +27,8 @@
 //       + ½(x_N − x̄_N)ᵀQ_N(x_N − x̄_N) + exact-penalty slack costs
 //   s.t. x_0 = x0 (the current estimate), x_{k+1} = A_d x_k + B_d u_k + c_d (hover model, ZOH),
 //        F_min ≤ F_k ≤ F_max (hard),  |θ_d|, |φ_d| ≤ tilt_max, |θ|, |φ| ≤ tilt_max,
-//        |ẋ|, |ẏ| ≤ speed_max (soft, ℓ1 + ℓ2 penalised slacks: exact when no slack is needed).
+//        |ẋ|, |ẏ| ≤ speed_max, |φ_l|, |θ_l| ≤ swing_max (soft, ℓ1 + ℓ2 penalised slacks: exact
+//        when no slack is needed).
 //   x̄_k: the target at t_k (position of the latest waypoint whose time has come — a step
 //   reference, before the first waypoint the position where the waypoints were received — with
 //   the cable at rest); u_h = hover input (0, 0, M_t·g). Q = diag(q_diag), R = diag(r_diag)
@@ -62,6 +63,7 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
@@ -87,14 +89,18 @@ struct TrajectoryGeneratorSettings {
   double terminal_scale = 10.0;  ///< Q_N = terminal_scale·Q + terminal_rate_weight on rates, ≥ 0
   /// Weight on the velocities, cable rates and tilt at the last knot, ≥ 0: the plan ends at rest.
   double terminal_rate_weight = 100.0;
-  double arrival_weight = 100.0;  ///< w_a [1/m²] on the position at each waypoint's arrival knot, ≥ 0
+  double arrival_weight = 30.0;   ///< w_a [1/m²] on the position at each waypoint's arrival knot, ≥ 0
   double tilt_max = 0.3;          ///< soft limit on |θ_d|, |φ_d|, |θ|, |φ| [rad], in (0, 1.2]
   double speed_max = 4.0;         ///< soft limit on |ẋ|, |ẏ| [m/s], > 0
+  /// Soft limit on the cable angles |φ_l|, |θ_l| [rad], in (0, 1.2]. Not in the thesis: without
+  /// it a far target (30 m) makes the position cost swamp the swing weight and the plan lets the
+  /// load swing past the UAV's tilt; tilt_max keeps the load hanging along the thrust axis.
+  double swing_max = 0.3;
   double thrust_min_ratio = 0.5;  ///< hard F ≥ ratio·M_t·g, in [0, 1)
   double thrust_max_ratio = 1.5;  ///< hard F ≤ ratio·M_t·g, > 1
   /// Exact-penalty slack weights of every soft row: linear (ℓ1, must exceed the row's multiplier)
   /// and quadratic (ℓ2, keeps the slack problem strictly convex), ≥ 0.
-  double slack_linear = 1e4;
+  double slack_linear = 1e3;
   double slack_quadratic = 1e2;
   double retime_accel = 0.5;    ///< fraction of g·tan(tilt_max) used for re-timing, in (0, 1]
   double retime_settle = 0.5;   ///< swing settling margin in pendulum periods T_l, ≥ 0
@@ -154,8 +160,11 @@ class TrajectoryGenerator {
 
   /// Plans from state x0 at time t [s]: writes the new plan into trajectory() on success (knot 0
   /// at t, = x0). Warm-starts from the previous plan shifted to t when the waypoints did not
-  /// change and the step is the same. noexcept, allocation-free.
-  PlanInfo plan(double t, const model::State& x0) noexcept;
+  /// change and the step is the same. yaw0 [rad]: the current heading the yaw reference starts
+  /// from (NaN: the previous plan's heading at t, else the first waypoint's yaw).
+  /// noexcept, allocation-free.
+  PlanInfo plan(double t, const model::State& x0,
+                double yaw0 = std::numeric_limits<double>::quiet_NaN()) noexcept;
 
   /// The latest successful plan (empty before the first). Valid until the next plan().
   const ReferenceTrajectory& trajectory() const { return traj_; }
@@ -176,10 +185,11 @@ class TrajectoryGenerator {
   const model::VehicleParams& vehicle() const { return vehicle_; }
 
  private:
-  void retime() noexcept;
+  void applyLimits();
+  void retime(double t_start) noexcept;
   double chooseStep(double t) const noexcept;
   void fillProblem(double t, double dt) noexcept;
-  void writeTrajectory(double t, double dt) noexcept;
+  void writeTrajectory(double t, double dt, double yaw0) noexcept;
   int waypointIndexAt(double t) const noexcept;
 
   model::VehicleParams vehicle_;
@@ -194,10 +204,11 @@ class TrajectoryGenerator {
   ReferenceTrajectory traj_;
   std::vector<Waypoint> waypoints_;
   std::vector<double> arrival_;
-  std::vector<int> arrival_knot_;  // scratch: knot of each arrival in the current plan
   Eigen::Vector3d anchor_ = Eigen::Vector3d::Zero();
   double anchor_yaw_ = 0.0;
   bool anchored_ = false;
+  double retime_t_ = 0.0;       // time the arrivals were re-timed from
+  double current_dt_ = 0.0;     // step the QP dynamics are discretised for (0: none yet)
   bool have_prev_ = false;      // sol_prev_ valid for warm start
   double prev_t0_ = 0.0, prev_dt_ = 0.0;
   std::string error_;

@@ -103,7 +103,7 @@ class Planner {
 
   void workerLoop();
   // Runs one request on the generator and publishes the result into the back slot.
-  void runRequest(const Request& r, bool new_waypoints) noexcept;
+  void runRequest(const Request& r) noexcept;
   void publish() noexcept;
   static void copyTrajectory(const ReferenceTrajectory& from, ReferenceTrajectory& to) noexcept;
 

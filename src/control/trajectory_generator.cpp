@@ -1,0 +1,428 @@
+#include "slung/control/trajectory_generator.hpp"
+
+#include "slung/model/helpers.hpp"
+#include "slung/model/linearization.hpp"
+#include "slung/model/validation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace slung::control {
+namespace {
+
+using model::ix::N;
+namespace ix = model::ix;
+namespace iu = model::iu;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMoveEps = 1e-6;  // [m] a segment shorter than this is a hold
+
+double wrapAngle(double a) {
+  a = std::remainder(a, 2.0 * std::numbers::pi);
+  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
+}
+
+std::string rangeError(const char* field, double value, const char* range) {
+  std::ostringstream s;
+  s << "TrajectoryGeneratorSettings." << field << " = " << value << " is invalid: allowed " << range;
+  return s.str();
+}
+
+// Soft rows: inputs θ_d, φ_d; states ẋ, ẏ, θ, φ, φ_l, θ_l (stages 1..N). One hard row: thrust.
+qp::OcpQpDims makeDims(const TrajectoryGeneratorSettings& s) {
+  return qp::OcpQpDims::uniform(s.horizon, N, iu::N, /*nbu*/ 1, /*nbx*/ 0, /*nsu*/ 2, /*nsx*/ 6);
+}
+
+const TrajectoryGeneratorSettings& checked(const TrajectoryGeneratorSettings& s) {
+  if (auto e = validationError(s); !e.empty()) throw std::invalid_argument(e);
+  return s;
+}
+
+const model::VehicleParams& checked(const model::VehicleParams& p) {
+  model::requireValid(p);
+  return p;
+}
+
+// Rest-to-rest time over distance d with a trapezoidal speed profile (accel a, cruise v).
+double restToRestTime(double d, double v, double a) {
+  if (d <= 0.0) return 0.0;
+  return d >= v * v / a ? d / v + v / a : 2.0 * std::sqrt(d / a);
+}
+
+}  // namespace
+
+std::string validationError(const TrajectoryGeneratorSettings& s) {
+  const auto finite = [](double x) { return std::isfinite(x); };
+  const auto positive = [&](double x) { return finite(x) && x > 0.0; };
+  const auto nonneg = [&](double x) { return finite(x) && x >= 0.0; };
+  if (!(s.horizon >= 10 && s.horizon <= 2000)) return rangeError("horizon", s.horizon, "[10, 2000]");
+  if (!(s.step == 0.0 || (s.step >= 0.01 && s.step <= 0.5)))
+    return rangeError("step", s.step, "0 (automatic) or [0.01, 0.5] [s]");
+  if (!(positive(s.step_min) && s.step_min <= 0.5))
+    return rangeError("step_min", s.step_min, "(0, 0.5] [s]");
+  if (!(finite(s.step_max) && s.step_max >= s.step_min && s.step_max <= 0.5))
+    return rangeError("step_max", s.step_max, "[step_min, 0.5] [s]");
+  for (int i = 0; i < N; ++i)
+    if (!nonneg(s.q_diag(i))) {
+      const std::string f = "q_diag[" + std::to_string(i) + "]";
+      return rangeError(f.c_str(), s.q_diag(i), ">= 0");
+    }
+  for (int i = 0; i < 3; ++i)
+    if (!positive(s.r_diag(i))) {
+      const std::string f = "r_diag[" + std::to_string(i) + "]";
+      return rangeError(f.c_str(), s.r_diag(i), "> 0");
+    }
+  if (!nonneg(s.terminal_scale)) return rangeError("terminal_scale", s.terminal_scale, ">= 0");
+  if (!nonneg(s.terminal_rate_weight))
+    return rangeError("terminal_rate_weight", s.terminal_rate_weight, ">= 0");
+  if (!nonneg(s.arrival_weight)) return rangeError("arrival_weight", s.arrival_weight, ">= 0 [1/m^2]");
+  if (!(positive(s.tilt_max) && s.tilt_max <= 1.2))
+    return rangeError("tilt_max", s.tilt_max, "(0, 1.2] [rad]");
+  if (!(positive(s.swing_max) && s.swing_max <= 1.2))
+    return rangeError("swing_max", s.swing_max, "(0, 1.2] [rad]");
+  if (!positive(s.speed_max)) return rangeError("speed_max", s.speed_max, "> 0 [m/s]");
+  if (!(finite(s.thrust_min_ratio) && s.thrust_min_ratio >= 0.0 && s.thrust_min_ratio < 1.0))
+    return rangeError("thrust_min_ratio", s.thrust_min_ratio, "[0, 1)");
+  if (!(finite(s.thrust_max_ratio) && s.thrust_max_ratio > 1.0))
+    return rangeError("thrust_max_ratio", s.thrust_max_ratio, "> 1");
+  if (!nonneg(s.slack_linear)) return rangeError("slack_linear", s.slack_linear, ">= 0");
+  if (!nonneg(s.slack_quadratic)) return rangeError("slack_quadratic", s.slack_quadratic, ">= 0");
+  if (!(positive(s.retime_accel) && s.retime_accel <= 1.0))
+    return rangeError("retime_accel", s.retime_accel, "(0, 1]");
+  if (!nonneg(s.retime_settle)) return rangeError("retime_settle", s.retime_settle, ">= 0 [periods]");
+  if (!positive(s.vz_nominal)) return rangeError("vz_nominal", s.vz_nominal, "> 0 [m/s]");
+  if (!positive(s.yaw_rate_max)) return rangeError("yaw_rate_max", s.yaw_rate_max, "> 0 [rad/s]");
+  if (!(s.max_waypoints >= 1 && s.max_waypoints <= 100000))
+    return rangeError("max_waypoints", s.max_waypoints, "[1, 100000]");
+  if (auto c = qp::checkSettings(s.solver); !c.ok()) return "TrajectoryGeneratorSettings.solver: " + c.message;
+  return {};
+}
+
+std::string_view toString(PlanStatus s) noexcept {
+  switch (s) {
+    case PlanStatus::Ok: return "ok";
+    case PlanStatus::NoWaypoints: return "no_waypoints";
+    case PlanStatus::BadState: return "bad_state";
+    case PlanStatus::SolverFailed: return "solver_failed";
+  }
+  return "unknown";
+}
+
+TrajectoryGenerator::TrajectoryGenerator(const model::VehicleParams& vehicle,
+                                         const TrajectoryGeneratorSettings& settings)
+    : vehicle_(checked(vehicle)),
+      s_(checked(settings)),
+      discretizer_(model::hoverLinearization(vehicle), settings.discretization),
+      dims_(makeDims(settings)),
+      qp_(dims_),
+      solver_(dims_, settings.solver),
+      sol_(dims_),
+      sol_prev_(dims_) {
+  const int n = s_.horizon;
+  for (int k = 0; k <= n; ++k) {
+    auto& st = qp_.stage[static_cast<std::size_t>(k)];
+    if (k < n) {
+      st.bu.idx(0) = iu::F;
+      st.su.idx << iu::THETA_D, iu::PHI_D;
+    }
+    if (k > 0) st.sx.idx << ix::VX, ix::VY, ix::THETA, ix::PHI, ix::PHI_L, ix::THETA_L;
+  }
+  applyLimits();
+  traj_.reserve(n + 1);
+  waypoints_.reserve(static_cast<std::size_t>(s_.max_waypoints));
+  arrival_.reserve(static_cast<std::size_t>(s_.max_waypoints));
+}
+
+void TrajectoryGenerator::applyLimits() {
+  const double hover = vehicle_.hoverThrust();
+  const int n = s_.horizon;
+  for (int k = 0; k <= n; ++k) {
+    auto& st = qp_.stage[static_cast<std::size_t>(k)];
+    if (k < n) {
+      st.bu.lower(0) = s_.thrust_min_ratio * hover;
+      st.bu.upper(0) = s_.thrust_max_ratio * hover;
+      st.su.lower.setConstant(-s_.tilt_max);
+      st.su.upper.setConstant(s_.tilt_max);
+      st.su.Zl.setConstant(s_.slack_quadratic);
+      st.su.Zu.setConstant(s_.slack_quadratic);
+      st.su.zl.setConstant(s_.slack_linear);
+      st.su.zu.setConstant(s_.slack_linear);
+      st.R.setZero();
+      st.R.diagonal() = s_.r_diag;
+    }
+    if (k > 0) {
+      st.sx.lower << -s_.speed_max, -s_.speed_max, -s_.tilt_max, -s_.tilt_max, -s_.swing_max,
+          -s_.swing_max;
+      st.sx.upper << s_.speed_max, s_.speed_max, s_.tilt_max, s_.tilt_max, s_.swing_max,
+          s_.swing_max;
+      st.sx.Zl.setConstant(s_.slack_quadratic);
+      st.sx.Zu.setConstant(s_.slack_quadratic);
+      st.sx.zl.setConstant(s_.slack_linear);
+      st.sx.zu.setConstant(s_.slack_linear);
+    }
+  }
+  solver_.setSettings(s_.solver);
+  discretizer_.setMethod(s_.discretization);
+  current_dt_ = 0.0;  // re-discretise at the next plan
+  have_prev_ = false;
+}
+
+std::string TrajectoryGenerator::checkWaypoints(std::span<const Waypoint> waypoints, double t_now,
+                                                int max_waypoints) {
+  std::ostringstream err;
+  if (waypoints.empty()) return "no waypoints given: at least one is needed";
+  if (waypoints.size() > static_cast<std::size_t>(max_waypoints)) {
+    err << "too many waypoints: " << waypoints.size() << " given, allowed at most " << max_waypoints
+        << " (TrajectoryGeneratorSettings.max_waypoints)";
+    return err.str();
+  }
+  if (!std::isfinite(t_now)) {
+    err << "current time t_now = " << t_now << " is not finite";
+    return err.str();
+  }
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const Waypoint& w = waypoints[i];
+    if (!std::isfinite(w.t)) {
+      err << "waypoint " << i << ": t = " << w.t << " is not finite";
+    } else if (!w.position.allFinite()) {
+      err << "waypoint " << i << ": position = (" << w.position.x() << ", " << w.position.y() << ", "
+          << w.position.z() << ") is not finite";
+    } else if (!std::isfinite(w.yaw)) {
+      err << "waypoint " << i << ": yaw = " << w.yaw << " is not finite";
+    } else if (w.t < t_now) {
+      err << "waypoint " << i << ": t = " << w.t << " s is in the past: allowed t >= " << t_now
+          << " s (the current time)";
+    } else if (i > 0 && !(w.t > waypoints[i - 1].t)) {
+      err << "waypoint " << i << ": t = " << w.t << " s does not come after waypoint " << i - 1
+          << " (t = " << waypoints[i - 1].t << " s): allowed t > " << waypoints[i - 1].t
+          << " s (times must strictly increase)";
+    } else {
+      continue;
+    }
+    return err.str();
+  }
+  return {};
+}
+
+bool TrajectoryGenerator::setWaypoints(std::span<const Waypoint> waypoints, double t_now) {
+  if (auto e = checkWaypoints(waypoints, t_now, s_.max_waypoints); !e.empty()) {
+    error_ = std::move(e);
+    return false;
+  }
+  waypoints_.assign(waypoints.begin(), waypoints.end());
+  arrival_.resize(waypoints_.size());
+  for (std::size_t i = 0; i < waypoints_.size(); ++i) arrival_[i] = waypoints_[i].t;
+  anchored_ = false;  // the next plan anchors the pre-waypoint target and re-times
+  have_prev_ = false;
+  error_.clear();
+  return true;
+}
+
+bool TrajectoryGenerator::setSettings(const TrajectoryGeneratorSettings& settings) {
+  if (auto e = validationError(settings); !e.empty()) {
+    error_ = std::move(e);
+    return false;
+  }
+  if (settings.horizon != s_.horizon || settings.max_waypoints != s_.max_waypoints) {
+    error_ = "TrajectoryGeneratorSettings.horizon and .max_waypoints size the buffers and cannot "
+             "change after construction (construct a new generator)";
+    return false;
+  }
+  s_ = settings;
+  applyLimits();
+  if (anchored_) retime(retime_t_);
+  return true;
+}
+
+void TrajectoryGenerator::retime(double t_start) noexcept {
+  const double a_h = s_.retime_accel * vehicle_.gravity * std::tan(s_.tilt_max);
+  const double a_z = s_.retime_accel * vehicle_.gravity * (s_.thrust_max_ratio - 1.0);
+  const double settle = s_.retime_settle * model::pendulumPeriod(vehicle_);
+  Eigen::Vector3d prev = anchor_;
+  double t_prev = t_start;
+  bool from_rest = true;  // the first segment starts where the UAV is (assumed at rest)
+  for (std::size_t i = 0; i < waypoints_.size(); ++i) {
+    const Eigen::Vector3d d = waypoints_[i].position - prev;
+    const double dh = d.head<2>().norm(), dz = std::abs(d.z());
+    double t_min = 0.0;
+    if (dh + dz > kMoveEps) {
+      if (from_rest) {
+        t_min = std::max(restToRestTime(dh, s_.speed_max, a_h), restToRestTime(dz, s_.vz_nominal, a_z)) +
+                settle;
+      } else {
+        t_min = std::max(dh / s_.speed_max, dz / s_.vz_nominal);
+      }
+    }
+    arrival_[i] = std::max(waypoints_[i].t, t_prev + t_min);
+    from_rest = dh + dz <= kMoveEps;  // after a hold the next move starts from rest
+    prev = waypoints_[i].position;
+    t_prev = arrival_[i];
+  }
+}
+
+int TrajectoryGenerator::waypointIndexAt(double t) const noexcept {
+  // Last waypoint whose time has come (−1: before the first). Binary search: waypoints sorted.
+  const auto it = std::upper_bound(waypoints_.begin(), waypoints_.end(), t,
+                                   [](double tt, const Waypoint& w) { return tt < w.t; });
+  return static_cast<int>(it - waypoints_.begin()) - 1;
+}
+
+Eigen::Vector3d TrajectoryGenerator::target(double t) const noexcept {
+  if (waypoints_.empty()) return anchor_;
+  const int i = waypointIndexAt(t);
+  if (i < 0) return anchored_ ? anchor_ : waypoints_.front().position;
+  return waypoints_[static_cast<std::size_t>(i)].position;
+}
+
+double TrajectoryGenerator::chooseStep(double t) const noexcept {
+  if (s_.step > 0.0) return s_.step;
+  const double tl = model::pendulumPeriod(vehicle_);
+  const double t_last = arrival_.empty() ? t : arrival_.back();
+  const double span = std::max(t_last - t, 0.0) + (s_.retime_settle + 2.0) * tl;
+  return std::clamp(span / s_.horizon, s_.step_min, s_.step_max);
+}
+
+void TrajectoryGenerator::fillProblem(double t, double dt) noexcept {
+  const int n = s_.horizon;
+  if (dt != current_dt_) {
+    discretizer_.discretize(dt, model_d_);
+    for (int k = 0; k < n; ++k) {
+      auto& st = qp_.stage[static_cast<std::size_t>(k)];
+      st.A = model_d_.A;
+      st.B = model_d_.B;
+      st.b = model_d_.c;
+    }
+    current_dt_ = dt;
+  }
+  const model::Input u_h = model::hoverInput(vehicle_);
+  // Stage costs: ½(x − x̄_k)ᵀQ(x − x̄_k) + ½(u − u_h)ᵀR(u − u_h); x̄_k = (target position, 0…).
+  int wi = waypointIndexAt(t);
+  for (int k = 0; k <= n; ++k) {
+    auto& st = qp_.stage[static_cast<std::size_t>(k)];
+    const double tk = t + k * dt;
+    while (wi + 1 < static_cast<int>(waypoints_.size()) &&
+           waypoints_[static_cast<std::size_t>(wi + 1)].t <= tk)
+      ++wi;
+    const Eigen::Vector3d p = wi < 0 ? anchor_ : waypoints_[static_cast<std::size_t>(wi)].position;
+    st.Q.setZero();
+    if (k < n) {
+      st.Q.diagonal() = s_.q_diag;
+      st.r.noalias() = -(s_.r_diag.asDiagonal() * u_h);
+    } else {
+      st.Q.diagonal() = s_.terminal_scale * s_.q_diag;
+      st.Q.diagonal().segment<5>(ix::VX).array() += s_.terminal_rate_weight;
+      st.Q.diagonal().segment<2>(ix::THETA).array() += s_.terminal_rate_weight;
+    }
+    st.q.setZero();
+    st.q.head<3>() = -(st.Q.diagonal().head<3>().asDiagonal() * p);
+  }
+  // Arrival costs ½·w_a·|p(x_k) − p_i|² at the knot nearest each (re-timed) arrival time.
+  if (s_.arrival_weight > 0.0) {
+    for (std::size_t i = 0; i < waypoints_.size(); ++i) {
+      const double s = (arrival_[i] - t) / dt;
+      if (!(s > 0.5) || s > n + 0.5) continue;  // already past, or beyond the horizon
+      const int k = std::clamp(static_cast<int>(std::lround(s)), 1, n);
+      auto& st = qp_.stage[static_cast<std::size_t>(k)];
+      st.Q.diagonal().head<3>().array() += s_.arrival_weight;
+      st.q.head<3>() -= s_.arrival_weight * waypoints_[i].position;
+    }
+  }
+}
+
+void TrajectoryGenerator::writeTrajectory(double t, double dt, double yaw0) noexcept {
+  const int n = s_.horizon;
+  traj_.t0 = t;
+  traj_.dt = dt;
+  traj_.count = n + 1;
+  double yaw = yaw0;
+  int wi = waypointIndexAt(t);
+  const double max_step = s_.yaw_rate_max * dt;
+  for (int k = 0; k <= n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    traj_.x[i] = sol_.x[i];
+    traj_.u[i] = sol_.u[std::min(i, static_cast<std::size_t>(n - 1))];
+    if (k > 0) {
+      const double tk = t + k * dt;
+      while (wi + 1 < static_cast<int>(waypoints_.size()) &&
+             waypoints_[static_cast<std::size_t>(wi + 1)].t <= tk)
+        ++wi;
+      const double goal = wi < 0 ? anchor_yaw_ : waypoints_[static_cast<std::size_t>(wi)].yaw;
+      yaw += std::clamp(wrapAngle(goal - yaw), -max_step, max_step);
+    }
+    traj_.yaw[i] = yaw;
+  }
+}
+
+PlanInfo TrajectoryGenerator::plan(double t, const model::State& x0, double yaw0) noexcept {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  PlanInfo info;
+  if (waypoints_.empty()) {
+    info.status = PlanStatus::NoWaypoints;
+    return info;
+  }
+  if (!std::isfinite(t) || !x0.allFinite()) {
+    info.status = PlanStatus::BadState;
+    return info;
+  }
+  // Heading to start from: given, else where the previous plan is now, else the first waypoint's.
+  if (!std::isfinite(yaw0)) {
+    model::State xs;
+    model::Input us;
+    if (!traj_.sample(t, xs, us, yaw0)) yaw0 = waypoints_.front().yaw;
+  }
+  if (!anchored_) {
+    anchor_ = x0.head<3>();
+    anchor_yaw_ = yaw0;
+    anchored_ = true;
+    retime_t_ = t;
+    retime(t);
+  }
+  for (std::size_t i = 0; i < waypoints_.size(); ++i) {
+    if (arrival_[i] > waypoints_[i].t + 1e-9) {
+      ++info.retimed;
+      info.max_delay = std::max(info.max_delay, arrival_[i] - waypoints_[i].t);
+    }
+  }
+  const double dt = chooseStep(t);
+  info.step = dt;
+  fillProblem(t, dt);
+  qp_.x0 = x0;
+
+  // Warm start: the previous plan shifted to t (same waypoints and step, not too old).
+  bool warm = false;
+  if (have_prev_ && dt == prev_dt_ && t >= prev_t0_) {
+    const long shift = std::lround((t - prev_t0_) / dt);
+    if (shift < s_.horizon) {
+      sol_ = sol_prev_;
+      for (long i = 0; i < shift; ++i) qp::shiftSolution(sol_);
+      sol_.x[0] = x0;
+      warm = true;
+    }
+  }
+  const qp::SolveInfo si = warm ? solver_.solveWarm(qp_, sol_) : solver_.solve(qp_, sol_);
+  info.warm_started = warm;
+  info.solver_status = si.status;
+  info.iterations = si.iterations;
+  info.solve_time = si.solve_time;
+  if (si.status != qp::SolveStatus::solved) {
+    info.status = PlanStatus::SolverFailed;
+    sol_ = sol_prev_;  // the working point is garbage now; keep the last good one
+  } else {
+    writeTrajectory(t, dt, yaw0);
+    sol_prev_ = sol_;
+    prev_t0_ = t;
+    prev_dt_ = dt;
+    have_prev_ = true;
+    info.status = PlanStatus::Ok;
+  }
+  info.plan_time = std::chrono::duration<double>(Clock::now() - start).count();
+  return info;
+}
+
+}  // namespace slung::control
