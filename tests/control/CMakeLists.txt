@@ -18,3 +18,15 @@ slung_add_gtest(mpc_controller_test
   SOURCES mpc_controller_test.cpp
   LIBS slung::control
   ALLOC_COUNTER)
+
+# The full controller (filter + generator + MPC) in closed loop on the nonlinear model.
+slung_add_gtest(mpc_slung_controller_test
+  SOURCES mpc_slung_controller_test.cpp
+  LIBS slung::control
+  ALLOC_COUNTER)
+
+# Sway-free trajectory generator and its planner wrapper (threaded + deterministic modes).
+slung_add_gtest(trajectory_generator_test
+  SOURCES trajectory_generator_test.cpp
+  LIBS slung::control
+  ALLOC_COUNTER)

@@ -1,0 +1,99 @@
+#pragma once
+// The full slung-load controller (thesis Fig. 5.1): swing estimator (Kalman filter with force
+// disturbance) → trajectory generator (run beside the loop by a Planner) → tracking MPC, behind
+// the Controller interface, at 100 Hz.
+//
+// Every tick (update):
+//  1. fuse the tick's attitude and position into the filter (rejected samples → BadMeasurement,
+//     the filter's prediction is used);
+//  2. x̂ = filter state (or, in ground-truth mode, the simulator's true state; see
+//     mpc_ground_truth.hpp), d̂ = filter's disturbanceTerm() (the force estimate as ẋ term);
+//  3. the planner is given (t, x̂) and returns the plan to track; before the first plan the MPC
+//     holds the position where the filter became ready (heading: the measured one);
+//  4. the MPC solves (fallbacks inside it) and the command goes to the flight controller and,
+//     converted to world-aligned tilt, back into the filter as the input held from now on.
+// Output::status is the MPC's when it fell back, else BadMeasurement when a sample was
+// rejected, else Ok; NotInitialised (level hover thrust) until the filter has a position and an
+// attitude.
+//
+// Setup (constructor, setWaypoints) allocates; update() allocates nothing in synchronous planner
+// mode and in threaded mode (the worker allocates nothing either), and never throws.
+#include "slung/control/controller.hpp"
+#include "slung/control/mpc_controller.hpp"
+#include "slung/control/mpc_ground_truth.hpp"
+#include "slung/control/mpc_settings.hpp"
+#include "slung/control/reference_trajectory.hpp"
+#include "slung/control/trajectory_generator.hpp"
+#include "slung/control/trajectory_planner.hpp"
+#include "slung/estimation/estimator_settings.hpp"
+#include "slung/estimation/swing_estimator.hpp"
+
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace slung::control {
+
+struct SlungControllerSettings {
+  MpcSettings mpc;
+  TrajectoryGeneratorSettings generator;
+  /// Threaded for a deployment; the simulator uses Synchronous (same seed → same log).
+  PlannerSettings planner;
+  estimation::EstimatorSettings estimator;
+  /// Fly on the true state handed over through GroundTruthInput (thesis 6.4) instead of x̂.
+  bool use_ground_truth = false;
+};
+
+/// Diagnostics of the last tick (for logs, metrics and tests).
+struct SlungTickInfo {
+  MpcOutput mpc;
+  model::State x_used = model::State::Zero();  ///< state the MPC was given (model coordinates)
+  model::State disturbance = model::State::Zero();
+  bool has_plan = false;  ///< the generator's plan was tracked (else the hold reference)
+  bool measurement_rejected = false;
+};
+
+class SlungController final : public Controller, public GroundTruthInput {
+ public:
+  /// Throws std::invalid_argument / model::InvalidParameters / InvalidEstimatorSettings with a
+  /// message naming the bad field.
+  SlungController(const model::VehicleParams& vehicle, const SlungControllerSettings& settings = {});
+
+  /// Checked at once (TrajectoryGenerator::checkWaypoints: finite, increasing, not in the past);
+  /// false with lastError() when rejected, the old waypoints kept.
+  bool setWaypoints(std::span<const Waypoint> waypoints) override;
+  const std::string& lastError() const { return planner_.lastError(); }
+  Output update(const Measurement& m) noexcept override;
+  std::string_view name() const override { return "mpc"; }
+
+  bool wantsGroundTruth() const noexcept override { return settings_.use_ground_truth; }
+  void setGroundTruth(double t, const model::StateYaw& x) noexcept override;
+
+  /// Weights and limits while running (thesis 6.6): validated now, applied at the next tick.
+  bool setMpcTuning(const MpcTuning& t, std::string* why = nullptr) noexcept {
+    return mpc_.setTuning(t, why);
+  }
+
+  const SlungTickInfo& lastTick() const noexcept { return info_; }
+  const MpcController& mpc() const noexcept { return mpc_; }
+  MpcController& mpc() noexcept { return mpc_; }
+  const estimation::SwingEstimator& estimator() const noexcept { return estimator_; }
+  const Planner& planner() const noexcept { return planner_; }
+  const SlungControllerSettings& settings() const noexcept { return settings_; }
+
+ private:
+  model::VehicleParams vehicle_;
+  SlungControllerSettings settings_;
+  estimation::SwingEstimator estimator_;
+  Planner planner_;
+  MpcController mpc_;
+  ReferenceTrajectory hold_;  ///< 2-knot position hold until the first plan
+  bool hold_set_ = false;
+  double t_last_ = 0.0;
+  bool truth_fresh_ = false;
+  model::State truth_ = model::State::Zero();
+  double truth_yaw_ = 0.0;
+  SlungTickInfo info_;
+};
+
+}  // namespace slung::control

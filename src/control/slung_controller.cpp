@@ -1,0 +1,109 @@
+#include "slung/control/slung_controller.hpp"
+
+#include "slung/estimation/heading.hpp"
+#include "slung/model/helpers.hpp"
+
+#include <cmath>
+
+namespace slung::control {
+namespace {
+
+namespace ix = model::ix;
+
+PlannerSettings plannerFor(const SlungControllerSettings& s) { return s.planner; }
+
+}  // namespace
+
+SlungController::SlungController(const model::VehicleParams& vehicle,
+                                 const SlungControllerSettings& settings)
+    : vehicle_(vehicle),
+      settings_(settings),
+      estimator_(vehicle, settings.estimator),
+      planner_(vehicle, settings.generator, plannerFor(settings)),
+      mpc_(vehicle, settings.mpc) {
+  hold_.reserve(2);
+  hold_.dt = 1.0;
+}
+
+bool SlungController::setWaypoints(std::span<const Waypoint> waypoints) {
+  return planner_.setWaypoints(waypoints, t_last_);
+}
+
+void SlungController::setGroundTruth(double t, const model::StateYaw& x) noexcept {
+  (void)t;
+  truth_ = x.head<ix::N>();
+  truth_yaw_ = x(ix::PSI);
+  const Eigen::Vector2d tw = estimation::worldTiltFromBody(x(ix::PHI), x(ix::THETA), truth_yaw_);
+  truth_(ix::THETA) = tw(0);
+  truth_(ix::PHI) = tw(1);
+  truth_fresh_ = truth_.allFinite() && std::isfinite(truth_yaw_);
+}
+
+Output SlungController::update(const Measurement& m) noexcept {
+  using estimation::EstimatorStatus;
+  Output out;
+  info_.measurement_rejected = false;
+  // Attitude first: it sets the heading the filter converts tilt with.
+  if (m.attitude_valid) {
+    const EstimatorStatus s =
+        estimator_.updateAttitude(m.t, m.attitude(0), m.attitude(1), m.attitude(2));
+    info_.measurement_rejected |= !estimation::accepted(s) && s != EstimatorStatus::RepeatedTimestamp;
+  }
+  if (m.position_valid) {
+    const EstimatorStatus s = estimator_.updatePosition(m.t, m.position);
+    info_.measurement_rejected |= !estimation::accepted(s) && s != EstimatorStatus::RepeatedTimestamp;
+  }
+  const double t = std::isfinite(m.t) && m.t >= t_last_ ? m.t : t_last_;
+  estimator_.predict(t);  // brings x̂ to now when this tick carried no sample
+  t_last_ = t;
+
+  const bool truth = settings_.use_ground_truth && truth_fresh_;
+  truth_fresh_ = false;
+  if (!truth && !estimator_.ready()) {
+    out.command.thrust = vehicle_.hoverThrust();  // level hover until the filter is ready
+    out.command.yaw = m.attitude_valid && std::isfinite(m.attitude(2)) ? m.attitude(2) : 0.0;
+    out.status = Status::NotInitialised;
+    return out;
+  }
+  MpcInput in;
+  in.t = t;
+  in.x = truth ? truth_ : estimator_.state();
+  in.yaw = truth ? truth_yaw_ : estimator_.yaw();
+  in.disturbance = estimator_.ready() ? estimator_.disturbanceTerm() : model::State::Zero();
+
+  const ReferenceTrajectory& plan = planner_.update(t, in.x);
+  info_.has_plan = !plan.empty();
+  if (!info_.has_plan) {
+    if (!hold_set_ && in.x.allFinite() && std::isfinite(in.yaw)) {
+      hold_.count = 2;
+      hold_.t0 = t;
+      for (int k = 0; k < 2; ++k) {
+        hold_.x[k].setZero();
+        hold_.x[k].head<3>() = in.x.head<3>();
+        hold_.u[k] = model::hoverInput(vehicle_);
+        hold_.yaw[k] = in.yaw;
+      }
+      hold_set_ = true;
+    }
+    in.reference = &hold_;
+  } else {
+    in.reference = &plan;
+  }
+  info_.x_used = in.x;
+  info_.disturbance = in.disturbance;
+  info_.mpc = mpc_.update(in);
+  const MpcOutput& r = info_.mpc;
+  out.command = r.command;
+  out.status = r.status;
+  if (out.status == Status::Ok && info_.measurement_rejected) out.status = Status::BadMeasurement;
+  out.reference_position = r.x_ref.head<3>();
+  out.solve_time_us = r.solve_time_us;
+  if (estimator_.ready()) out.payload_angles_estimate = estimator_.payloadAngles();
+  // The command is what the flight controller holds from t on: world-aligned tilt for the filter.
+  const Eigen::Vector2d tw =
+      estimation::worldTiltFromBody(out.command.roll, out.command.pitch, out.command.yaw);
+  estimator_.predict(t, model::Input(tw(0), tw(1), out.command.thrust));
+  return out;
+}
+
+}  // namespace slung::control

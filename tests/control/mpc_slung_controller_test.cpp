@@ -1,0 +1,152 @@
+// SlungController (filter + generator + MPC) in closed loop on the nonlinear model, fed only the
+// UAV's position and attitude; waypoint validation; ground-truth mode; no allocation per tick.
+#include "slung/control/slung_controller.hpp"
+
+#include "alloc_counter.hpp"
+
+#include "slung/model/dynamics.hpp"
+#include "slung/model/helpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace slung::control {
+namespace {
+
+namespace ix = model::ix;
+
+SlungControllerSettings simSettings(bool truth = false) {
+  SlungControllerSettings s;
+  s.planner.mode = PlannerMode::Synchronous;
+  s.mpc.horizon = 40;  // fast test; the rule gives T_d ≈ 125 ms
+  s.mpc.time_limit = 1.0;
+  s.generator.horizon = 150;
+  s.use_ground_truth = truth;
+  return s;
+}
+
+struct FlightLog {
+  model::StateYaw x = model::StateYaw::Zero();
+  double swing_peak = 0.0, swing_late = 0.0, est_err_late = 0.0;
+  int nonfinite = 0, not_ok = 0;
+};
+
+/// Flies the nonlinear plant (RK4, 2 ms) with the controller at 100 Hz for `duration` seconds.
+FlightLog fly(SlungController& c, const model::VehicleParams& v, model::StateYaw x, double duration,
+        double late_from) {
+  const model::Dynamics plant(v);
+  FlightLog r;
+  const int n = static_cast<int>(std::lround(duration / 0.01));
+  for (int i = 0; i < n; ++i) {
+    const double t = 0.01 * i;
+    if (c.wantsGroundTruth()) c.setGroundTruth(t, x);
+    Measurement m;
+    m.t = t;
+    m.position = x.head<3>();
+    m.attitude = Eigen::Vector3d(x(ix::PHI), x(ix::THETA), x(ix::PSI));
+    const Output o = c.update(m);
+    const Command& cmd = o.command;
+    if (!(std::isfinite(cmd.roll) && std::isfinite(cmd.pitch) && std::isfinite(cmd.thrust) &&
+          std::isfinite(cmd.yaw)))
+      ++r.nonfinite;
+    if (i > 0 && o.status != Status::Ok) ++r.not_ok;
+    const model::InputYaw u(cmd.pitch, cmd.roll, cmd.thrust, cmd.yaw);
+    for (int j = 0; j < 5; ++j) plant.step(x, u, 0.002);
+    const double sw = model::swing(x(ix::PHI_L), x(ix::THETA_L));
+    r.swing_peak = std::max(r.swing_peak, sw);
+    if (t >= late_from) {
+      r.swing_late = std::max(r.swing_late, sw);
+      const Eigen::Vector2d e = c.estimator().payloadAngles() -
+                                Eigen::Vector2d(x(ix::PHI_L), x(ix::THETA_L));
+      r.est_err_late = std::max(r.est_err_late, e.norm());
+    }
+  }
+  r.x = x;
+  return r;
+}
+
+TEST(SlungController, StepWithFilterAndGeneratorReachesTargetSwingDamped) {
+  const model::VehicleParams v;
+  SlungController c(v, simSettings());
+  const std::vector<Waypoint> wps = {{1.0, Eigen::Vector3d(4, -2, 2), 0.5}};
+  ASSERT_TRUE(c.setWaypoints(wps)) << c.lastError();
+  model::StateYaw x = model::StateYaw::Zero();
+  x(ix::Z) = 2.0;
+  const FlightLog r = fly(c, v, x, 14.0, 11.0);
+  EXPECT_EQ(r.nonfinite, 0);
+  EXPECT_EQ(r.not_ok, 0);
+  EXPECT_LT((r.x.head<3>() - Eigen::Vector3d(4, -2, 2)).norm(), 0.05);
+  EXPECT_NEAR(r.x(ix::PSI), 0.5, 0.01);
+  EXPECT_GT(r.swing_peak, 0.01);
+  EXPECT_LT(r.swing_late, 0.01);
+  EXPECT_LT(r.est_err_late, 0.01);
+  EXPECT_TRUE(c.lastTick().has_plan);
+}
+
+TEST(SlungController, GroundTruthModeFliesOnTheTruth) {
+  const model::VehicleParams v;
+  SlungController c(v, simSettings(true));
+  ASSERT_TRUE(c.wantsGroundTruth());
+  const std::vector<Waypoint> wps = {{0.5, Eigen::Vector3d(-3, 1, 1), 0.0}};
+  ASSERT_TRUE(c.setWaypoints(wps));
+  model::StateYaw x = model::StateYaw::Zero();
+  x(ix::Z) = 1.0;
+  x(ix::DTHETA_L) = 0.5;  // the load already swings
+  const FlightLog r = fly(c, v, x, 12.0, 10.0);
+  EXPECT_EQ(r.nonfinite, 0);
+  EXPECT_LT((r.x.head<3>() - Eigen::Vector3d(-3, 1, 1)).norm(), 0.05);
+  EXPECT_LT(r.swing_late, 0.01);
+  // The state the MPC got is the truth (world-aligned tilt at ψ = 0 equals the body tilt).
+  EXPECT_NEAR(c.lastTick().x_used(ix::THETA_L), r.x(ix::THETA_L), 0.05);
+}
+
+TEST(SlungController, BadWaypointsRejectedWithReason) {
+  const model::VehicleParams v;
+  SlungController c(v, simSettings());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<Waypoint> with_nan = {{1.0, Eigen::Vector3d(nan, 0, 1), 0.0}};
+  EXPECT_FALSE(c.setWaypoints(with_nan));
+  EXPECT_FALSE(c.lastError().empty());
+  const std::vector<Waypoint> backwards = {{2.0, Eigen::Vector3d(1, 0, 1), 0.0},
+                                           {1.0, Eigen::Vector3d(2, 0, 1), 0.0}};
+  EXPECT_FALSE(c.setWaypoints(backwards));
+  EXPECT_FALSE(c.lastError().empty());
+  // Still flies (holds) after the rejections, and an unreachable waypoint is re-timed, not fatal.
+  const std::vector<Waypoint> far = {{0.2, Eigen::Vector3d(30, 0, 1), 0.0}};
+  EXPECT_TRUE(c.setWaypoints(far)) << c.lastError();
+  model::StateYaw x = model::StateYaw::Zero();
+  x(ix::Z) = 1.0;
+  const FlightLog r = fly(c, v, x, 2.0, 1.0);
+  EXPECT_EQ(r.nonfinite, 0);
+  EXPECT_GT(r.x(ix::X), 0.05);  // on its way
+}
+
+TEST(SlungController, TickAllocatesNothingAndBadMeasurementIsReported) {
+  const model::VehicleParams v;
+  SlungController c(v, simSettings());
+  const std::vector<Waypoint> wps = {{0.5, Eigen::Vector3d(1, 0, 1), 0.0}};
+  ASSERT_TRUE(c.setWaypoints(wps));
+  Measurement m;
+  m.position = Eigen::Vector3d(0, 0, 1);
+  for (int i = 0; i < 5; ++i) {
+    m.t = 0.01 * i;
+    c.update(m);
+  }
+  test::AllocationScope scope;
+  Status st = Status::Ok;
+  for (int i = 5; i < 60; ++i) {  // the plan is computed inside (synchronous mode)
+    m.t = 0.01 * i;
+    if (i == 40) m.position(0) = std::numeric_limits<double>::quiet_NaN();
+    if (i == 41) m.position(0) = 0.0;
+    const Output o = c.update(m);
+    if (i == 40) st = o.status;
+  }
+  EXPECT_EQ(scope.count(), 0u);
+  EXPECT_EQ(st, Status::BadMeasurement);
+}
+
+}  // namespace
+}  // namespace slung::control
