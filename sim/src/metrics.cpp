@@ -30,7 +30,8 @@ Stats stats(const std::vector<double>& v) {
 }  // namespace
 
 Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& reference,
-                       double cable_length, double wall_time, const SettleCriterion& c) {
+                       const Eigen::Vector3d& start, double cable_length, double wall_time,
+                       const SettleCriterion& c) {
   Metrics m;
   m.wall_time = wall_time;
   if (log.empty()) return m;
@@ -40,7 +41,8 @@ Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& referenc
   m.min_altitude = std::numeric_limits<double>::infinity();
   const double t_change = reference.lastChangeTime();
   const Eigen::Vector3d p1 = reference.finalTarget();
-  const Eigen::Vector3d move = p1 - reference.previousTarget();
+  const bool single = reference.kind() == Reference::Kind::Waypoints && reference.waypoints().size() == 1;
+  const Eigen::Vector3d move = p1 - (single ? start : reference.previousTarget());
   const bool has_move = move.norm() > 1e-9;
   const Eigen::Vector3d u = has_move ? Eigen::Vector3d(move.normalized()) : Eigen::Vector3d::Zero();
   std::optional<double> settled_since;

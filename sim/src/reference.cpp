@@ -28,6 +28,11 @@ Reference Reference::fromWaypoints(std::vector<control::Waypoint> waypoints) {
   return r;
 }
 
+Reference Reference::step(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double time, double yaw) {
+  if (time <= 0.0) return fromWaypoints({{0.0, to, yaw}});
+  return fromWaypoints({{0.0, from, yaw}, {time, from, yaw}, {time + kStepRise, to, yaw}});
+}
+
 Reference Reference::fromFigure8(const Figure8& f) {
   if (!(f.period > 0.0) || f.laps < 1 || !(f.sample_interval > 0.0) || !(f.start >= 0.0) ||
       !f.centre.allFinite() || !std::isfinite(f.amplitude_x) || !std::isfinite(f.amplitude_y)) {
@@ -57,10 +62,15 @@ Eigen::Vector3d Reference::target(double t) const {
     return f.centre + Eigen::Vector3d(f.amplitude_x * std::sin(w * tau),
                                       f.amplitude_y * std::sin(2.0 * w * tau), 0.0);
   }
-  // Held at the latest waypoint whose time has come; before the first, the first.
+  // Linear in time from one waypoint to the next (arrive at p_i at t_i); the first before it
+  // starts, the last after it ends.
+  if (t <= waypoints_.front().t) return waypoints_.front().position;
+  if (t >= waypoints_.back().t) return waypoints_.back().position;
   std::size_t i = 0;
-  while (i + 1 < waypoints_.size() && waypoints_[i + 1].t <= t) ++i;
-  return waypoints_[i].position;
+  while (waypoints_[i + 1].t <= t) ++i;
+  const auto& a = waypoints_[i];
+  const auto& b = waypoints_[i + 1];
+  return a.position + (b.position - a.position) * ((t - a.t) / (b.t - a.t));
 }
 
 double Reference::yaw(double t) const {

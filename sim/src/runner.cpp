@@ -1,5 +1,7 @@
 #include "slung/sim/runner.hpp"
 
+#include "slung/control/mpc_ground_truth.hpp"
+
 #include "slung/sim/disturbances.hpp"
 #include "slung/sim/inner_loop.hpp"
 #include "slung/sim/sensors.hpp"
@@ -28,6 +30,15 @@ void fillTruth(LogRow& row, const TruthState& s) {
   row.rotor2 = s.rotor_thrust[2]; row.rotor3 = s.rotor_thrust[3];
 }
 
+/// The true state in the controller's 13-state layout (state.hpp + ψ, body Euler tilt).
+model::StateYaw truthAsState(const TruthState& s) {
+  model::StateYaw x;
+  x << s.uav_position, s.payload_angles.x(), s.payload_angles.y(), s.uav_velocity,
+      s.payload_angle_rates.x(), s.payload_angle_rates.y(), s.uav_attitude.y(), s.uav_attitude.x(),
+      s.uav_attitude.z();
+  return x;
+}
+
 }  // namespace
 
 Result runScenario(const Scenario& scenario, control::Controller& controller,
@@ -44,6 +55,9 @@ Result runScenario(const Scenario& scenario, control::Controller& controller,
   Sensors sensors(scenario.sensors, scenario.seed);
   Wind wind(scenario.wind, scenario.seed * 0x9E3779B97F4A7C15ULL + 3);
 
+  // A controller may ask for the true state (control/mpc_ground_truth.hpp, thesis 6.4 runs).
+  auto* truth_input = dynamic_cast<control::GroundTruthInput*>(&controller);
+  if (truth_input != nullptr && !truth_input->wantsGroundTruth()) truth_input = nullptr;
   result.waypoints_accepted = controller.setWaypoints(scenario.reference.waypoints());
 
   const double dt = scenario.plant.timestep;
@@ -70,6 +84,7 @@ Result runScenario(const Scenario& scenario, control::Controller& controller,
 
     if (k % ctrl_every == 0) {
       const control::Measurement m = sensors.measure(t);
+      if (truth_input != nullptr) truth_input->setGroundTruth(t, truthAsState(truth));
       out = controller.update(m);
       command = out.command;
       LogRow row;
@@ -115,7 +130,7 @@ Result runScenario(const Scenario& scenario, control::Controller& controller,
   result.physics_warnings = plant.warningCount();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  result.metrics = computeMetrics(result.log, scenario.reference, scenario.plant.cable_length, wall);
+  result.metrics = computeMetrics(result.log, scenario.reference, start, scenario.plant.cable_length, wall);
   return result;
 }
 

@@ -33,9 +33,11 @@ struct Metrics {
   double real_time_factor = 0;  ///< sim_time / wall_time
 };
 
-/// Computes the metrics of a log; cable_length [m] gives the payload's hanging point.
+/// Computes the metrics of a log; cable_length [m] gives the payload's hanging point; `start`
+/// [m] is where the vehicle started (the move's origin when the reference has one waypoint).
 Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& reference,
-                       double cable_length, double wall_time, const SettleCriterion& c = {});
+                       const Eigen::Vector3d& start, double cable_length, double wall_time,
+                       const SettleCriterion& c = {});
 
 /// metrics.json: exactly the keys of Metrics, settle_time null when never.
 std::string metricsJson(const Metrics& m);

@@ -24,9 +24,13 @@ class Reference {
  public:
   enum class Kind { Waypoints, Figure8 };
 
-  /// Waypoints with arrival times, strictly increasing, at least one; the target is held at
-  /// the latest waypoint whose time has come (a step reference). Throws std::invalid_argument.
+  /// Waypoints with arrival times, strictly increasing, at least one; the target moves linearly
+  /// in time from one to the next and holds the last. Throws std::invalid_argument.
   static Reference fromWaypoints(std::vector<control::Waypoint> waypoints);
+  /// A step: hold `from` until `time`, then the target is `to` (jumping within kStepRise).
+  /// time = 0: one waypoint `to` (no preview; the vehicle is expected to start at `from`).
+  static Reference step(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double time, double yaw = 0.0);
+  static constexpr double kStepRise = 0.01;  ///< [s]
   /// The figure-8; after the last lap the target holds the centre. Throws std::invalid_argument.
   static Reference fromFigure8(const Figure8& f);
 

@@ -1,0 +1,96 @@
+// `slung sim [SCENARIO] [--out DIR] [--render]`: runs a scenario on the MuJoCo plant and writes
+// DIR/log.csv, DIR/metrics.json and PNG plots; prints the metrics table. With no arguments at
+// all, `slung` runs this on the default scenario (the figure-8).
+#include "command.hpp"
+
+#include "slung/sim/controller_factory.hpp"
+#include "slung/sim/outputs.hpp"
+#include "slung/sim/render.hpp"
+#include "slung/sim/runner.hpp"
+#include "slung/sim/scenario_yaml.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace {
+
+struct SimOptions {
+  std::string scenario;
+  std::string out;
+  bool render = false;
+  double render_every = 1.0;
+  bool plots = true;
+};
+
+// Path of this executable (to find scenarios/ and scripts/ of an installed or built tree).
+std::string selfExe() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : p.string();
+}
+
+int runSim(const SimOptions& opt) {
+  namespace fs = std::filesystem;
+  std::string path = opt.scenario;
+  if (path.empty()) {
+    path = slung::sim::findDefaultScenario(selfExe());
+    if (path.empty()) throw std::runtime_error("no scenario given and scenarios/figure8.yaml was not found");
+  }
+  const slung::sim::ScenarioFile file = slung::sim::loadScenario(path);
+  const slung::sim::Scenario& s = file.scenario;
+  const std::string out = opt.out.empty() ? (fs::path("out") / s.name).string() : opt.out;
+  auto controller = slung::sim::makeController(s.controller, {s.vehicle, file.vehicle_file});
+
+  std::cout << "slung sim: " << s.name << " (" << path << "), controller " << controller->name()
+            << ", " << s.duration << " s simulated\n";
+  slung::sim::RunOptions run;
+  if (s.duration >= 20.0) run.progress = &std::cerr;  // long runs show progress
+  std::unique_ptr<slung::sim::OffscreenRenderer> renderer;
+  int frame = 0;
+  if (opt.render) {
+    fs::create_directories(fs::path(out) / "frames");
+    run.frame_interval = opt.render_every;
+    run.on_frame = [&](const slung::sim::Plant& plant) {
+      if (!renderer) renderer = std::make_unique<slung::sim::OffscreenRenderer>(plant);
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%04d.png", frame++);
+      renderer->renderPng(plant, (fs::path(out) / "frames" / name).string());
+    };
+  }
+  const slung::sim::Result result = slung::sim::runScenario(s, *controller, run);
+  slung::sim::writeRunFiles(out, result);
+  if (opt.plots) {
+    const std::string why = slung::sim::makePlots(out, s.name + " (" + result.controller + ")",
+                                                  selfExe());
+    if (!why.empty()) std::cerr << "slung sim: warning: no plots: " << why << "\n";
+  }
+  slung::sim::printMetricsTable(std::cout, result.metrics, "metrics (" + s.name + ", " + result.controller + "):");
+  if (!result.waypoints_accepted) std::cerr << "slung sim: warning: the controller rejected the waypoints\n";
+  if (result.physics_warnings > 0) {
+    std::cerr << "slung sim: warning: MuJoCo reported " << result.physics_warnings << " warnings\n";
+  }
+  std::cout << "wrote " << out << "/log.csv, metrics.json" << (opt.plots ? ", plots" : "")
+            << (opt.render ? ", frames/" : "") << "\n";
+  return result.metrics.nan_commands > 0 ? 2 : 0;
+}
+
+const bool registered = slung::app::registerCommand(
+    {"sim", "Run a scenario on the MuJoCo plant (default: the figure-8)",
+     [](CLI::App& sub) -> slung::app::RunFn {
+       auto opt = std::make_shared<SimOptions>();
+       sub.add_option("scenario", opt->scenario, "scenario file (default: scenarios/figure8.yaml)");
+       sub.add_option("--out", opt->out, "output folder (default: out/<scenario name>)");
+       sub.add_flag("--render", opt->render, "write frames of the scene (MuJoCo offscreen, OSMesa) to DIR/frames/");
+       sub.add_option("--render-every", opt->render_every, "simulated seconds between frames (default 1)")
+           ->check(CLI::Range(0.01, 3600.0));
+       sub.add_flag("!--no-plots", opt->plots, "skip the PNG plots");
+       return [opt] { return runSim(*opt); };
+     },
+     10});
+
+}  // namespace

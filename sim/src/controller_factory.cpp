@@ -1,0 +1,65 @@
+#include "slung/sim/controller_factory.hpp"
+
+#include "slung/control/se3_controller.hpp"
+#include "slung/control/slung_controller.hpp"
+
+#include <stdexcept>
+
+namespace slung::sim {
+
+namespace {
+control::SlungControllerSettings mpcSimSettings(bool truth, bool use_disturbance) {
+  control::SlungControllerSettings s;
+  s.planner.mode = control::PlannerMode::Synchronous;
+  s.mpc.time_limit = 1.0;
+  s.mpc.use_disturbance = use_disturbance;
+  s.use_ground_truth = truth;
+  return s;
+}
+}  // namespace
+
+const std::vector<ControllerEntry>& controllerTable() {
+  // One entry per controller (see controller_factory.hpp for how to add one).
+  static const std::vector<ControllerEntry> table = {
+      {"se3", "geometric SE(3) baseline with a payload-unaware shaped reference (thesis 6.5.2)",
+       [](const ControllerContext& c) -> std::unique_ptr<control::Controller> {
+         return std::make_unique<control::Se3Controller>(c.vehicle, control::Se3Params{});
+       }},
+      // MPC stack (added by the mpc engineer): synchronous planner and a generous QP time budget
+      // so that a run depends on the seed only, never on the machine's load.
+      {"mpc", "MPC stack: Kalman filter + sway-free generator + tracking MPC (offset-free)",
+       [](const ControllerContext& c) -> std::unique_ptr<control::Controller> {
+         return std::make_unique<control::SlungController>(c.vehicle, mpcSimSettings(false, true));
+       }},
+      {"mpc_truth", "MPC stack flying on the simulator's true state (thesis 6.4)",
+       [](const ControllerContext& c) -> std::unique_ptr<control::Controller> {
+         return std::make_unique<control::SlungController>(c.vehicle, mpcSimSettings(true, true));
+       }},
+      {"mpc_no_dhat", "MPC stack without the disturbance estimate in the prediction",
+       [](const ControllerContext& c) -> std::unique_ptr<control::Controller> {
+         return std::make_unique<control::SlungController>(c.vehicle, mpcSimSettings(false, false));
+       }},
+  };
+  return table;
+}
+
+std::vector<std::string> controllerNames() {
+  std::vector<std::string> names;
+  for (const auto& e : controllerTable()) names.emplace_back(e.name);
+  return names;
+}
+
+std::string controllerNameList() {
+  std::string s;
+  for (const auto& e : controllerTable()) s += (s.empty() ? "" : ", ") + std::string(e.name);
+  return s;
+}
+
+std::unique_ptr<control::Controller> makeController(std::string_view name, const ControllerContext& context) {
+  for (const auto& e : controllerTable()) {
+    if (e.name == name) return e.make(context);
+  }
+  throw std::invalid_argument("unknown controller '" + std::string(name) + "': known are " + controllerNameList());
+}
+
+}  // namespace slung::sim

@@ -1,0 +1,111 @@
+// Scenario files: the shipped ones load, bad ones are rejected with file, line, key, value and
+// what is allowed; the controller factory knows the baseline.
+#include "slung/io/yaml_reader.hpp"
+#include "slung/sim/controller_factory.hpp"
+#include "slung/sim/scenario_yaml.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace slung::sim {
+namespace {
+
+using ::testing::HasSubstr;
+const std::string kScenarios = std::string(SLUNG_SOURCE_DIR) + "/scenarios";
+
+std::string errorOf(const std::string& text) {
+  try {
+    parseScenario(text, "bad.yaml", kScenarios);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(Scenario, ShippedScenariosLoad) {
+  for (const char* name : {"figure8", "hover_impulse", "forward_step", "step_30m", "long_cable_step"}) {
+    SCOPED_TRACE(name);
+    const ScenarioFile f = loadScenario(kScenarios + "/" + name + ".yaml");
+    EXPECT_EQ(f.scenario.name, name);
+    EXPECT_EQ(f.scenario.controller, "se3");
+    EXPECT_NO_THROW(f.scenario.validate());
+  }
+  const ScenarioFile f8 = loadScenario(kScenarios + "/figure8.yaml");
+  // The fixed figure-8: x = 10·sin(2πt/20), y = 5·sin(4πt/20) at constant height.
+  EXPECT_NEAR(f8.scenario.reference.target(5.0).x(), 10.0, 1e-12);
+  EXPECT_NEAR(f8.scenario.reference.target(2.5).y(), 5.0, 1e-12);
+  EXPECT_NEAR(f8.scenario.reference.target(13.0).z(), 2.0, 1e-12);
+  EXPECT_DOUBLE_EQ(f8.scenario.reference.lastChangeTime(), 40.0);
+  const ScenarioFile lc = loadScenario(kScenarios + "/long_cable_step.yaml");
+  EXPECT_DOUBLE_EQ(lc.scenario.plant.cable_length, 2.5);
+  EXPECT_DOUBLE_EQ(lc.scenario.vehicle.cable_length, 2.5);
+  ASSERT_TRUE(lc.scenario.initial_position.has_value());  // no preview: starts at `from`
+  EXPECT_EQ(lc.scenario.reference.waypoints().size(), 1u);
+}
+
+TEST(Scenario, BadValueNamesFileLineKeyValueAndRange) {
+  const std::string e = errorOf("vehicle: ../config/f450.yaml\nduration: -5\nreference: {type: figure8}\n");
+  EXPECT_THAT(e, HasSubstr("bad.yaml:2"));
+  EXPECT_THAT(e, HasSubstr("duration"));
+  EXPECT_THAT(e, HasSubstr("-5"));
+  EXPECT_THAT(e, HasSubstr("(0, 3600] s"));
+}
+
+TEST(Scenario, UnknownKeysTypesAndNamesAreRejected) {
+  EXPECT_THAT(errorOf("vehicle: ../config/f450.yaml\nreference: {type: figure8}\nwind: 3\n"),
+              HasSubstr("unknown key"));
+  EXPECT_THAT(errorOf("vehicle: ../config/f450.yaml\nreference: {type: circle}\n"),
+              HasSubstr("allowed are figure8, step, waypoints"));
+  EXPECT_THAT(errorOf("vehicle: ../config/f450.yaml\ncontroller: pid\nreference: {type: figure8}\n"),
+              HasSubstr("'pid' is not a controller: allowed are se3"));
+  EXPECT_THAT(errorOf("vehicle: ../config/f450.yaml\nreference: {type: step, to: [1, 2]}\n"),
+              HasSubstr("expected 3 numbers"));
+  EXPECT_THAT(errorOf("vehicle: nowhere.yaml\nreference: {type: figure8}\n"), HasSubstr("does not exist"));
+  EXPECT_THAT(errorOf("vehicle: ../config/f450.yaml\nreference:\n  type: waypoints\n  points:\n"
+                      "    - {t: 2, position: [0, 0, 2]}\n    - {t: 1, position: [1, 0, 2]}\n"),
+              HasSubstr("times must increase strictly"));
+  EXPECT_THAT(errorOf("vehicle: ../config/f450.yaml\nreference: {type: figure8}\n"
+                      "inner_loop: {rate: 300}\n"),
+              HasSubstr("divisor"));
+  EXPECT_THAT(errorOf("vehicle: ../config/f450.yaml\nreference: {type: figure8}\n"
+                      "disturbances: {forces: [{type: impulse, time: 1}]}\n"),
+              HasSubstr("impulse: is required"));
+  EXPECT_THAT(errorOf("reference: {type: figure8}\npayload_mass: heavy\n"), HasSubstr("expected a number"));
+}
+
+TEST(Scenario, ParsesDisturbancesAndSensors) {
+  const ScenarioFile f = parseScenario(
+      "vehicle: ../config/f450.yaml\nreference: {type: step, from: [0, 0, 2], to: [5, 0, 2], time: 1}\n"
+      "disturbances:\n  wind: {mean: [1, 0, 0], gust_std: [0.5, 0.5, 0.1], gust_time_constant: 3}\n"
+      "  forces:\n    - {type: impulse, time: 2, impulse: [0.5, 0, 0], duration: 0.05}\n"
+      "    - {type: step, target: uav, time: 3, force: [0, 1, 0], duration: 2}\n"
+      "sensors:\n  position: {rate: 20, noise_std: 0.02, latency: 0.1, outages: [{from: 4, to: 5}]}\n"
+      "  attitude: {offset: [0.01, -0.02, 0]}\n",
+      "ok.yaml", kScenarios);
+  const Scenario& s = f.scenario;
+  EXPECT_DOUBLE_EQ(s.wind.mean.x(), 1.0);
+  EXPECT_DOUBLE_EQ(s.wind.gust_time_constant, 3.0);
+  ASSERT_EQ(s.forces.size(), 2u);
+  EXPECT_EQ(s.forces[1].target, ScriptedForce::Target::Uav);
+  // The impulse applied over its pulse is exactly the impulse, at any step size.
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (double t = 1.9; t < 2.2; t += 0.003) total += s.forces[0].forceOver(t, 0.003) * 0.003;
+  EXPECT_NEAR(total.x(), 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(s.sensors.position.rate_hz, 20.0);
+  ASSERT_EQ(s.sensors.position.outages.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.sensors.attitude_offset.y(), -0.02);
+  // Step: hold, then jump.
+  EXPECT_DOUBLE_EQ(s.reference.target(0.99).x(), 0.0);
+  EXPECT_DOUBLE_EQ(s.reference.target(1.5).x(), 5.0);
+}
+
+TEST(ControllerFactory, BuildsTheBaselineAndRejectsUnknownNames) {
+  const auto c = makeController("se3", {model::VehicleParams{}, ""});
+  EXPECT_EQ(c->name(), "se3");
+  EXPECT_THROW(makeController("nope", {model::VehicleParams{}, ""}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace slung::sim
