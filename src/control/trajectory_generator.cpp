@@ -33,9 +33,10 @@ std::string rangeError(const char* field, double value, const char* range) {
   return s.str();
 }
 
-// Soft rows: inputs θ_d, φ_d; states ẋ, ẏ, θ, φ, φ_l, θ_l (stages 1..N). One hard row: thrust.
+// Hard input rows θ_d, φ_d, F (an input box can always be met); soft state rows ẋ, ẏ, θ, φ, φ_l,
+// θ_l (stages 1..N: a state limit may be violated by x0 or made unreachable by it).
 qp::OcpQpDims makeDims(const TrajectoryGeneratorSettings& s) {
-  return qp::OcpQpDims::uniform(s.horizon, N, iu::N, /*nbu*/ 1, /*nbx*/ 0, /*nsu*/ 2, /*nsx*/ 6);
+  return qp::OcpQpDims::uniform(s.horizon, N, iu::N, /*nbu*/ 3, /*nbx*/ 0, /*nsu*/ 0, /*nsx*/ 6);
 }
 
 const TrajectoryGeneratorSettings& checked(const TrajectoryGeneratorSettings& s) {
@@ -127,8 +128,7 @@ TrajectoryGenerator::TrajectoryGenerator(const model::VehicleParams& vehicle,
   for (int k = 0; k <= n; ++k) {
     auto& st = qp_.stage[static_cast<std::size_t>(k)];
     if (k < n) {
-      st.bu.idx(0) = iu::F;
-      st.su.idx << iu::THETA_D, iu::PHI_D;
+      st.bu.idx << iu::THETA_D, iu::PHI_D, iu::F;
     }
     if (k > 0) st.sx.idx << ix::VX, ix::VY, ix::THETA, ix::PHI, ix::PHI_L, ix::THETA_L;
   }
@@ -144,14 +144,8 @@ void TrajectoryGenerator::applyLimits() {
   for (int k = 0; k <= n; ++k) {
     auto& st = qp_.stage[static_cast<std::size_t>(k)];
     if (k < n) {
-      st.bu.lower(0) = s_.thrust_min_ratio * hover;
-      st.bu.upper(0) = s_.thrust_max_ratio * hover;
-      st.su.lower.setConstant(-s_.tilt_max);
-      st.su.upper.setConstant(s_.tilt_max);
-      st.su.Zl.setConstant(s_.slack_quadratic);
-      st.su.Zu.setConstant(s_.slack_quadratic);
-      st.su.zl.setConstant(s_.slack_linear);
-      st.su.zu.setConstant(s_.slack_linear);
+      st.bu.lower << -s_.tilt_max, -s_.tilt_max, s_.thrust_min_ratio * hover;
+      st.bu.upper << s_.tilt_max, s_.tilt_max, s_.thrust_max_ratio * hover;
       st.R.setZero();
       st.R.diagonal() = s_.r_diag;
     }
@@ -287,7 +281,7 @@ double TrajectoryGenerator::chooseStep(double t) const noexcept {
   return std::clamp(span / s_.horizon, s_.step_min, s_.step_max);
 }
 
-void TrajectoryGenerator::fillProblem(double t, double dt) noexcept {
+void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d& p0) noexcept {
   const int n = s_.horizon;
   if (dt != current_dt_) {
     discretizer_.discretize(dt, model_d_);
@@ -301,14 +295,20 @@ void TrajectoryGenerator::fillProblem(double t, double dt) noexcept {
   }
   const model::Input u_h = model::hoverInput(vehicle_);
   // Stage costs: ½(x − x̄_k)ᵀQ(x − x̄_k) + ½(u − u_h)ᵀR(u − u_h); x̄_k = (target position, 0…).
+  // The position the cost tracks is the step target seen through a rate limit (speed_max per
+  // axis) starting at x0: a far target (30 m) then pulls no harder than the speed limit allows,
+  // so the multipliers of the soft limits stay small enough for the exact penalty.
   int wi = waypointIndexAt(t);
+  Eigen::Vector3d p = p0;
+  const double max_move = s_.speed_max * dt;
   for (int k = 0; k <= n; ++k) {
     auto& st = qp_.stage[static_cast<std::size_t>(k)];
     const double tk = t + k * dt;
     while (wi + 1 < static_cast<int>(waypoints_.size()) &&
            waypoints_[static_cast<std::size_t>(wi + 1)].t <= tk)
       ++wi;
-    const Eigen::Vector3d p = wi < 0 ? anchor_ : waypoints_[static_cast<std::size_t>(wi)].position;
+    const Eigen::Vector3d goal = wi < 0 ? anchor_ : waypoints_[static_cast<std::size_t>(wi)].position;
+    if (k > 0) p += (goal - p).cwiseMax(-max_move).cwiseMin(max_move);
     st.Q.setZero();
     if (k < n) {
       st.Q.diagonal() = s_.q_diag;
@@ -391,7 +391,7 @@ PlanInfo TrajectoryGenerator::plan(double t, const model::State& x0, double yaw0
   }
   const double dt = chooseStep(t);
   info.step = dt;
-  fillProblem(t, dt);
+  fillProblem(t, dt, x0.head<3>());
   qp_.x0 = x0;
 
   // Warm start: the previous plan shifted to t (same waypoints and step, not too old).

@@ -26,12 +26,15 @@
 //       + Σ_waypoints ½·w_a·|p(x_{k_i}) − p_i|²                    (arrival cost, see below)
 //       + ½(x_N − x̄_N)ᵀQ_N(x_N − x̄_N) + exact-penalty slack costs
 //   s.t. x_0 = x0 (the current estimate), x_{k+1} = A_d x_k + B_d u_k + c_d (hover model, ZOH),
-//        F_min ≤ F_k ≤ F_max (hard),  |θ_d|, |φ_d| ≤ tilt_max, |θ|, |φ| ≤ tilt_max,
-//        |ẋ|, |ẏ| ≤ speed_max, |φ_l|, |θ_l| ≤ swing_max (soft, ℓ1 + ℓ2 penalised slacks: exact
-//        when no slack is needed).
+//        F_min ≤ F_k ≤ F_max, |θ_d|, |φ_d| ≤ tilt_max (hard: an input box can always be met),
+//        |θ|, |φ| ≤ tilt_max, |ẋ|, |ẏ| ≤ speed_max, |φ_l|, |θ_l| ≤ swing_max on x_1..x_N (soft,
+//        ℓ1 + ℓ2 penalised slacks: exact when the limits can be met).
 //   x̄_k: the target at t_k (position of the latest waypoint whose time has come — a step
 //   reference, before the first waypoint the position where the waypoints were received — with
-//   the cable at rest); u_h = hover input (0, 0, M_t·g). Q = diag(q_diag), R = diag(r_diag)
+//   the cable at rest), seen through a per-axis rate limit of speed_max starting at x0's
+//   position: a far target then pulls no harder than the speed limit allows (without it a 30 m
+//   step makes the position cost swamp the swing weight and the limits' multipliers exceed any
+//   well-conditioned exact penalty); u_h = hover input (0, 0, M_t·g). Q = diag(q_diag), R = diag(r_diag)
 //   (thesis Table 5.3 defaults), Q_N = terminal_scale·Q + terminal velocity weights (plan ends
 //   at rest).
 // Preview (5.3.8): a waypoint is where the UAV should BE at its time. The step target alone
@@ -90,7 +93,7 @@ struct TrajectoryGeneratorSettings {
   /// Weight on the velocities, cable rates and tilt at the last knot, ≥ 0: the plan ends at rest.
   double terminal_rate_weight = 100.0;
   double arrival_weight = 30.0;   ///< w_a [1/m²] on the position at each waypoint's arrival knot, ≥ 0
-  double tilt_max = 0.3;          ///< soft limit on |θ_d|, |φ_d|, |θ|, |φ| [rad], in (0, 1.2]
+  double tilt_max = 0.3;          ///< hard on |θ_d|, |φ_d|, soft on |θ|, |φ| [rad], in (0, 1.2]
   double speed_max = 4.0;         ///< soft limit on |ẋ|, |ẏ| [m/s], > 0
   /// Soft limit on the cable angles |φ_l|, |θ_l| [rad], in (0, 1.2]. Not in the thesis: without
   /// it a far target (30 m) makes the position cost swamp the swing weight and the plan lets the
@@ -188,7 +191,7 @@ class TrajectoryGenerator {
   void applyLimits();
   void retime(double t_start) noexcept;
   double chooseStep(double t) const noexcept;
-  void fillProblem(double t, double dt) noexcept;
+  void fillProblem(double t, double dt, const Eigen::Vector3d& p0) noexcept;
   void writeTrajectory(double t, double dt, double yaw0) noexcept;
   int waypointIndexAt(double t) const noexcept;
 

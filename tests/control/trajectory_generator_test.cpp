@@ -1,0 +1,283 @@
+// Trajectory generator (thesis 5.3, 6.3) and its planner wrapper: arrival, soft limits on a 30 m
+// step, sway-free end, dynamic consistency, preview, bad waypoints, re-timing, solver failure,
+// warm start without allocation, deterministic and threaded hand-over.
+#include "slung/control/trajectory_generator.hpp"
+#include "slung/control/trajectory_planner.hpp"
+#include "slung/model/discretization.hpp"
+#include "slung/model/helpers.hpp"
+#include "slung/model/linearization.hpp"
+
+#include <alloc_counter.hpp>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using namespace slung;
+using control::PlanStatus;
+using control::TrajectoryGenerator;
+using control::TrajectoryGeneratorSettings;
+using control::Waypoint;
+namespace ix = model::ix;
+namespace iu = model::iu;
+
+model::State hoverAt(const Eigen::Vector3d& p) {
+  model::State x = model::State::Zero();
+  x.head<3>() = p;
+  return x;
+}
+
+struct Peaks {
+  double swing = 0, tilt = 0, tilt_cmd = 0, speed = 0;
+};
+Peaks peaks(const control::ReferenceTrajectory& tr) {
+  Peaks p;
+  for (int k = 0; k < tr.count; ++k) {
+    const auto& x = tr.x[k];
+    p.swing = std::max(p.swing, model::swing(x));
+    p.tilt = std::max({p.tilt, std::abs(x(ix::THETA)), std::abs(x(ix::PHI))});
+    p.tilt_cmd = std::max({p.tilt_cmd, std::abs(tr.u[k](iu::THETA_D)), std::abs(tr.u[k](iu::PHI_D))});
+    p.speed = std::max({p.speed, std::abs(x(ix::VX)), std::abs(x(ix::VY))});
+  }
+  return p;
+}
+
+Eigen::Vector3d positionAt(const control::ReferenceTrajectory& tr, double t) {
+  model::State x;
+  model::Input u;
+  double yaw;
+  EXPECT_TRUE(tr.sample(t, x, u, yaw));
+  return x.head<3>();
+}
+
+const Eigen::Vector3d kStart(0, 0, 2);
+
+TEST(TrajectoryGenerator, ShortStepReachesTargetAndEndsAtRest) {
+  TrajectoryGenerator tg(model::VehicleParams{});
+  const std::vector<Waypoint> wps = {{0.0, {2, 0, 2}, 0.0}};
+  ASSERT_TRUE(tg.setWaypoints(wps, 0.0)) << tg.lastError();
+  const auto info = tg.plan(0.0, hoverAt(kStart));
+  ASSERT_TRUE(info.ok()) << control::toString(info.status) << " " << qp::toString(info.solver_status);
+  // A step due now cannot be met: re-timed to the rest-to-rest time plus settling.
+  EXPECT_EQ(info.retimed, 1);
+  const double ta = tg.arrivalTimes()[0];
+  EXPECT_GT(ta, 1.5);
+  EXPECT_LT(ta, 5.0);
+  EXPECT_LT((positionAt(tg.trajectory(), ta) - wps[0].position).norm(), 0.1);
+  const auto& tr = tg.trajectory();
+  const auto& xe = tr.x[tr.count - 1];
+  EXPECT_LT((xe.head<3>() - wps[0].position).norm(), 1e-3);
+  EXPECT_LT(xe.segment<5>(ix::VX).norm(), 1e-3);  // velocities and cable rates
+  EXPECT_LT(model::swing(xe), 1e-3);
+  // Plan starts at x0 and at t.
+  EXPECT_DOUBLE_EQ(tr.t0, 0.0);
+  EXPECT_LT((tr.x[0] - hoverAt(kStart)).norm(), 1e-9);
+}
+
+TEST(TrajectoryGenerator, PreviewLowersPeakSwingAndTilt) {
+  // Thesis 6.3: the same 2 m step, at once vs announced 7.5 s ahead.
+  TrajectoryGenerator now(model::VehicleParams{}), ahead(model::VehicleParams{});
+  ASSERT_TRUE(now.setWaypoints(std::vector<Waypoint>{{0.0, {2, 0, 2}, 0.0}}, 0.0));
+  ASSERT_TRUE(ahead.setWaypoints(std::vector<Waypoint>{{0.0, kStart, 0.0}, {7.5, {2, 0, 2}, 0.0}}, 0.0));
+  ASSERT_TRUE(now.plan(0.0, hoverAt(kStart)).ok());
+  const auto info = ahead.plan(0.0, hoverAt(kStart));
+  ASSERT_TRUE(info.ok());
+  EXPECT_EQ(info.retimed, 0);  // 7.5 s is enough
+  const Peaks a = peaks(now.trajectory()), b = peaks(ahead.trajectory());
+  EXPECT_LT(b.swing, 0.6 * a.swing) << "preview " << b.swing << " vs none " << a.swing;
+  EXPECT_LT(b.tilt, a.tilt);
+  // With preview the plan is near the target around the announced time: within 0.6 m at 7.5 s
+  // (the quadratic tracking cost trades arrival against tilt) and within 0.1 m 1 s later.
+  EXPECT_LT((positionAt(ahead.trajectory(), 7.5) - Eigen::Vector3d(2, 0, 2)).norm(), 0.6);
+  EXPECT_LT((positionAt(ahead.trajectory(), 8.5) - Eigen::Vector3d(2, 0, 2)).norm(), 0.1);
+  // ...and it started moving before the step (anticipation), not before 3 s.
+  EXPECT_GT(positionAt(ahead.trajectory(), 6.5).x(), 0.1);
+  EXPECT_LT(std::abs(positionAt(ahead.trajectory(), 3.0).x()), 0.15);
+}
+
+TEST(TrajectoryGenerator, ThirtyMetreStepRespectsSoftLimitsAndIsSwayFree) {
+  TrajectoryGenerator tg(model::VehicleParams{});
+  ASSERT_TRUE(tg.setWaypoints(std::vector<Waypoint>{{0.0, {30, 0, 2}, 0.0}}, 0.0));
+  const auto info = tg.plan(0.0, hoverAt(kStart));
+  ASSERT_TRUE(info.ok()) << qp::toString(info.solver_status);
+  const Peaks p = peaks(tg.trajectory());
+  EXPECT_GT(p.speed, 3.9);    // the speed limit is active...
+  EXPECT_LT(p.speed, 4.02);   // ...and held (exact penalty)
+  EXPECT_LT(p.tilt, 0.302);
+  EXPECT_LT(p.tilt_cmd, 0.302);
+  EXPECT_LT(p.swing, 0.302);  // the load hangs along the thrust axis at most
+  const double ta = tg.arrivalTimes()[0];
+  EXPECT_GT(ta, 30.0 / 4.0);
+  EXPECT_LT((positionAt(tg.trajectory(), ta + 1.0) - Eigen::Vector3d(30, 0, 2)).norm(), 0.15);
+  // Sway-free: after arrival the load is at rest, no residual swing.
+  const auto& tr = tg.trajectory();
+  double late_swing = 0.0;
+  for (int k = 0; k < tr.count; ++k)
+    if (tr.t0 + k * tr.dt > ta + 2.0) late_swing = std::max(late_swing, model::swing(tr.x[k]));
+  EXPECT_LT(late_swing, 0.02);
+}
+
+TEST(TrajectoryGenerator, PlanIsDynamicallyConsistent) {
+  // Simulating the generator's discrete model from x_ref[0] with u_ff reproduces x_ref.
+  const model::VehicleParams vp;
+  TrajectoryGenerator tg(vp);
+  ASSERT_TRUE(tg.setWaypoints(std::vector<Waypoint>{{0.5, {3, -2, 3}, 0.0}}, 0.0));
+  ASSERT_TRUE(tg.plan(0.0, hoverAt(kStart)).ok());
+  const auto& tr = tg.trajectory();
+  const auto d = model::discretize(model::hoverLinearization(vp), tr.dt);
+  model::State x = tr.x[0];
+  double err = 0.0;
+  for (int k = 0; k + 1 < tr.count; ++k) {
+    x = d.A * x + d.B * tr.u[k] + d.c;
+    err = std::max(err, (x - tr.x[k + 1]).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(err, 1e-5);
+  // Thrust within its hard limits, and about hover at the end.
+  for (int k = 0; k < tr.count; ++k) {
+    EXPECT_GE(tr.u[k](iu::F), 0.5 * vp.hoverThrust() - 1e-6);
+    EXPECT_LE(tr.u[k](iu::F), 1.5 * vp.hoverThrust() + 1e-6);
+  }
+  EXPECT_NEAR(tr.u[tr.count - 1](iu::F), vp.hoverThrust(), 1e-3);
+}
+
+TEST(TrajectoryGenerator, BadWaypointsAreRejectedWithClearErrors) {
+  TrajectoryGenerator tg(model::VehicleParams{});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto rejects = [&](std::vector<Waypoint> w, double t_now, std::vector<std::string> parts) {
+    EXPECT_FALSE(tg.setWaypoints(w, t_now));
+    for (const auto& s : parts) EXPECT_NE(tg.lastError().find(s), std::string::npos) << tg.lastError();
+  };
+  rejects({}, 0.0, {"no waypoints"});
+  rejects({{1.0, {0, 0, 2}, 0.0}, {nan, {1, 0, 2}, 0.0}}, 0.0, {"waypoint 1", "t = nan", "not finite"});
+  rejects({{1.0, {0, nan, 2}, 0.0}}, 0.0, {"waypoint 0", "position", "not finite"});
+  rejects({{1.0, {0, 0, 2}, nan}}, 0.0, {"waypoint 0", "yaw"});
+  rejects({{1.0, {0, 0, 2}, 0.0}, {2.0, {1, 0, 2}, 0.0}}, 1.5,
+          {"waypoint 0", "t = 1 s", "in the past", "allowed t >= 1.5"});
+  rejects({{1.0, {0, 0, 2}, 0.0}, {3.0, {1, 0, 2}, 0.0}, {3.0, {2, 0, 2}, 0.0}}, 0.0,
+          {"waypoint 2", "t = 3 s", "allowed t > 3"});
+  // Nothing was accepted: planning says so and does not crash.
+  EXPECT_EQ(tg.plan(0.0, hoverAt(kStart)).status, PlanStatus::NoWaypoints);
+  EXPECT_FALSE(tg.hasPlan());
+  // A bad state is refused too.
+  ASSERT_TRUE(tg.setWaypoints(std::vector<Waypoint>{{1.0, {1, 0, 2}, 0.0}}, 0.0));
+  model::State bad = hoverAt(kStart);
+  bad(ix::VX) = nan;
+  EXPECT_EQ(tg.plan(0.0, bad).status, PlanStatus::BadState);
+  // Bad settings name the field and range.
+  TrajectoryGeneratorSettings s;
+  s.speed_max = -1.0;
+  EXPECT_NE(control::validationError(s).find("speed_max = -1"), std::string::npos);
+  EXPECT_THROW(TrajectoryGenerator(model::VehicleParams{}, s), std::invalid_argument);
+}
+
+TEST(TrajectoryGenerator, UnreachableWaypointsAreRetimedInOrder) {
+  TrajectoryGenerator tg(model::VehicleParams{});
+  // 20 m in 1 s, then back 20 m 1 s later: both re-timed, arrivals increasing.
+  ASSERT_TRUE(tg.setWaypoints(
+      std::vector<Waypoint>{{1.0, {20, 0, 2}, 0.0}, {2.0, {0, 0, 2}, 0.0}}, 0.0));
+  const auto info = tg.plan(0.0, hoverAt(kStart));
+  ASSERT_TRUE(info.ok());
+  EXPECT_EQ(info.retimed, 2);
+  const auto& ta = tg.arrivalTimes();
+  EXPECT_GE(ta[0], 20.0 / 4.0);
+  EXPECT_GE(ta[1] - ta[0], 20.0 / 4.0 - 1e-9);
+  EXPECT_GT(info.max_delay, 8.0);
+  EXPECT_LT(peaks(tg.trajectory()).speed, 4.02);
+}
+
+TEST(TrajectoryGenerator, WarmReplanAllocatesNothingAndFailureKeepsPlan) {
+  TrajectoryGenerator tg(model::VehicleParams{});
+  ASSERT_TRUE(tg.setWaypoints(std::vector<Waypoint>{{0.0, {5, 0, 2}, 0.0}}, 0.0));
+  ASSERT_TRUE(tg.plan(0.0, hoverAt(kStart)).ok());
+  model::State x;
+  model::Input u;
+  double yaw;
+  tg.trajectory().sample(0.5, x, u, yaw);
+  control::PlanInfo info;
+  {
+    test::AllocationScope scope;
+    info = tg.plan(0.5, x);
+    EXPECT_EQ(scope.count(), 0u);
+  }
+  ASSERT_TRUE(info.ok());
+  EXPECT_TRUE(info.warm_started);
+  EXPECT_DOUBLE_EQ(tg.trajectory().t0, 0.5);
+  // Injected solver failure (one iteration allowed): status says so, the old plan stays.
+  auto s = tg.settings();
+  s.solver.max_iterations = 1;
+  ASSERT_TRUE(tg.setSettings(s)) << tg.lastError();
+  const auto failed = tg.plan(1.0, x);
+  EXPECT_EQ(failed.status, PlanStatus::SolverFailed);
+  EXPECT_DOUBLE_EQ(tg.trajectory().t0, 0.5);
+  EXPECT_TRUE(tg.trajectory().x[10].allFinite());
+  // Horizon cannot change at run time.
+  s.horizon = 100;
+  EXPECT_FALSE(tg.setSettings(s));
+}
+
+TEST(TrajectoryPlanner, SynchronousModeModelsLatencyDeterministically) {
+  control::PlannerSettings ps;
+  ps.mode = control::PlannerMode::Synchronous;
+  ps.latency = 0.2;
+  control::Planner planner(model::VehicleParams{}, {}, ps);
+  ASSERT_TRUE(planner.setWaypoints(std::vector<Waypoint>{{0.0, {2, 0, 2}, 0.0}}, 0.0));
+  const auto x = hoverAt(kStart);
+  EXPECT_TRUE(planner.update(0.0, x).empty());
+  EXPECT_TRUE(planner.update(0.19, x).empty());  // still planning (simulated)
+  const auto& ref = planner.update(0.2, x);
+  ASSERT_FALSE(ref.empty());
+  EXPECT_DOUBLE_EQ(ref.t0, 0.0);  // planned at the request time
+  // Same inputs → bit-identical plan.
+  control::Planner again(model::VehicleParams{}, {}, ps);
+  ASSERT_TRUE(again.setWaypoints(std::vector<Waypoint>{{0.0, {2, 0, 2}, 0.0}}, 0.0));
+  again.update(0.0, x);
+  const auto& ref2 = again.update(0.2, x);
+  for (int k = 0; k < ref.count; ++k) ASSERT_EQ(ref.x[k], ref2.x[k]);
+}
+
+TEST(TrajectoryPlanner, ThreadedTickNeverWaitsNorAllocates) {
+  control::PlannerSettings ps;
+  ps.mode = control::PlannerMode::Threaded;
+  ps.replan_period = 0.5;
+  control::Planner planner(model::VehicleParams{}, {}, ps);
+  ASSERT_TRUE(planner.setWaypoints(std::vector<Waypoint>{{0.0, {4, 0, 2}, 0.0}}, 0.0));
+  const auto x = hoverAt(kStart);
+  planner.update(0.0, x);  // posts the first request
+  planner.waitIdle();
+  const auto& first = planner.update(0.01, x);
+  ASSERT_FALSE(first.empty());
+  EXPECT_DOUBLE_EQ(first.t0, 0.0);
+
+  // Ticks at 100 Hz of simulated time, as fast as possible in wall time: a re-plan is posted at
+  // t = 0.5; while it runs, every tick returns at once with the previous plan.
+  int ticks_while_busy = 0;
+  std::size_t allocations = 0;
+  double t = 0.01;
+  std::uint64_t published = planner.plansPublished();
+  for (int i = 0; i < 200000 && planner.plansPublished() == published; ++i) {
+    t = std::min(t + 0.01, 0.5);
+    test::AllocationScope scope;
+    const auto& ref = planner.update(t, x);
+    allocations += scope.count();
+    if (planner.busy()) {
+      ++ticks_while_busy;
+      EXPECT_DOUBLE_EQ(ref.t0, 0.0);  // the previous plan, intact
+    }
+    if (planner.busy() && ticks_while_busy > 50) std::this_thread::yield();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_GT(ticks_while_busy, 0);
+  planner.waitIdle();
+  const auto& next = planner.update(t, x);  // swapped in by the tick
+  EXPECT_DOUBLE_EQ(next.t0, 0.5);
+  EXPECT_EQ(planner.currentInfo().status, PlanStatus::Ok);
+  EXPECT_EQ(planner.lastAttempt(), PlanStatus::Ok);
+}
+
+}  // namespace
