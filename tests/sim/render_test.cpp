@@ -1,0 +1,35 @@
+// Headless rendering: one small frame through MuJoCo's offscreen renderer on OSMesa.
+#include "slung/sim/render.hpp"
+
+#include <gtest/gtest.h>
+#include <lodepng.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+namespace slung::sim {
+namespace {
+
+TEST(Render, WritesAPngOfTheScene) {
+  Plant plant(PlantParams{});
+  OffscreenRenderer renderer(plant, 160, 120);
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("slung_render_test_" + std::to_string(::getpid()) + ".png")).string();
+  renderer.renderPng(plant, path);
+  unsigned char* image = nullptr;
+  unsigned w = 0, h = 0;
+  ASSERT_EQ(lodepng_decode24_file(&image, &w, &h, path.c_str()), 0u);
+  EXPECT_EQ(w, 160u);
+  EXPECT_EQ(h, 120u);
+  // Not a blank frame: the ground's checker and the vehicle give many distinct pixel values.
+  const auto [lo, hi] = std::minmax_element(image, image + 3 * w * h);
+  EXPECT_GT(*hi - *lo, 50);
+  free(image);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace slung::sim
