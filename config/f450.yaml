@@ -8,7 +8,8 @@ vehicle:
   payload_drag: 0.0      # d [N*s/m], linear drag on the payload (the thesis gives no value)
   gravity: 9.81          # g [m/s^2]
   # Closed inner attitude loop G(s) = K/(T*s + 1) (thesis 2.7). The thesis identifies K, T by
-  # regression on flight data but prints no values: K = 1, T = 0.15 s until identified.
-  pitch: {gain: 1.0, time_constant: 0.15}
-  roll: {gain: 1.0, time_constant: 0.15}
+  # regression on flight data but prints no values. pitch/roll identified on the simulator's
+  # inner loop: slung sim scenarios/figure8.yaml --out out/f8 && slung identify out/f8/log.csv
+  pitch: {gain: 1.021, time_constant: 0.163}
+  roll: {gain: 1.013, time_constant: 0.154}
   yaw: {gain: 1.0, time_constant: 0.15}
