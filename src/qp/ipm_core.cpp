@@ -302,10 +302,12 @@ bool Core<NX, NU>::factorize(const OcpQp& qp, double reg) {
       double h = wl + wu;
       const int si = sidx_[i];
       if (si >= 0) {
-        // Eliminate the slacks: [W, ±W; ±W, Z + W + lam_s/s] → W − W² / (Z + W + lam_s/s).
-        cl_[si] = Zl_[si] + wl + lam_sl_[si] / s_l_[si];
-        cu_[si] = Zu_[si] + wu + lam_su_[si] / s_u_[si];
-        h = wl - wl * wl / cl_[si] + wu - wu * wu / cu_[si];
+        // Eliminate the slacks: [W, ±W; ±W, Z + W + lam_s/s] → W − W²/c = W·(Z + lam_s/s)/c,
+        // c = Z + W + lam_s/s; the product form avoids cancellation when W ≫ Z (active row).
+        const double el = Zl_[si] + lam_sl_[si] / s_l_[si], eu = Zu_[si] + lam_su_[si] / s_u_[si];
+        cl_[si] = el + wl;
+        cu_[si] = eu + wu;
+        h = wl * el / cl_[si] + wu * eu / cu_[si];
       }
       (is_u_[i] ? dR_[k][comp_[i]] : dQ_[k][comp_[i]]) += h;
     }
@@ -352,9 +354,12 @@ void Core<NX, NU>::step(const OcpQp& qp) {
       double g = rl - rr;
       const int si = sidx_[i];
       if (si >= 0) {
-        gsl_[si] = rsl_[si] + rl + rcsl_[si] / s_l_[si];
-        gsu_[si] = rsu_[si] + rr + rcsu_[si] / s_u_[si];
-        g += -Wl_[i] * gsl_[si] / cl_[si] + Wu_[i] * gsu_[si] / cu_[si];
+        const double al = rsl_[si] + rcsl_[si] / s_l_[si], au = rsu_[si] + rcsu_[si] / s_u_[si];
+        gsl_[si] = al + rl;
+        gsu_[si] = au + rr;
+        // rl − W·(al + rl)/c = (rl·(c − W) − W·al)/c, again without cancellation.
+        g = ((cl_[si] - Wl_[i]) * rl - Wl_[i] * al) / cl_[si] -
+            ((cu_[si] - Wu_[i]) * rr - Wu_[i] * au) / cu_[si];
       }
       (is_u_[i] ? gu_[k][comp_[i]] : gx_[k][comp_[i]]) += g;
     }
@@ -543,8 +548,11 @@ SolveInfo Core<NX, NU>::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
   bool factorized = false;
   for (int it = 0;; ++it) {
     residuals(qp);
+    // Complementarity is tested on its mean (the barrier parameter mu, as HPIPM's res_mu): one
+    // slowly converging pair would otherwise drive mu, and the Newton system's conditioning,
+    // decades further than the other residuals need.
     if (res_stat_ <= set.tol_stat && res_eq_ <= set.tol_eq && res_ineq_ <= set.tol_ineq &&
-        res_comp_ <= set.tol_comp) {
+        mu_avg_ <= set.tol_comp) {
       status = SolveStatus::solved;
       break;
     }

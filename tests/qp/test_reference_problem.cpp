@@ -83,5 +83,18 @@ TEST_F(ReferenceProblem, RediscretisedModelMatchesTheFile) {
   EXPECT_TRUE(checkData(q250).ok());
 }
 
+TEST_F(ReferenceProblem, Horizon250Solves) {
+  // The trajectory-generator horizon: T = 2.5·2π·sqrt(l/g)/250, same weights and limits.
+  const OcpQp q = json::loadProblem(kDir + "uav_payload_N100.json", 250);
+  OcpQpSolver solver(q.dims);
+  OcpQpSolution sol(q.dims);
+  const SolveInfo info = solver.solve(q, sol);
+  ASSERT_EQ(info.status, SolveStatus::solved) << toString(info.status);
+  const KktResiduals r = kktResiduals(q, sol);
+  EXPECT_LT(r.stat, 1e-5);
+  EXPECT_LT(r.eq, 1e-7);
+  EXPECT_NEAR(sol.u[0][0], 0.5, 1e-6);
+}
+
 }  // namespace
 }  // namespace slung::qp

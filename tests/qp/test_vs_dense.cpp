@@ -31,7 +31,7 @@ TEST_P(VsDense, SameSolutionAsDenseKkt) {
 
   // Tight complementarity: in degenerate rows the solution error scales like sqrt(lam·t).
   OcpQpSettings set;
-  set.tol_comp = 1e-12;
+  set.tol_comp = 1e-13;  // mean lam·t
   OcpQpSolver solver(qp.dims, set);
   OcpQpSolution sol(qp.dims);
   const SolveInfo info = solver.solve(qp, sol);
@@ -57,7 +57,7 @@ TEST_P(VsDense, SameSolutionAsDenseKkt) {
   EXPECT_LT(r.stat, 10 * s.tol_stat);
   EXPECT_LT(r.eq, 10 * s.tol_eq);
   EXPECT_LT(r.ineq, 10 * s.tol_ineq);
-  EXPECT_LT(r.comp, 10 * s.tol_comp);
+  EXPECT_LT(r.comp, 1e-9);  // max lam·t
 
   // The bounds are really active in the bounded cases (else the test proves little).
   if (c.bounds != Bounds::none) {

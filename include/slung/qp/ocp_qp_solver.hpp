@@ -35,7 +35,7 @@ struct OcpQpSettings {
   double tol_stat = 1e-8;      ///< stationarity residual (max-norm), > 0
   double tol_eq = 1e-8;        ///< dynamics residual (max-norm), > 0
   double tol_ineq = 1e-8;      ///< bound residual (max-norm), > 0
-  double tol_comp = 1e-8;      ///< complementarity lam·t (max), > 0
+  double tol_comp = 1e-8;      ///< mean complementarity lam·t (the barrier mu), > 0
   /// Initial barrier for a cold start: slacks and multipliers start at t·lam = mu0 (≈ HPIPM's
   /// mu0). Larger is more robust, smaller faster when the bounds are far from active; > 0.
   double mu0 = 1e2;
