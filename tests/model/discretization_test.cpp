@@ -44,6 +44,34 @@ TEST(MatrixExponential, DiagonalNilpotentAndInverse) {
   EXPECT_FALSE(expm.compute(a, e));
 }
 
+// The block evaluation equals the plain exponential of the formed augmented matrix at norms
+// that select every Padé degree and several squarings.
+TEST(MatrixExponential, AugmentedBlocksEqualTheFullAugmentedMatrix) {
+  VehicleParams p;
+  p.payload_drag = 0.2;
+  const LinearModel m = hoverLinearization(p);
+  Eigen::Matrix<double, 12, 12> f = m.A;
+  f(0, 3) = 0.7;  // break the sparsity a little
+  Eigen::Matrix<double, 12, 4> g;
+  g << m.B, m.c;
+  g(1, 2) = -0.3;
+  AugmentedExponential<12, 4> blocks;
+  MatrixExponential<16> full;
+  for (double T : {1e-4, 2e-3, 0.01, 0.03, 0.05, 0.15, 0.6, 3.0}) {
+    Eigen::Matrix<double, 16, 16> aug = Eigen::Matrix<double, 16, 16>::Zero(), e;
+    aug.topLeftCorner<12, 12>() = T * f;
+    aug.topRightCorner<12, 4>() = T * g;
+    ASSERT_TRUE(full.compute(aug, e));
+    Eigen::Matrix<double, 12, 12> phi;
+    Eigen::Matrix<double, 12, 4> gamma;
+    ASSERT_TRUE(blocks.compute(T * f, T * g, phi, gamma));
+    const double scale = std::max(1.0, e.cwiseAbs().maxCoeff());
+    EXPECT_LT((phi - e.topLeftCorner<12, 12>()).cwiseAbs().maxCoeff(), 1e-13 * scale) << T;
+    EXPECT_LT((gamma - e.topRightCorner<12, 4>()).cwiseAbs().maxCoeff(), 1e-13 * scale) << T;
+    EXPECT_LT((e.bottomRightCorner<4, 4>() - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-13);
+  }
+}
+
 TEST(Discretization, EulerIsTheThesisFormula) {
   const LinearModel m = hoverLinearization(VehicleParams{});
   const DiscreteModel d = discretize(m, 0.05, Discretization::Euler);

@@ -4,7 +4,7 @@
 //
 //  - Euler (thesis 2.35, its on-line method): A_d = I + T·A, B_d = T·B, c_d = T·c.
 //  - Exact zero-order hold: exp(T·[A B c; 0 0 0; 0 0 0]) = [A_d B_d c_d; 0 I 0; 0 0 1]
-//    (matrix_exponential.hpp, Padé scaling and squaring).
+//    (matrix_exponential.hpp: Padé scaling and squaring evaluated on the blocks).
 // Measured on the 1 m cable at T = 50 ms against RK4 of the nonlinear model (README, "Model"):
 // ZOH is the more accurate and the default. Euler makes the undamped swing grow (|1 + iωT| > 1).
 #include "slung/model/linearization.hpp"
@@ -39,13 +39,11 @@ struct DiscreteLinear {
 using DiscreteModel = DiscreteLinear<ix::N, iu::N>;
 using DiscreteModelYaw = DiscreteLinear<ix::N_YAW, iu::N_YAW>;
 
-/// Discretises one continuous model for any step. Holds the augmented matrix and the matrix
-/// exponential's workspace, so discretize() for a new T every tick allocates nothing.
+/// Discretises one continuous model for any step. Holds [B c] and the matrix exponential's
+/// workspace, so discretize() for a new T every tick allocates nothing.
 template <int NX, int NU>
 class Discretizer {
  public:
-  static constexpr int NA = NX + NU + 1;  ///< augmented size [x; u; 1]
-
   Discretizer() = default;
   explicit Discretizer(const ContinuousLinear<NX, NU>& model,
                        Discretization method = kDefaultDiscretization) noexcept
@@ -56,16 +54,15 @@ class Discretizer {
   /// Replaces the continuous model (e.g. after a re-linearisation); allocation-free.
   void setModel(const ContinuousLinear<NX, NU>& model) noexcept {
     model_ = model;
-    aug_.setZero();
-    aug_.template topLeftCorner<NX, NX>() = model.A;
-    aug_.template block<NX, NU>(0, NX) = model.B;
-    aug_.template block<NX, 1>(0, NX + NU) = model.c;
+    g_.template leftCols<NU>() = model.B;
+    g_.col(NU) = model.c;
   }
   void setMethod(Discretization method) noexcept { method_ = method; }
   Discretization method() const noexcept { return method_; }
   const ContinuousLinear<NX, NU>& model() const noexcept { return model_; }
 
-  /// Fills `out` for step dt [s]. Returns false (out unchanged) unless dt is finite and > 0.
+  /// Fills `out` for step dt [s]. Returns false (out unchanged) unless dt is finite and > 0
+  /// and the model is finite.
   bool discretize(double dt, DiscreteLinear<NX, NU>& out) noexcept {
     if (!(std::isfinite(dt) && dt > 0.0)) return false;
     if (method_ == Discretization::Euler) {
@@ -74,24 +71,26 @@ class Discretizer {
       out.B = model_.B * dt;
       out.c = model_.c * dt;
     } else {
-      scaled_ = aug_ * dt;
-      expm_.compute(scaled_, exp_);
-      out.A = exp_.template topLeftCorner<NX, NX>();
-      out.B = exp_.template block<NX, NU>(0, NX);
-      out.c = exp_.template block<NX, 1>(0, NX + NU);
+      fs_ = model_.A * dt;
+      gs_ = g_ * dt;
+      if (!expm_.compute(fs_, gs_, phi_, gamma_)) return false;
+      out.A = phi_;
+      out.B = gamma_.template leftCols<NU>();
+      out.c = gamma_.col(NU);
     }
     out.dt = dt;
     return true;
   }
 
  private:
-  using Aug = Eigen::Matrix<double, NA, NA>;
+  using MatF = Eigen::Matrix<double, NX, NX>;
+  using MatG = Eigen::Matrix<double, NX, NU + 1>;
   Discretization method_ = kDefaultDiscretization;
   ContinuousLinear<NX, NU> model_;
-  Aug aug_ = Aug::Zero();
-  Aug scaled_ = Aug::Zero();
-  Aug exp_ = Aug::Identity();
-  MatrixExponential<NA> expm_;
+  MatG g_ = MatG::Zero();  // [B c]
+  MatF fs_, phi_;
+  MatG gs_, gamma_;
+  AugmentedExponential<NX, NU + 1> expm_;
 };
 
 using ModelDiscretizer = Discretizer<ix::N, iu::N>;
