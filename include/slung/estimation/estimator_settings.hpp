@@ -24,7 +24,7 @@ struct EstimatorSettings {
   /// Velocities: unmodelled accelerations; swing rates: unmodelled load dynamics (the largest,
   /// as in the thesis); attitude: inner-loop mismatch.
   model::State process_std = (model::State() << 1e-3, 1e-3, 1e-3, 1e-3, 1e-3,  //
-                              0.3, 0.3, 0.5, 1.0, 1.0, 0.05, 0.05).finished();
+                              0.1, 0.1, 0.1, 0.1, 0.1, 0.05, 0.05).finished();
 
   /// Position fix noise per axis [m], > 0 (RTK GPS ≈ 0.01, motion capture ≈ 0.001).
   Eigen::Vector3d position_std = Eigen::Vector3d::Constant(0.01);
@@ -38,7 +38,7 @@ struct EstimatorSettings {
   /// attitude offset the flight controller flies on, which acts exactly like a horizontal force).
   bool estimate_force = true;
   /// Random-walk intensity of that force (x, y, z) [N/√s], > 0 when enabled.
-  Eigen::Vector3d force_std = Eigen::Vector3d(0.3, 0.3, 0.3);
+  Eigen::Vector3d force_std = Eigen::Vector3d(0.05, 0.05, 0.05);
   /// Estimate a constant bias of the reported attitude (θ, φ) relative to the attitude the
   /// inner loop achieves (reported = true + bias) [rad]. Off by default: see the README.
   bool estimate_attitude_bias = false;

@@ -1,0 +1,36 @@
+// After construction nothing allocates: predict (new step each time), both updates, resets.
+#include "alloc_counter.hpp"
+#include "slung/estimation/swing_estimator.hpp"
+#include "slung/model/helpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+namespace {
+
+using namespace slung;
+
+TEST(Allocation, FilterLoopAllocatesNothing) {
+  const model::VehicleParams p;
+  estimation::EstimatorSettings s;
+  s.estimate_attitude_bias = true;
+  estimation::SwingEstimator kf(p, s);
+  const model::Input u = model::hoverInput(p);
+  test::AllocationScope scope;
+  double t = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    t += 0.009 + 0.002 * (k % 3);  // a new step (new discretisation) on most ticks
+    kf.updateAttitude(t, 0.01, -0.01, 0.3);
+    if (k % 10 == 0) kf.updatePosition(t, Eigen::Vector3d(0, 0, 1));
+    kf.predict(t, kf.commandToInput(0.0, 0.01, u(model::iu::F)));
+    (void)kf.disturbanceTerm();
+  }
+  kf.updatePosition(t - 1.0, Eigen::Vector3d(0, 0, 1));  // rejected
+  kf.updateAttitude(t + 0.01, std::numeric_limits<double>::quiet_NaN(), 0, 0);
+  kf.predict(t + 5.0, u);  // gap
+  kf.reset();
+  EXPECT_EQ(scope.count(), 0u);
+}
+
+}  // namespace
