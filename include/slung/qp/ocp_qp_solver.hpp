@@ -37,8 +37,8 @@ struct OcpQpSettings {
   double tol_ineq = 1e-8;      ///< bound residual (max-norm), > 0
   double tol_comp = 1e-8;      ///< mean complementarity lam·t (the barrier mu), > 0
   /// Initial barrier for a cold start: slacks and multipliers start at t·lam = mu0 (≈ HPIPM's
-  /// mu0). Larger is more robust, smaller faster when the bounds are far from active; > 0.
-  double mu0 = 1e2;
+  /// mu0). On the reference MPC problem 1e3 takes 12 iterations, 1e2 16; > 0.
+  double mu0 = 1e3;
   /// Barrier for a warm start: multipliers/slacks closer than this to 0 are pushed to it; > 0.
   double warm_start_min = 1e-4;
   double fraction_to_boundary = 0.995;  ///< step stays this fraction inside t, lam > 0; (0, 1)
