@@ -13,3 +13,14 @@ vehicle:
   pitch: {gain: 1.021, time_constant: 0.163}
   roll: {gain: 1.013, time_constant: 0.154}
   yaw: {gain: 1.0, time_constant: 0.15}
+# Swing estimator (Kalman filter) tuning: io/include/slung/io/estimator_yaml.hpp and the README's
+# "State estimation" section. Every key is optional; these are the defaults except the latency.
+estimator:
+  process_std: [0.001, 0.001, 0.001, 0.001, 0.001, 0.1, 0.1, 0.1, 0.1, 0.1, 0.05, 0.05]
+  position_std: [0.01, 0.01, 0.01]   # RTK GPS [m]
+  attitude_std: [0.005, 0.005]       # (pitch, roll) [rad]
+  position_latency: 0.05             # RTK GPS fix age when it arrives [s]
+  estimate_force: true
+  force_std: [0.05, 0.05, 0.05]      # [N/sqrt(s)]
+  estimate_attitude_bias: false
+  max_gap: 0.5                       # [s]

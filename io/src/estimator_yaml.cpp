@@ -1,0 +1,79 @@
+#include "slung/io/estimator_yaml.hpp"
+
+#include "slung/io/vehicle_yaml.hpp"
+
+#include <vector>
+
+namespace slung::io {
+namespace {
+
+template <class Vec>
+void readVector(const YamlMap& m, std::string_view key, Vec& out) {
+  if (!m.has(key)) return;
+  const auto v = m.get<std::vector<double>>(key);
+  if (static_cast<int>(v.size()) != out.size())
+    m.fail(key, "expected " + std::to_string(out.size()) + " numbers, got " + std::to_string(v.size()));
+  for (int i = 0; i < out.size(); ++i) out(i) = v[static_cast<std::size_t>(i)];
+}
+
+void readDouble(const YamlMap& m, std::string_view key, double& out) { out = m.get<double>(key, out); }
+
+}  // namespace
+
+estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e) {
+  e.allowOnly({"process_std", "position_std", "attitude_std", "position_latency", "estimate_force",
+               "force_std", "estimate_attitude_bias", "attitude_bias_std", "initial_std", "max_gap",
+               "dt_reuse_tolerance", "discretization"});
+  estimation::EstimatorSettings s;
+  readVector(e, "process_std", s.process_std);
+  readVector(e, "position_std", s.position_std);
+  readVector(e, "attitude_std", s.attitude_std);
+  readDouble(e, "position_latency", s.position_latency);
+  s.estimate_force = e.get<bool>("estimate_force", s.estimate_force);
+  readVector(e, "force_std", s.force_std);
+  s.estimate_attitude_bias = e.get<bool>("estimate_attitude_bias", s.estimate_attitude_bias);
+  readVector(e, "attitude_bias_std", s.attitude_bias_std);
+  if (auto init = e.optionalMap("initial_std")) {
+    init->allowOnly({"position", "swing", "velocity", "swing_rate", "attitude", "force", "attitude_bias"});
+    readDouble(*init, "position", s.initial_position_std);
+    readDouble(*init, "swing", s.initial_swing_std);
+    readDouble(*init, "velocity", s.initial_velocity_std);
+    readDouble(*init, "swing_rate", s.initial_swing_rate_std);
+    readDouble(*init, "attitude", s.initial_attitude_std);
+    readDouble(*init, "force", s.initial_force_std);
+    readDouble(*init, "attitude_bias", s.initial_attitude_bias_std);
+  }
+  readDouble(e, "max_gap", s.max_gap);
+  readDouble(e, "dt_reuse_tolerance", s.dt_reuse_tolerance);
+  if (e.has("discretization")) {
+    const auto d = e.get<std::string>("discretization");
+    if (d == "zoh") s.discretization = model::Discretization::ZeroOrderHold;
+    else if (d == "euler") s.discretization = model::Discretization::Euler;
+    else e.fail("discretization", "expected 'zoh' or 'euler', got '" + d + "'");
+  }
+
+  const auto errors = estimation::validate(s);
+  if (!errors.empty()) {
+    // Field names are the key names, with "[i]" for a vector entry and "initial_<x>_std" for
+    // the initial_std map's <x>.
+    const auto& first = errors.front();
+    std::string message = first.message;
+    for (std::size_t i = 1; i < errors.size(); ++i) message += "; " + errors[i].message;
+    std::string key = first.field.substr(0, first.field.find('['));
+    if (key.rfind("initial_", 0) == 0) {
+      const std::string sub = key.substr(8, key.size() - 8 - 4);  // initial_<sub>_std
+      if (auto init = e.optionalMap("initial_std")) init->fail(sub, message);
+      e.fail("initial_std", message);
+    }
+    e.fail(key, message);
+  }
+  return s;
+}
+
+estimation::EstimatorSettings loadEstimatorSettings(const std::string& path) {
+  const YamlFile file = openVehicleFile(path);
+  if (auto e = file.root().optionalMap("estimator")) return readEstimatorSettings(*e);
+  return {};
+}
+
+}  // namespace slung::io
