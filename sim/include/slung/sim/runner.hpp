@@ -1,7 +1,9 @@
 #pragma once
 // Runs a scenario in closed loop: physics at 1/plant.timestep, the flight controller's inner
 // loop at inner_loop.rate_hz, sensors at their rates, Controller::update at controller_rate_hz
-// (100 Hz). The controller sees only the sensors' measurements.
+// (100 Hz). The controller sees only the sensors' measurements — unless it implements
+// control::GroundTruthInput and wantsGroundTruth(): then it gets the true state (state.hpp yaw
+// layout, cable angles of the attachment→payload direction) right before every update().
 #include "slung/control/controller.hpp"
 #include "slung/sim/log.hpp"
 #include "slung/sim/metrics.hpp"
