@@ -3,3 +3,9 @@ slung_add_gtest(estimation_tests
           disturbance_test.cpp bad_input_test.cpp allocation_test.cpp observability_test.cpp
   LIBS slung::estimation
   ALLOC_COUNTER)
+
+# The YAML loader and the observer wrapper (they sit in io and control, on top of estimation).
+slung_add_gtest(estimation_io_tests
+  SOURCES estimator_yaml_test.cpp observed_controller_test.cpp
+  LIBS slung::io slung::control
+  ALLOC_COUNTER)
