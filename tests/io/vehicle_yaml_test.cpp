@@ -50,7 +50,9 @@ TEST(VehicleYaml, ShippedF450IsTheThesisVehicle) {
   EXPECT_DOUBLE_EQ(p.payload_mass, 0.5);
   EXPECT_DOUBLE_EQ(p.cable_length, 1.0);
   EXPECT_DOUBLE_EQ(p.gravity, 9.81);
-  EXPECT_DOUBLE_EQ(p.pitch.time_constant, 0.15);
+  // Inner-loop K, T are the values `slung identify` fitted on the simulated flight (config comment).
+  EXPECT_DOUBLE_EQ(p.pitch.time_constant, 0.163);
+  EXPECT_DOUBLE_EQ(p.roll.time_constant, 0.154);
   EXPECT_EQ(findDefaultVehicleFile(SLUNG_SOURCE_DIR, ""),
             (std::filesystem::path(SLUNG_SOURCE_DIR) / "config/f450.yaml").lexically_normal().string());
   EXPECT_EQ(errorOf(kGood), "no error");
