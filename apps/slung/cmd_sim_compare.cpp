@@ -1,0 +1,145 @@
+// `slung compare SCENARIO [--out DIR]`: flies the scenario twice on the same MuJoCo plant and
+// seed — the MPC stack (filter + sway-free generator + MPC, control/slung_controller.hpp) and
+// the SE(3) baseline — and prints a side-by-side table (settling time, overshoot of UAV and
+// payload, peak and residual swing, tracking error, solve times). Writes DIR/mpc/ and DIR/se3/
+// (log.csv, metrics.json) and DIR/compare.png with both runs in one plot.
+#include "command.hpp"
+
+#include "slung/control/se3_controller.hpp"
+#include "slung/control/slung_controller.hpp"
+#include "slung/model/helpers.hpp"
+#include "slung/sim/outputs.hpp"
+#include "slung/sim/runner.hpp"
+#include "slung/sim/scenario_yaml.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct CompareOptions {
+  std::string scenario;
+  std::string out;
+  bool plots = true;
+};
+
+/// Largest swing over the last `window` seconds of the log [rad].
+double residualSwing(const std::vector<slung::sim::LogRow>& log, double window) {
+  if (log.empty()) return 0.0;
+  const double t_end = log.back().t;
+  double m = 0.0;
+  for (const auto& r : log)
+    if (r.t >= t_end - window) m = std::max(m, slung::model::swing(r.phi_l, r.theta_l));
+  return m;
+}
+
+double percentileSolve(const std::vector<slung::sim::LogRow>& log, double q) {
+  std::vector<double> v;
+  v.reserve(log.size());
+  for (const auto& r : log)
+    if (r.solve_time_us > 0.0) v.push_back(r.solve_time_us);
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+std::string fmtOpt(const std::optional<double>& v) {
+  if (!v) return "never";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", *v);
+  return b;
+}
+
+const char* kPlotScript = R"PY(
+import csv, sys
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+out, title = sys.argv[1], sys.argv[2]
+def load(p):
+    with open(p) as f:
+        rows = list(csv.DictReader(f))
+    cols = ["t", "x", "y", "z", "payload_x", "phi_l", "theta_l", "target_x", "target_y", "target_z"]
+    return {k: np.array([float(r[k]) for r in rows]) for k in cols}
+runs = [("mpc", load(out + "/mpc/log.csv"), "tab:blue"), ("se3", load(out + "/se3/log.csv"), "tab:red")]
+fig, ax = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+for name, d, c in runs:
+    ax[0].plot(d["t"], d["x"], color=c, label=name + " UAV x")
+    ax[0].plot(d["t"], d["payload_x"], color=c, ls="--", label=name + " payload x")
+    ax[1].plot(d["t"], np.hypot(d["x"] - d["target_x"], np.hypot(d["y"] - d["target_y"], d["z"] - d["target_z"])), color=c, label=name)
+    ax[2].plot(d["t"], np.degrees(np.hypot(d["phi_l"], d["theta_l"])), color=c, label=name)
+ax[0].plot(runs[0][1]["t"], runs[0][1]["target_x"], color="k", lw=0.8, label="target x")
+ax[0].set_ylabel("x [m]"); ax[1].set_ylabel("|p - target| [m]"); ax[2].set_ylabel("swing [deg]")
+ax[2].set_xlabel("t [s]")
+for a in ax: a.grid(True); a.legend(fontsize=8)
+fig.suptitle(title)
+fig.tight_layout()
+fig.savefig(out + "/compare.png", dpi=110)
+)PY";
+
+int runCompare(const CompareOptions& opt) {
+  namespace fs = std::filesystem;
+  const slung::sim::ScenarioFile file = slung::sim::loadScenario(opt.scenario);
+  const slung::sim::Scenario& s = file.scenario;
+  const std::string out = opt.out.empty() ? (fs::path("out") / ("compare_" + s.name)).string() : opt.out;
+
+  slung::control::SlungControllerSettings ms;
+  ms.planner.mode = slung::control::PlannerMode::Synchronous;  // same seed → same log
+  ms.mpc.time_limit = 1.0;  // no wall-clock dependence in a simulation
+  slung::control::SlungController mpc(s.vehicle, ms);
+  slung::control::Se3Controller se3(s.vehicle, slung::control::Se3Params{});
+
+  std::cout << "slung compare: " << s.name << " (" << opt.scenario << "), " << s.duration
+            << " s, seed " << s.seed << "\n";
+  const slung::sim::Result a = slung::sim::runScenario(s, mpc);
+  const slung::sim::Result b = slung::sim::runScenario(s, se3);
+  slung::sim::writeRunFiles((fs::path(out) / "mpc").string(), a);
+  slung::sim::writeRunFiles((fs::path(out) / "se3").string(), b);
+
+  const double window = std::min(5.0, 0.2 * s.duration);
+  std::printf("%-28s %12s %12s\n", "", "mpc", "se3");
+  std::printf("%-28s %12s %12s\n", "settling time [s]", fmtOpt(a.metrics.settle_time).c_str(),
+              fmtOpt(b.metrics.settle_time).c_str());
+  std::printf("%-28s %12.3f %12.3f\n", "overshoot UAV [m]", a.metrics.overshoot_uav, b.metrics.overshoot_uav);
+  std::printf("%-28s %12.3f %12.3f\n", "overshoot payload [m]", a.metrics.overshoot_payload,
+              b.metrics.overshoot_payload);
+  std::printf("%-28s %12.3f %12.3f\n", "peak swing [rad]", a.metrics.swing_max, b.metrics.swing_max);
+  std::printf("%-28s %12.4f %12.4f\n", "residual swing, last s [rad]", residualSwing(a.log, window),
+              residualSwing(b.log, window));
+  std::printf("%-28s %12.3f %12.3f\n", "tracking error mean [m]", a.metrics.pos_err_mean, b.metrics.pos_err_mean);
+  std::printf("%-28s %12.3f %12.3f\n", "tracking error max [m]", a.metrics.pos_err_max, b.metrics.pos_err_max);
+  std::printf("%-28s %12.0f %12s\n", "MPC solve median [us]", percentileSolve(a.log, 0.5), "-");
+  std::printf("%-28s %12.0f %12s\n", "MPC solve max [us]", percentileSolve(a.log, 1.0), "-");
+  std::printf("(residual swing: largest swing over the last %.1f s)\n", window);
+  if (opt.plots) {
+    const std::string py = (fs::path(out) / "compare_plot.py").string();
+    std::ofstream(py) << kPlotScript;
+    const std::string cmd = "/usr/bin/python3 '" + py + "' '" + out + "' '" + s.name +
+                            ": mpc vs se3' > /dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0) std::cerr << "slung compare: warning: no plot (python3/matplotlib)\n";
+  }
+  std::cout << "wrote " << out << "/mpc, " << out << "/se3" << (opt.plots ? ", compare.png" : "") << "\n";
+  return a.metrics.nan_commands + b.metrics.nan_commands > 0 ? 2 : 0;
+}
+
+const bool registered = slung::app::registerCommand(
+    {"compare", "Fly a scenario with the MPC stack and with the SE(3) baseline; side-by-side table",
+     [](CLI::App& sub) -> slung::app::RunFn {
+       auto opt = std::make_shared<CompareOptions>();
+       sub.add_option("scenario", opt->scenario, "scenario file, e.g. scenarios/long_cable_step.yaml")
+           ->required();
+       sub.add_option("--out", opt->out, "output folder (default: out/compare_<scenario name>)");
+       sub.add_flag("!--no-plots", opt->plots, "skip the comparison plot");
+       return [opt] { return runCompare(*opt); };
+     }});
+
+}  // namespace
