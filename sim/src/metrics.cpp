@@ -35,7 +35,7 @@ Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& referenc
   Metrics m;
   m.wall_time = wall_time;
   if (log.empty()) return m;
-  std::vector<double> err, swing;
+  std::vector<double> err, swing, est_err;
   err.reserve(log.size());
   swing.reserve(log.size());
   m.min_altitude = std::numeric_limits<double>::infinity();
@@ -52,6 +52,8 @@ Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& referenc
     err.push_back((p - target).norm());
     const double sw = std::hypot(r.phi_l, r.theta_l);
     swing.push_back(sw);
+    if (std::isfinite(r.est_phi_l) && std::isfinite(r.est_theta_l))
+      est_err.push_back(std::hypot(r.est_phi_l - r.phi_l, r.est_theta_l - r.theta_l));
     if (!(std::isfinite(r.cmd_roll) && std::isfinite(r.cmd_pitch) && std::isfinite(r.cmd_yaw) &&
           std::isfinite(r.cmd_thrust))) {
       ++m.nan_commands;
@@ -74,6 +76,10 @@ Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& referenc
   const Stats e = stats(err), s = stats(swing);
   m.pos_err_mean = e.mean; m.pos_err_std = e.std; m.pos_err_max = e.max;
   m.swing_mean = s.mean; m.swing_std = s.std; m.swing_max = s.max;
+  if (!est_err.empty()) {
+    const Stats ee = stats(est_err);
+    m.est_err_mean = ee.mean; m.est_err_std = ee.std; m.est_err_max = ee.max;
+  }
   m.sim_time = log.back().t;
   m.real_time_factor = wall_time > 0 ? m.sim_time / wall_time : 0.0;
   return m;
@@ -90,6 +96,12 @@ std::string metricsJson(const Metrics& m) {
   j["settle_time"] = m.settle_time ? nlohmann::ordered_json(*m.settle_time) : nlohmann::ordered_json(nullptr);
   j["overshoot_uav"] = m.overshoot_uav;
   j["overshoot_payload"] = m.overshoot_payload;
+  const auto opt = [](const std::optional<double>& v) {
+    return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+  };
+  j["est_err_mean"] = opt(m.est_err_mean);
+  j["est_err_std"] = opt(m.est_err_std);
+  j["est_err_max"] = opt(m.est_err_max);
   j["nan_commands"] = m.nan_commands;
   j["min_altitude"] = m.min_altitude;
   j["sim_time"] = m.sim_time;

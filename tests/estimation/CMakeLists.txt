@@ -9,3 +9,8 @@ slung_add_gtest(estimation_io_tests
   SOURCES estimator_yaml_test.cpp observed_controller_test.cpp
   LIBS slung::io slung::control
   ALLOC_COUNTER)
+
+# The filter beside the SE(3) baseline on the MuJoCo plant (thesis 6.2.2, impulse at hover).
+if(TARGET slung_sim)
+  slung_add_gtest(estimation_sim_tests SOURCES sim_impulse_test.cpp LIBS slung::sim slung::io slung::control)
+endif()

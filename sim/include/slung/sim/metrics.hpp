@@ -26,6 +26,9 @@ struct Metrics {
   /// Largest distance past the final target along the last move, UAV and payload hanging point
   /// [m] (≥ 0; 0 when there was no move).
   double overshoot_uav = 0, overshoot_payload = 0;
+  /// Payload-angle estimation error |(φ̂_l, θ̂_l) − (φ_l, θ_l)| [rad] over the ticks with a finite
+  /// estimate (the controller's or the observer wrapper's); empty when nothing was estimated.
+  std::optional<double> est_err_mean, est_err_std, est_err_max;
   int nan_commands = 0;      ///< ticks with a non-finite command
   double min_altitude = 0;   ///< lowest true UAV height [m]
   double sim_time = 0;       ///< [s] simulated
