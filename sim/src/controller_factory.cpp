@@ -11,6 +11,9 @@ namespace {
 control::SlungControllerSettings mpcSimSettings(bool truth, bool use_disturbance) {
   control::SlungControllerSettings s;
   s.planner.mode = control::PlannerMode::Synchronous;
+  // Receding re-plan from the estimate: one plan spans only N·T = 25 s, and a scenario longer than
+  // that (the 40 s figure-8) would otherwise track the plan's frozen last knot after it ends.
+  s.planner.replan_period = 1.0;
   s.mpc.time_limit = 1.0;
   s.mpc.use_disturbance = use_disturbance;
   s.use_ground_truth = truth;
