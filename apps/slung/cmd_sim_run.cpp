@@ -1,6 +1,6 @@
 // `slung sim [SCENARIO] [--out DIR] [--render]`: runs a scenario on the MuJoCo plant and writes
 // DIR/log.csv, DIR/metrics.json and PNG plots; prints the metrics table. With no arguments at
-// all, `slung` runs this on the default scenario (the figure-8).
+// all, `slung` runs this on the default scenario (the figure-8 flown by slung's MPC).
 #include "command.hpp"
 
 #include "slung/sim/controller_factory.hpp"
@@ -39,7 +39,7 @@ int runSim(const SimOptions& opt) {
   std::string path = opt.scenario;
   if (path.empty()) {
     path = slung::sim::findDefaultScenario(selfExe());
-    if (path.empty()) throw std::runtime_error("no scenario given and scenarios/figure8.yaml was not found");
+    if (path.empty()) throw std::runtime_error("no scenario given and scenarios/mpc_figure8.yaml was not found");
   }
   const slung::sim::ScenarioFile file = slung::sim::loadScenario(path);
   const slung::sim::Scenario& s = file.scenario;
@@ -80,10 +80,10 @@ int runSim(const SimOptions& opt) {
 }
 
 const bool registered = slung::app::registerCommand(
-    {"sim", "Run a scenario on the MuJoCo plant (default: the figure-8)",
+    {"sim", "Run a scenario on the MuJoCo plant (default: the figure-8 under slung's MPC)",
      [](CLI::App& sub) -> slung::app::RunFn {
        auto opt = std::make_shared<SimOptions>();
-       sub.add_option("scenario", opt->scenario, "scenario file (default: scenarios/figure8.yaml)");
+       sub.add_option("scenario", opt->scenario, "scenario file (default: scenarios/mpc_figure8.yaml)");
        sub.add_option("--out", opt->out, "output folder (default: out/<scenario name>)");
        sub.add_flag("--render", opt->render, "write frames of the scene (MuJoCo offscreen, OSMesa) to DIR/frames/");
        sub.add_option("--render-every", opt->render_every, "simulated seconds between frames (default 1)")

@@ -294,13 +294,13 @@ ScenarioFile parseScenario(const std::string& text, const std::string& name, con
 }
 
 std::string findDefaultScenario(const std::string& executable) {
-  std::vector<fs::path> candidates = {fs::path(SLUNG_SOURCE_DIR) / "scenarios/figure8.yaml"};
+  std::vector<fs::path> candidates = {fs::path(SLUNG_SOURCE_DIR) / "scenarios/mpc_figure8.yaml"};
   if (!executable.empty()) {
     const fs::path dir = fs::path(executable).parent_path();
-    candidates.push_back(dir / "../../scenarios/figure8.yaml");
-    candidates.push_back(dir / "../share/slung/scenarios/figure8.yaml");
+    candidates.push_back(dir / "../../scenarios/mpc_figure8.yaml");
+    candidates.push_back(dir / "../share/slung/scenarios/mpc_figure8.yaml");
   }
-  candidates.emplace_back("scenarios/figure8.yaml");
+  candidates.emplace_back("scenarios/mpc_figure8.yaml");
   for (const auto& c : candidates) {
     std::error_code ec;
     if (fs::exists(c, ec)) return c.lexically_normal().string();

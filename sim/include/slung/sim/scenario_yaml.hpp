@@ -22,7 +22,7 @@ ScenarioFile loadScenario(const std::string& path);
 /// The same from text; `name` stands for the file in messages, `base_dir` resolves the vehicle.
 ScenarioFile parseScenario(const std::string& text, const std::string& name, const std::string& base_dir);
 
-/// scenarios/figure8.yaml, found under the source tree or next to the executable; "" if none.
+/// scenarios/mpc_figure8.yaml (slung's MPC on the figure-8), found under the source tree or next to the executable; "" if none.
 std::string findDefaultScenario(const std::string& executable);
 
 }  // namespace slung::sim
