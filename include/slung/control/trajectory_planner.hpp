@@ -46,7 +46,9 @@ enum class PlannerMode {
 struct PlannerSettings {
   PlannerMode mode = PlannerMode::Threaded;
   /// Receding re-plan period [s] from the current estimate, ≥ 0 (0: plan only on new waypoints).
-  double replan_period = 0.0;
+  /// On by default: one plan spans only N·T (25 s by default), so a longer mission flown on a
+  /// single plan would end up tracking the plan's last knot.
+  double replan_period = 1.0;
   /// Synchronous mode: simulated planning delay [s] before a plan becomes visible, ≥ 0.
   double latency = 0.0;
 };
