@@ -32,18 +32,10 @@ qp::OcpQpSettings solverSettingsFor(const MpcSettings& s) {
   return q;
 }
 
-/// Rotates a tilt-like pair (θ, φ) — the small-angle vector (θ, −φ) of the thrust or cable
-/// direction's horizontal part — by the yaw angle `gamma` (from the frame it refers to into the
-/// target frame: gamma = yaw_from − yaw_to).
-inline void rotateTilt(double& theta, double& phi, double gamma) noexcept {
-  const double c = std::cos(gamma), s = std::sin(gamma);
-  const double th = c * theta + s * phi;
-  const double ph = -s * theta + c * phi;
-  theta = th;
-  phi = ph;
-}
-
-/// Rotates a horizontal vector (a, b) of W into the frame yawed by psi.
+/// Multiplies (a, b) by [cos psi, sin psi; −sin psi, cos psi]. For a horizontal vector of W:
+/// psi = the yaw of the target frame. For a tilt-like pair (θ, φ) — the small-angle vector
+/// (θ, −φ) of the thrust or cable direction's horizontal part, whose φ sign reverses the sense —
+/// psi = yaw_from − yaw_to.
 inline void rotateXY(double& a, double& b, double psi) noexcept {
   const double c = std::cos(psi), s = std::sin(psi);
   const double x = c * a + s * b;
@@ -167,9 +159,9 @@ void MpcController::rotateStateToFrame(const model::State& w, double frame_yaw,
   h = w;
   rotateXY(h(ix::X), h(ix::Y), frame_yaw);
   rotateXY(h(ix::VX), h(ix::VY), frame_yaw);
-  rotateTilt(h(ix::THETA_L), h(ix::PHI_L), -frame_yaw);
-  rotateTilt(h(ix::DTHETA_L), h(ix::DPHI_L), -frame_yaw);
-  rotateTilt(h(ix::THETA), h(ix::PHI), -frame_yaw);
+  rotateXY(h(ix::THETA_L), h(ix::PHI_L), -frame_yaw);
+  rotateXY(h(ix::DTHETA_L), h(ix::DPHI_L), -frame_yaw);
+  rotateXY(h(ix::THETA), h(ix::PHI), -frame_yaw);
 }
 
 bool MpcController::buildProblem(const MpcInput& in, double frame_yaw) noexcept {
@@ -192,7 +184,7 @@ bool MpcController::buildProblem(const MpcInput& in, double frame_yaw) noexcept 
     rotateStateToFrame(xr, frame_yaw, xh_ref);
     model::Input& uh = ref_u_[k];
     uh = ur;
-    rotateTilt(uh(iu::THETA_D), uh(iu::PHI_D), -frame_yaw);
+    rotateXY(uh(iu::THETA_D), uh(iu::PHI_D), -frame_yaw);
     if (!xh_ref.allFinite() || !uh.allFinite()) return false;
   }
   for (int k = 0; k <= N; ++k) {
