@@ -44,7 +44,7 @@ int runSim(const SimOptions& opt) {
   const slung::sim::ScenarioFile file = slung::sim::loadScenario(path);
   const slung::sim::Scenario& s = file.scenario;
   const std::string out = opt.out.empty() ? (fs::path("out") / s.name).string() : opt.out;
-  auto controller = slung::sim::makeController(s.controller, {s.vehicle, file.vehicle_file});
+  auto controller = slung::sim::makeController(s.controller, slung::sim::contextFor(file));
 
   std::cout << "slung sim: " << s.name << " (" << path << "), controller " << controller->name()
             << ", " << s.duration << " s simulated\n";

@@ -21,10 +21,15 @@ void readDouble(const YamlMap& m, std::string_view key, double& out) { out = m.g
 }  // namespace
 
 estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e) {
+  return readEstimatorSettings(e, estimation::EstimatorSettings{});
+}
+
+estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
+                                                    const estimation::EstimatorSettings& base) {
   e.allowOnly({"process_std", "position_std", "attitude_std", "position_latency", "estimate_force",
                "force_std", "estimate_attitude_bias", "attitude_bias_std", "initial_std", "max_gap",
                "dt_reuse_tolerance", "discretization"});
-  estimation::EstimatorSettings s;
+  estimation::EstimatorSettings s = base;
   readVector(e, "process_std", s.process_std);
   readVector(e, "position_std", s.position_std);
   readVector(e, "attitude_std", s.attitude_std);

@@ -1,15 +1,19 @@
 #include "slung/sim/controller_factory.hpp"
 
+#include "slung/control/observed_controller.hpp"
 #include "slung/control/se3_controller.hpp"
 #include "slung/control/slung_controller.hpp"
+#include "slung/sim/scenario.hpp"
+#include "slung/sim/scenario_yaml.hpp"
 
 #include <stdexcept>
 
 namespace slung::sim {
 
 namespace {
-control::SlungControllerSettings mpcSimSettings(bool truth, bool use_disturbance) {
+control::SlungControllerSettings mpcSimSettings(const ControllerContext& c, bool truth, bool use_disturbance) {
   control::SlungControllerSettings s;
+  s.estimator = c.estimator;
   s.planner.mode = control::PlannerMode::Synchronous;
   // Receding re-plan from the estimate: one plan spans only N·T = 25 s, and a scenario longer than
   // that (the 40 s figure-8) would otherwise track the plan's frozen last knot after it ends.
@@ -26,25 +30,39 @@ const std::vector<ControllerEntry>& controllerTable() {
   static const std::vector<ControllerEntry> table = {
       {"se3", "geometric SE(3) baseline with a payload-unaware shaped reference (thesis 6.5.2)",
        [](const ControllerContext& c) -> std::unique_ptr<control::Controller> {
-         return std::make_unique<control::Se3Controller>(c.vehicle, control::Se3Params{});
+         std::unique_ptr<control::Controller> se3 =
+             std::make_unique<control::Se3Controller>(c.vehicle, control::Se3Params{});
+         if (!c.observe) return se3;
+         return std::make_unique<control::ObservedController>(std::move(se3), c.vehicle, c.estimator);
        }},
       // MPC stack (added by the mpc engineer): synchronous planner and a generous QP time budget
       // so that a run depends on the seed only, never on the machine's load.
       {"mpc", "MPC stack: Kalman filter + sway-free generator + tracking MPC (offset-free)",
        [](const ControllerContext& c) -> std::unique_ptr<control::Controller> {
-         return std::make_unique<control::SlungController>(c.vehicle, mpcSimSettings(false, true));
+         return std::make_unique<control::SlungController>(c.vehicle, mpcSimSettings(c, false, true));
        }},
       {"mpc_truth", "MPC stack flying on the simulator's true state (thesis 6.4)",
        [](const ControllerContext& c) -> std::unique_ptr<control::Controller> {
-         return std::make_unique<control::SlungController>(c.vehicle, mpcSimSettings(true, true));
+         return std::make_unique<control::SlungController>(c.vehicle, mpcSimSettings(c, true, true));
        }},
       {"mpc_no_dhat", "MPC stack without the disturbance estimate in the prediction",
        [](const ControllerContext& c) -> std::unique_ptr<control::Controller> {
-         return std::make_unique<control::SlungController>(c.vehicle, mpcSimSettings(false, false));
+         return std::make_unique<control::SlungController>(c.vehicle, mpcSimSettings(c, false, false));
        }},
   };
   return table;
 }
+
+ControllerContext contextFor(const Scenario& scenario, const std::string& vehicle_file) {
+  ControllerContext c;
+  c.vehicle = scenario.vehicle;
+  c.vehicle_file = vehicle_file;
+  c.estimator = scenario.estimator;
+  c.observe = scenario.observe;
+  return c;
+}
+
+ControllerContext contextFor(const ScenarioFile& file) { return contextFor(file.scenario, file.vehicle_file); }
 
 std::vector<std::string> controllerNames() {
   std::vector<std::string> names;

@@ -27,11 +27,40 @@ Stats stats(const std::vector<double>& v) {
   return s;
 }
 
+/// est_converge_time (see Metrics): in units of T_l, empty when undefined.
+std::optional<double> estimatorConvergeTime(const std::vector<LogRow>& log, const MetricsContext& ctx) {
+  if (!ctx.payload_impulse_time) return std::nullopt;
+  const double t0 = *ctx.payload_impulse_time;
+  double peak = 0.0;
+  bool any_estimate = false;
+  for (const auto& r : log) {
+    if (r.t + 1e-9 < t0) continue;
+    peak = std::max(peak, std::hypot(r.phi_l, r.theta_l));
+    any_estimate = any_estimate || (std::isfinite(r.est_phi_l) && std::isfinite(r.est_theta_l));
+  }
+  if (!any_estimate || peak <= 0.0) return std::nullopt;
+  const double band = 0.1 * peak;
+  double last_outside = t0;
+  bool ends_outside = false;
+  for (const auto& r : log) {
+    if (r.t + 1e-9 < t0) continue;
+    const bool finite = std::isfinite(r.est_phi_l) && std::isfinite(r.est_theta_l);
+    const bool outside = !finite || std::hypot(r.est_phi_l - r.phi_l, r.est_theta_l - r.theta_l) >= band;
+    if (outside) last_outside = r.t;
+    ends_outside = outside;
+  }
+  if (ends_outside) return std::nullopt;
+  const double period = 2.0 * M_PI * std::sqrt(ctx.cable_length / ctx.gravity);
+  return (last_outside - t0) / period;
+}
+
 }  // namespace
 
 Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& reference,
-                       const Eigen::Vector3d& start, double cable_length, double wall_time,
+                       const MetricsContext& context, double wall_time,
                        const SettleCriterion& c) {
+  const Eigen::Vector3d& start = context.start;
+  const double cable_length = context.cable_length;
   Metrics m;
   m.wall_time = wall_time;
   if (log.empty()) return m;
@@ -80,6 +109,7 @@ Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& referenc
     const Stats ee = stats(est_err);
     m.est_err_mean = ee.mean; m.est_err_std = ee.std; m.est_err_max = ee.max;
   }
+  m.est_converge_time = estimatorConvergeTime(log, context);
   m.sim_time = log.back().t;
   m.real_time_factor = wall_time > 0 ? m.sim_time / wall_time : 0.0;
   return m;
@@ -102,6 +132,7 @@ std::string metricsJson(const Metrics& m) {
   j["est_err_mean"] = opt(m.est_err_mean);
   j["est_err_std"] = opt(m.est_err_std);
   j["est_err_max"] = opt(m.est_err_max);
+  j["est_converge_time"] = opt(m.est_converge_time);
   j["nan_commands"] = m.nan_commands;
   j["min_altitude"] = m.min_altitude;
   j["sim_time"] = m.sim_time;
@@ -128,6 +159,13 @@ void printMetricsTable(std::ostream& out, const Metrics& m, const std::string& t
   out << buf;
   std::snprintf(buf, sizeof buf, "  %-24s %8.3f (UAV)  %.3f (payload)\n", "overshoot [m]", m.overshoot_uav, m.overshoot_payload);
   out << buf;
+  if (m.est_err_mean) {
+    line("estimate error [rad]", "  %-24s %8.3f %8.3f %8.3f\n", *m.est_err_mean, *m.est_err_std, *m.est_err_max);
+  }
+  if (m.est_converge_time) {
+    std::snprintf(buf, sizeof buf, "  %-24s %8.2f T_l after the impulse\n", "estimate converged", *m.est_converge_time);
+    out << buf;
+  }
   std::snprintf(buf, sizeof buf, "  %-24s %8.3f\n", "min altitude [m]", m.min_altitude);
   out << buf;
   std::snprintf(buf, sizeof buf, "  %-24s %8d\n", "NaN commands", m.nan_commands);

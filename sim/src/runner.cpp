@@ -130,7 +130,17 @@ Result runScenario(const Scenario& scenario, control::Controller& controller,
   result.physics_warnings = plant.warningCount();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  result.metrics = computeMetrics(result.log, scenario.reference, start, scenario.plant.cable_length, wall);
+  MetricsContext context;
+  context.start = start;
+  context.cable_length = scenario.plant.cable_length;
+  context.gravity = scenario.plant.gravity;
+  for (const auto& f : scenario.forces) {
+    if (f.kind == ScriptedForce::Kind::Impulse && f.target == ScriptedForce::Target::Payload &&
+        (!context.payload_impulse_time || f.start < *context.payload_impulse_time)) {
+      context.payload_impulse_time = f.start;
+    }
+  }
+  result.metrics = computeMetrics(result.log, scenario.reference, context, wall);
   return result;
 }
 

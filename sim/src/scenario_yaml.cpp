@@ -1,5 +1,6 @@
 #include "slung/sim/scenario_yaml.hpp"
 
+#include "slung/io/estimator_yaml.hpp"
 #include "slung/io/vehicle_yaml.hpp"
 #include "slung/io/yaml_reader.hpp"
 #include "slung/sim/controller_factory.hpp"
@@ -207,7 +208,7 @@ ScenarioFile read(const io::YamlFile& file, const std::string& base_dir) {
   const YamlMap root = file.root();
   root.allowOnly({"name", "description", "vehicle", "payload_mass", "cable_length", "controller",
                   "controller_rate", "duration", "seed", "initial", "reference", "disturbances",
-                  "sensors", "plant", "inner_loop"});
+                  "sensors", "plant", "inner_loop", "estimator"});
   ScenarioFile out;
   out.path = file.file();
   Scenario& s = out.scenario;
@@ -226,6 +227,11 @@ ScenarioFile read(const io::YamlFile& file, const std::string& base_dir) {
   s.vehicle.payload_mass = number(root, "payload_mass", s.vehicle.payload_mass, 0.0, 100.0, "kg", true);
   s.vehicle.cable_length = number(root, "cable_length", s.vehicle.cable_length, 0.0, 100.0, "m", true);
   s.syncPlantWithVehicle();
+  s.estimator = io::loadEstimatorSettings(out.vehicle_file);
+  if (auto e = root.optionalMap("estimator")) {
+    s.estimator = io::readEstimatorSettings(*e, s.estimator);
+    s.observe = true;
+  }
 
   s.controller = root.get<std::string>("controller", s.controller);
   bool known = false;

@@ -27,7 +27,7 @@ TEST(SimImpulse, DISABLED_EstimateConvergesAfterImpulseOnPayload) {
   const sim::ScenarioFile file = sim::loadScenario(std::string(SLUNG_SOURCE_DIR) + "/scenarios/hover_impulse.yaml");
   sim::Scenario s = file.scenario;
   s.duration = 9.0;  // kick at 3 s, ~3 periods after
-  control::ObservedController c(sim::makeController(s.controller, {s.vehicle, file.vehicle_file}), s.vehicle,
+  control::ObservedController c(sim::makeController(s.controller, sim::contextFor(file)), s.vehicle,
                                 io::loadEstimatorSettings(file.vehicle_file));
   const sim::Result r = sim::runScenario(s, c);
   ASSERT_TRUE(r.metrics.est_err_mean.has_value());

@@ -102,9 +102,9 @@ TEST(Scenario, ParsesDisturbancesAndSensors) {
 }
 
 TEST(ControllerFactory, BuildsTheBaselineAndRejectsUnknownNames) {
-  const auto c = makeController("se3", {model::VehicleParams{}, ""});
+  const auto c = makeController("se3", ControllerContext{});
   EXPECT_EQ(c->name(), "se3");
-  EXPECT_THROW(makeController("nope", {model::VehicleParams{}, ""}), std::invalid_argument);
+  EXPECT_THROW(makeController("nope", ControllerContext{}), std::invalid_argument);
 }
 
 }  // namespace

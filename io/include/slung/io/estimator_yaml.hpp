@@ -27,6 +27,10 @@ namespace slung::io {
 
 /// Reads and validates an `estimator:` mapping. Throws YamlError.
 estimation::EstimatorSettings readEstimatorSettings(const YamlMap& estimator);
+/// Same, with the keys present in `estimator` replacing those of `base` (a scenario's overrides
+/// of the vehicle file's tuning).
+estimation::EstimatorSettings readEstimatorSettings(const YamlMap& estimator,
+                                                    const estimation::EstimatorSettings& base);
 
 /// The `estimator` section of vehicle file `path` (defaults when the section is absent).
 estimation::EstimatorSettings loadEstimatorSettings(const std::string& path);

@@ -9,6 +9,7 @@
 //
 // and the scenario loader, `slung sim` and `slung compare` accept the new name at once.
 #include "slung/control/controller.hpp"
+#include "slung/estimation/estimator_settings.hpp"
 #include "slung/model/vehicle_params.hpp"
 
 #include <functional>
@@ -23,7 +24,17 @@ namespace slung::sim {
 struct ControllerContext {
   model::VehicleParams vehicle;  ///< what the controller is told (scenario overrides applied)
   std::string vehicle_file;      ///< the vehicle file, for the controller's own tuning section
+  estimation::EstimatorSettings estimator;  ///< filter tuning (Scenario::estimator)
+  /// Run a filter beside a controller that has none (Scenario::observe).
+  bool observe = false;
 };
+
+struct Scenario;
+struct ScenarioFile;
+/// The context a scenario file asks for (vehicle, its file, the filter tuning and `observe`).
+ControllerContext contextFor(const ScenarioFile& file);
+/// Same, for a scenario built in code; `vehicle_file` may be empty (defaults).
+ControllerContext contextFor(const Scenario& scenario, const std::string& vehicle_file);
 
 struct ControllerEntry {
   std::string_view name;     ///< the scenario's `controller:` value

@@ -29,6 +29,11 @@ struct Metrics {
   /// Payload-angle estimation error |(φ̂_l, θ̂_l) − (φ_l, θ_l)| [rad] over the ticks with a finite
   /// estimate (the controller's or the observer wrapper's); empty when nothing was estimated.
   std::optional<double> est_err_mean, est_err_std, est_err_max;
+  /// After the first impulse on the payload: time from the impulse until the estimation error
+  /// stays below 10 % of the peak true swing (peak after the impulse), in units of the
+  /// pendulum period T_l = 2π·sqrt(l/g); 0 if it never exceeds that band, empty when there is no
+  /// impulse, no estimate, or the error is still above the band when the log ends.
+  std::optional<double> est_converge_time;
   int nan_commands = 0;      ///< ticks with a non-finite command
   double min_altitude = 0;   ///< lowest true UAV height [m]
   double sim_time = 0;       ///< [s] simulated
@@ -36,10 +41,20 @@ struct Metrics {
   double real_time_factor = 0;  ///< sim_time / wall_time
 };
 
-/// Computes the metrics of a log; cable_length [m] gives the payload's hanging point; `start`
-/// [m] is where the vehicle started (the move's origin when the reference has one waypoint).
+/// What the metrics need to know of the scenario beside the log.
+struct MetricsContext {
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();  ///< where the vehicle started [m]
+  double cable_length = 1.0;                        ///< true cable length l [m]
+  double gravity = 9.81;                            ///< [m/s²]
+  /// Time of the first impulse on the payload [s] (est_converge_time), if any.
+  std::optional<double> payload_impulse_time;
+};
+
+/// Computes the metrics of a log; context.cable_length gives the payload's hanging point;
+/// context.start is where the vehicle started (the move's origin when the reference has one
+/// waypoint).
 Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& reference,
-                       const Eigen::Vector3d& start, double cable_length, double wall_time,
+                       const MetricsContext& context, double wall_time,
                        const SettleCriterion& c = {});
 
 /// metrics.json: exactly the keys of Metrics, settle_time null when never.

@@ -2,6 +2,7 @@
 // A simulation scenario: vehicle, plant, inner loop, controller, reference, disturbances,
 // sensors, duration and seed. Loaded from YAML by loadScenario (scenario_yaml.hpp) or built in
 // code (tests, `slung compare`).
+#include "slung/estimation/estimator_settings.hpp"
 #include "slung/model/vehicle_params.hpp"
 #include "slung/sim/disturbances.hpp"
 #include "slung/sim/inner_loop.hpp"
@@ -27,6 +28,12 @@ struct Scenario {
   PlantParams plant;
   InnerLoopParams inner_loop;
   std::string controller = "se3";  ///< a name known to makeController (controller_factory.hpp)
+  /// Kalman filter tuning: the vehicle file's `estimator:` section, then the scenario's own
+  /// `estimator:` keys on top.
+  estimation::EstimatorSettings estimator;
+  /// The scenario has an `estimator:` section: a controller without a filter of its own (se3)
+  /// gets one beside it (control::ObservedController), so the log and metrics carry est_err_*.
+  bool observe = false;
   Reference reference = Reference::fromWaypoints({{0.0, Eigen::Vector3d(0, 0, 2), 0.0}});
   WindParams wind;
   std::vector<ScriptedForce> forces;
