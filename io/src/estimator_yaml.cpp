@@ -26,13 +26,14 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e) {
 
 estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
                                                     const estimation::EstimatorSettings& base) {
-  e.allowOnly({"process_std", "position_std", "attitude_std", "position_latency", "estimate_force",
+  e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "position_latency", "estimate_force",
                "force_std", "estimate_attitude_bias", "attitude_bias_std", "initial_std", "max_gap",
                "dt_reuse_tolerance", "discretization"});
   estimation::EstimatorSettings s = base;
   readVector(e, "process_std", s.process_std);
   readVector(e, "position_std", s.position_std);
   readVector(e, "attitude_std", s.attitude_std);
+  readVector(e, "specific_force_std", s.specific_force_std);
   readDouble(e, "position_latency", s.position_latency);
   s.estimate_force = e.get<bool>("estimate_force", s.estimate_force);
   readVector(e, "force_std", s.force_std);

@@ -32,6 +32,7 @@ std::vector<SettingsError> validate(const EstimatorSettings& s) {
   checkEach(e, "process_std", s.process_std, false, "(state unit)/sqrt(s)");
   checkEach(e, "position_std", s.position_std, true, "m");
   checkEach(e, "attitude_std", s.attitude_std, true, "rad");
+  checkEach(e, "specific_force_std", s.specific_force_std, true, "m/s^2");
   check(e, "position_latency", s.position_latency,
         s.position_latency >= 0.0 && s.position_latency < 1.0, ">= 0 and < 1", "s");
   if (s.estimate_force) checkEach(e, "force_std", s.force_std, true, "N/sqrt(s)");

@@ -6,6 +6,7 @@
 #include "slung/model/validation.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <limits>
@@ -84,6 +85,14 @@ SwingEstimator::SwingEstimator(const model::VehicleParams& params, const Estimat
     Ha_(0, iz::B_THETA) = 1.0;
     Ha_(1, iz::B_PHI) = 1.0;
   }
+  // Accelerometer: the UAV's acceleration rows of the augmented model, plus g·e_z (the specific
+  // force is a − g_W). The attitude noise enters through the rotation into W as g·δθ on x, y.
+  Hf_ = aug.A.middleRows<3>(ix::VX);
+  Df_ = aug.B.middleRows<3>(ix::VX);
+  cf_ = aug.c.segment<3>(ix::VX) + Eigen::Vector3d(0.0, 0.0, params.gravity);
+  r_specific_force_ = settings.specific_force_std.cwiseAbs2();
+  r_specific_force_(0) += std::pow(params.gravity * settings.attitude_std(0), 2);
+  r_specific_force_(1) += std::pow(params.gravity * settings.attitude_std(1), 2);
   r_position_ = settings.position_std.cwiseAbs2();
   r_attitude_ = settings.attitude_std.cwiseAbs2();
   reset();
@@ -94,11 +103,11 @@ void SwingEstimator::reset() noexcept {
   P_ = P0_;
   u_ = model::hoverInput(params_);
   t_ = std::numeric_limits<double>::quiet_NaN();
-  t_position_ = t_attitude_ = t_;
+  t_position_ = t_attitude_ = t_specific_force_ = t_;
   yaw_ = 0.0;
   has_time_ = has_step_ = false;
   position_init_ = attitude_init_ = false;
-  position_seen_ = attitude_seen_ = false;
+  position_seen_ = attitude_seen_ = specific_force_seen_ = false;
   counters_ = {};
 }
 
@@ -258,6 +267,32 @@ EstimatorStatus SwingEstimator::updateAttitude(double t, double roll, double pit
   }
   const Eigen::Vector2d innovation = y - Ha_ * z_;
   if (!fuse<2>(innovation, Ha_, r_attitude_) || !covarianceHealthy()) {
+    P_ = P0_;
+    if (!z_.allFinite()) z_.setZero();
+    return count(EstimatorStatus::CovarianceReset);
+  }
+  return count(s);
+}
+
+EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vector3d& f_body, double roll,
+                                                   double pitch, double yaw) noexcept {
+  if (!std::isfinite(t) || !f_body.allFinite() || !std::isfinite(roll) || !std::isfinite(pitch) ||
+      !std::isfinite(yaw))
+    return count(EstimatorStatus::RejectedNonFinite);
+  if (specific_force_seen_ && t == t_specific_force_) return count(EstimatorStatus::RepeatedTimestamp);
+  if (has_time_ && t < t_) return count(EstimatorStatus::RejectedTimeBackwards);
+  const EstimatorStatus s = advance(t);
+  specific_force_seen_ = true;
+  t_specific_force_ = t;
+  if (!ready()) return count(s);
+  // R = Rz(ψ)·Ry(θ)·Rx(φ) (controller.hpp): body → W.
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  const Eigen::Vector3d y = R * f_body;
+  const Eigen::Vector3d innovation = y - (Hf_ * z_ + Df_ * u_ + cf_);
+  if (!fuse<3>(innovation, Hf_, r_specific_force_) || !covarianceHealthy()) {
     P_ = P0_;
     if (!z_.allFinite()) z_.setZero();
     return count(EstimatorStatus::CovarianceReset);

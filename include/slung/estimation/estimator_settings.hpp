@@ -30,6 +30,11 @@ struct EstimatorSettings {
   Eigen::Vector3d position_std = Eigen::Vector3d::Constant(0.01);
   /// Attitude estimate noise (θ, φ) [rad], > 0.
   Eigen::Vector2d attitude_std = Eigen::Vector2d::Constant(0.005);
+  /// Accelerometer (specific force) noise per axis of W (x, y, z) [m/s²], > 0, when one is fused
+  /// (updateSpecificForce): sensor noise and vibration after the flight controller's filtering;
+  /// z also carries the motor lag the model leaves out. The attitude noise's share, g·attitude_std
+  /// through the rotation into W, is added on x and y.
+  Eigen::Vector3d specific_force_std = Eigen::Vector3d(0.2, 0.2, 0.4);
   /// Age of a position fix when it arrives [s], ≥ 0 and < 1: the fix is modelled as
   /// p(t − τ) ≈ p(t) − τ·v(t), which removes the lag error at constant velocity.
   double position_latency = 0.0;

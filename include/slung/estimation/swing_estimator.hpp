@@ -21,7 +21,11 @@
 // Q_d = ∫₀ᵀ (I + Aτ) Q_c (I + Aτ)ᵀ dτ (second-order in T, positive semi-definite by
 // construction). Measurement updates fuse each sensor when it arrives, with its own noise, in
 // Joseph form, and re-symmetrise: the covariance stays symmetric positive definite.
-// Measurements: position y_p = p − τ·v (latency τ), attitude y_a = (θ_W, φ_W) + b (heading.hpp).
+// Measurements: position y_p = p − τ·v (latency τ), attitude y_a = (θ_W, φ_W) + b (heading.hpp),
+// and optionally the accelerometer's specific force rotated into W with the reported attitude,
+// y_f = a + g·e_z = rows ẋ ẏ ż of (A z + B u + c) + g·e_z: the UAV's acceleration, in which the
+// cable's pull −(m_l g/m_uav)·θ_l appears directly instead of twice integrated (the frame of the
+// reported attitude is the accelerometer's, so an attitude offset cancels out of y_f).
 //
 // For the MPC: state() is x̂ in model coordinates (θ, φ = world-aligned tilt without the bias),
 // and disturbanceTerm() = G·f̂ is an extra continuous affine term: predict with
@@ -93,6 +97,11 @@ class SwingEstimator {
   /// Fuses an attitude sample (roll φ, pitch θ, yaw ψ) [rad] stamped t [s]; the heading is kept
   /// for commandToInput and the tilt converted to world-aligned tilt (heading.hpp).
   EstimatorStatus updateAttitude(double t, double roll, double pitch, double yaw) noexcept;
+  /// Fuses an accelerometer sample: specific force f [m/s²] in the body frame of the attitude
+  /// (roll φ, pitch θ, yaw ψ) [rad] reported with it, stamped t [s]. Ignored (status Ok, time
+  /// update only) until ready().
+  EstimatorStatus updateSpecificForce(double t, const Eigen::Vector3d& f_body, double roll,
+                                      double pitch, double yaw) noexcept;
 
   /// Flight-controller command (roll_d, pitch_d [rad], thrust [N]) → model input at the last
   /// measured heading.
@@ -163,6 +172,10 @@ class SwingEstimator {
   Covariance ikh_ = Covariance::Zero();
   Eigen::Matrix<double, 3, kNumStates> Hp_ = Eigen::Matrix<double, 3, kNumStates>::Zero();
   Eigen::Matrix<double, 2, kNumStates> Ha_ = Eigen::Matrix<double, 2, kNumStates>::Zero();
+  Eigen::Matrix<double, 3, kNumStates> Hf_ = Eigen::Matrix<double, 3, kNumStates>::Zero();
+  Eigen::Matrix<double, 3, model::iu::N> Df_ = Eigen::Matrix<double, 3, model::iu::N>::Zero();
+  Eigen::Vector3d cf_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d r_specific_force_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d r_position_ = Eigen::Vector3d::Zero();
   Eigen::Vector2d r_attitude_ = Eigen::Vector2d::Zero();
 
@@ -172,6 +185,7 @@ class SwingEstimator {
   double t_ = 0.0;
   double t_position_ = 0.0;
   double t_attitude_ = 0.0;
+  double t_specific_force_ = 0.0;
   double yaw_ = 0.0;
   bool has_time_ = false;
   bool has_step_ = false;
@@ -179,6 +193,7 @@ class SwingEstimator {
   bool attitude_init_ = false;
   bool position_seen_ = false;
   bool attitude_seen_ = false;
+  bool specific_force_seen_ = false;
   EstimatorCounters counters_;
 };
 
