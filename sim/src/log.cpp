@@ -32,7 +32,7 @@ const Column kColumns[] = {
     SLUNG_COL(est_theta_l), SLUNG_COL(target_x), SLUNG_COL(target_y), SLUNG_COL(target_z),
     SLUNG_COL(ref_x), SLUNG_COL(ref_y), SLUNG_COL(ref_z), SLUNG_COL(cmd_roll),
     SLUNG_COL(cmd_pitch), SLUNG_COL(cmd_yaw), SLUNG_COL(cmd_thrust), SLUNG_COL(status),
-    SLUNG_COL(solve_time_us), SLUNG_COL(wind_x), SLUNG_COL(wind_y), SLUNG_COL(wind_z),
+    SLUNG_COL(solve_time_us), SLUNG_COL(plan_solve_time_ms), SLUNG_COL(wind_x), SLUNG_COL(wind_y), SLUNG_COL(wind_z),
     SLUNG_COL(rotor0), SLUNG_COL(rotor1), SLUNG_COL(rotor2), SLUNG_COL(rotor3)};
 #undef SLUNG_COL
 

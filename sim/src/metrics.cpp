@@ -54,6 +54,42 @@ std::optional<double> estimatorConvergeTime(const std::vector<LogRow>& log, cons
   return (last_outside - t0) / period;
 }
 
+/// Median of v (sorts it; upper middle for an even count, as the solve-time tables use).
+double median(std::vector<double>& v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+/// tg_err_*, pos_err_ref_*, mpc_solve_us_*, tg_solve_ms_max (see Metrics).
+void mpcMetrics(const std::vector<LogRow>& log, Metrics& m) {
+  std::vector<double> solve, tg_err, ref_err;
+  double plan_max = 0.0;
+  bool planned = false;
+  for (const auto& r : log) {
+    if (r.solve_time_us > 0.0) solve.push_back(r.solve_time_us);
+    if (r.plan_solve_time_ms > 0.0) {
+      planned = true;
+      plan_max = std::max(plan_max, r.plan_solve_time_ms);
+    }
+    if (!planned) continue;
+    const Eigen::Vector3d p(r.x, r.y, r.z), target(r.target_x, r.target_y, r.target_z);
+    const Eigen::Vector3d ref(r.ref_x, r.ref_y, r.ref_z);
+    tg_err.push_back((ref - target).norm());
+    ref_err.push_back((p - ref).norm());
+  }
+  if (!solve.empty()) {
+    m.mpc_solve_us_max = *std::max_element(solve.begin(), solve.end());
+    m.mpc_solve_us_median = median(solve);
+  }
+  if (planned) {
+    m.tg_solve_ms_max = plan_max;
+    m.tg_err_mean = stats(tg_err).mean;
+    const Stats e = stats(ref_err);
+    m.pos_err_ref_mean = e.mean;
+    m.pos_err_ref_std = e.std;
+  }
+}
+
 }  // namespace
 
 Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& reference,
@@ -110,6 +146,7 @@ Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& referenc
     m.est_err_mean = ee.mean; m.est_err_std = ee.std; m.est_err_max = ee.max;
   }
   m.est_converge_time = estimatorConvergeTime(log, context);
+  mpcMetrics(log, m);
   m.sim_time = log.back().t;
   m.real_time_factor = wall_time > 0 ? m.sim_time / wall_time : 0.0;
   return m;
@@ -133,6 +170,12 @@ std::string metricsJson(const Metrics& m) {
   j["est_err_std"] = opt(m.est_err_std);
   j["est_err_max"] = opt(m.est_err_max);
   j["est_converge_time"] = opt(m.est_converge_time);
+  j["tg_err_mean"] = opt(m.tg_err_mean);
+  j["pos_err_ref_mean"] = opt(m.pos_err_ref_mean);
+  j["pos_err_ref_std"] = opt(m.pos_err_ref_std);
+  j["mpc_solve_us_median"] = opt(m.mpc_solve_us_median);
+  j["mpc_solve_us_max"] = opt(m.mpc_solve_us_max);
+  j["tg_solve_ms_max"] = opt(m.tg_solve_ms_max);
   j["nan_commands"] = m.nan_commands;
   j["min_altitude"] = m.min_altitude;
   j["sim_time"] = m.sim_time;
@@ -164,6 +207,22 @@ void printMetricsTable(std::ostream& out, const Metrics& m, const std::string& t
   }
   if (m.est_converge_time) {
     std::snprintf(buf, sizeof buf, "  %-24s %8.2f T_l after the impulse\n", "estimate converged", *m.est_converge_time);
+    out << buf;
+  }
+  if (m.tg_err_mean) {
+    std::snprintf(buf, sizeof buf, "  %-24s %8.3f\n", "generator vs target [m]", *m.tg_err_mean);
+    out << buf;
+    std::snprintf(buf, sizeof buf, "  %-24s %8.3f %8.3f\n", "UAV vs generator [m]", *m.pos_err_ref_mean,
+                  *m.pos_err_ref_std);
+    out << buf;
+  }
+  if (m.mpc_solve_us_median) {
+    std::snprintf(buf, sizeof buf, "  %-24s %8.0f (median)  %.0f (max)\n", "MPC solve [us]",
+                  *m.mpc_solve_us_median, *m.mpc_solve_us_max);
+    out << buf;
+  }
+  if (m.tg_solve_ms_max) {
+    std::snprintf(buf, sizeof buf, "  %-24s %8.1f (max)\n", "generator plan [ms]", *m.tg_solve_ms_max);
     out << buf;
   }
   std::snprintf(buf, sizeof buf, "  %-24s %8.3f\n", "min altitude [m]", m.min_altitude);

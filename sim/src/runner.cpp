@@ -80,7 +80,9 @@ Result runScenario(const Scenario& scenario, control::Controller& controller,
     const double t = static_cast<double>(k) * dt;  // exact tick times, no drift
     const TruthState truth = plant.truth();
     const Eigen::Quaterniond fc_attitude(truth.uav_orientation.toRotationMatrix() * offset);
-    sensors.sample(t, truth.uav_position, eulerFromRotation(fc_attitude.toRotationMatrix()));
+    const Eigen::Matrix3d fc_rotation = fc_attitude.toRotationMatrix();
+    sensors.sample(t, truth.uav_position, truth.uav_velocity, eulerFromRotation(fc_rotation), fc_rotation,
+                   scenario.plant.gravity);
 
     if (k % ctrl_every == 0) {
       const control::Measurement m = sensors.measure(t);
@@ -102,6 +104,7 @@ Result runScenario(const Scenario& scenario, control::Controller& controller,
       row.cmd_thrust = command.thrust;
       row.status = static_cast<double>(static_cast<int>(out.status));
       row.solve_time_us = out.solve_time_us;
+      row.plan_solve_time_ms = out.plan_solve_time_ms;
       row.wind_x = wind.velocity().x(); row.wind_y = wind.velocity().y(); row.wind_z = wind.velocity().z();
       result.log.push_back(row);
     }

@@ -53,6 +53,11 @@ Output SlungController::update(const Measurement& m) noexcept {
     const EstimatorStatus s = estimator_.updatePosition(m.t, m.position);
     info_.measurement_rejected |= !estimation::accepted(s) && s != EstimatorStatus::RepeatedTimestamp;
   }
+  if (m.specific_force_valid) {
+    const EstimatorStatus s =
+        estimator_.updateSpecificForce(m.t, m.specific_force, m.attitude(0), m.attitude(1), m.attitude(2));
+    info_.measurement_rejected |= !estimation::accepted(s) && s != EstimatorStatus::RepeatedTimestamp;
+  }
   const double t = std::isfinite(m.t) && m.t >= t_last_ ? m.t : t_last_;
   estimator_.predict(t);  // brings x̂ to now when this tick carried no sample
   t_last_ = t;
@@ -73,6 +78,9 @@ Output SlungController::update(const Measurement& m) noexcept {
 
   const ReferenceTrajectory& plan = planner_.update(t, in.x);
   info_.has_plan = !plan.empty();
+  // The planner's triple buffer hands a new plan over by swapping slots: a new address.
+  if (info_.has_plan && &plan != adopted_) out.plan_solve_time_ms = planner_.currentInfo().plan_time * 1e3;
+  adopted_ = info_.has_plan ? &plan : adopted_;
   if (!info_.has_plan) {
     if (!hold_set_ && in.x.allFinite() && std::isfinite(in.yaw)) {
       hold_.count = 2;

@@ -1,10 +1,12 @@
-// est_converge_time on hand-made logs: the definition in metrics.hpp, edge cases included.
+// est_converge_time and the MPC stack's keys (tg_err_mean, pos_err_ref_*, mpc_solve_us_*,
+// tg_solve_ms_max) on hand-made logs: the definitions in metrics.hpp, edge cases included.
 #include "slung/sim/metrics.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 namespace slung::sim {
 namespace {
@@ -64,6 +66,75 @@ TEST(EstConvergeTime, EmptyWithoutImpulseOrWhenStillOutsideAtTheEnd) {
 TEST(EstConvergeTime, WrittenToMetricsJson) {
   const Metrics m = computeMetrics(log([](double) { return 0.01; }), kHover, context(1.0), 1.0);
   EXPECT_NE(metricsJson(m).find("\"est_converge_time\": 0.0"), std::string::npos) << metricsJson(m);
+}
+
+/// Four ticks of an MPC-stack log: target (3, 0, 2); the first tick before any plan (hold
+/// reference at the start, no plan time), a plan adopted at the second (12 ms) and the fourth
+/// (30 ms). Reference x = 1, 2, 2.5 then 3; UAV x = 0, 1.5, 2.5, 2.0 (y, z on target).
+std::vector<LogRow> mpcLog() {
+  const double ref_x[] = {0.0, 2.0, 2.5, 3.0}, uav_x[] = {0.0, 1.5, 2.5, 2.0};
+  const double solve[] = {0.0, 1500.0, 900.0, 2100.0}, plan[] = {0.0, 12.0, 0.0, 30.0};
+  std::vector<LogRow> rows;
+  for (int k = 0; k < 4; ++k) {
+    LogRow r;
+    r.t = 0.01 * k;
+    r.x = uav_x[k]; r.z = 2.0;
+    r.target_x = 3.0; r.target_z = 2.0;
+    r.ref_x = ref_x[k]; r.ref_z = 2.0;
+    r.solve_time_us = solve[k];
+    r.plan_solve_time_ms = plan[k];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+TEST(MpcMetrics, GeneratorAndTrackingErrorsFromTheFirstAdoptedPlanOn) {
+  const Metrics m = computeMetrics(mpcLog(), kHover, context(std::nullopt), 1.0);
+  ASSERT_TRUE(m.tg_err_mean && m.pos_err_ref_mean && m.pos_err_ref_std);
+  // Ticks 1..3: |ref − target| = 1, 0.5, 0 → mean 0.5 (tick 0, the hold, is left out: 3 m there).
+  EXPECT_DOUBLE_EQ(*m.tg_err_mean, 0.5);
+  // |UAV − ref| = 0.5, 0, 1 → mean 0.5, population std sqrt(((0)² + 0.5² + 0.5²)/3).
+  EXPECT_DOUBLE_EQ(*m.pos_err_ref_mean, 0.5);
+  EXPECT_NEAR(*m.pos_err_ref_std, std::sqrt(0.5 / 3.0), 1e-12);
+}
+
+TEST(MpcMetrics, SolveTimesOverTicksWithASolve) {
+  const Metrics m = computeMetrics(mpcLog(), kHover, context(std::nullopt), 1.0);
+  ASSERT_TRUE(m.mpc_solve_us_median && m.mpc_solve_us_max && m.tg_solve_ms_max);
+  EXPECT_DOUBLE_EQ(*m.mpc_solve_us_median, 1500.0);  // of {900, 1500, 2100}: the 0 is no solve
+  EXPECT_DOUBLE_EQ(*m.mpc_solve_us_max, 2100.0);
+  EXPECT_DOUBLE_EQ(*m.tg_solve_ms_max, 30.0);
+}
+
+TEST(MpcMetrics, NullForAControllerWithoutOptimiser) {
+  auto rows = mpcLog();
+  for (auto& r : rows) r.solve_time_us = r.plan_solve_time_ms = 0.0;  // what the se3 baseline logs
+  const Metrics m = computeMetrics(rows, kHover, context(std::nullopt), 1.0);
+  EXPECT_FALSE(m.tg_err_mean || m.pos_err_ref_mean || m.pos_err_ref_std || m.mpc_solve_us_median ||
+               m.mpc_solve_us_max || m.tg_solve_ms_max);
+  const std::string json = metricsJson(m);
+  for (const char* key : {"\"tg_err_mean\": null", "\"pos_err_ref_mean\": null", "\"pos_err_ref_std\": null",
+                          "\"mpc_solve_us_median\": null", "\"mpc_solve_us_max\": null",
+                          "\"tg_solve_ms_max\": null"}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  }
+  std::ostringstream table;
+  printMetricsTable(table, m, "se3");
+  EXPECT_EQ(table.str().find("generator"), std::string::npos) << table.str();
+  EXPECT_EQ(table.str().find("MPC solve"), std::string::npos) << table.str();
+}
+
+TEST(MpcMetrics, WrittenToMetricsJsonAndTable) {
+  const Metrics m = computeMetrics(mpcLog(), kHover, context(std::nullopt), 1.0);
+  const std::string json = metricsJson(m);
+  EXPECT_NE(json.find("\"tg_err_mean\": 0.5"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"mpc_solve_us_median\": 1500.0"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"tg_solve_ms_max\": 30.0"), std::string::npos) << json;
+  std::ostringstream table;
+  printMetricsTable(table, m, "mpc");
+  EXPECT_NE(table.str().find("generator vs target [m]     0.500"), std::string::npos) << table.str();
+  EXPECT_NE(table.str().find("MPC solve [us]               1500 (median)  2100 (max)"), std::string::npos)
+      << table.str();
 }
 
 }  // namespace

@@ -16,6 +16,12 @@ struct Measurement {
   Eigen::Vector3d attitude = Eigen::Vector3d::Zero();  ///< (roll φ, pitch θ, yaw ψ) [rad], R = Rz(ψ)Ry(θ)Rx(φ)
   bool position_valid = true;  ///< false when this tick carries no new position fix
   bool attitude_valid = true;  ///< false when this tick carries no new attitude estimate
+  /// Specific force from the flight controller's accelerometer [m/s²], in the body frame of
+  /// `attitude`: f = Rᵀ(a − g_W) with a the UAV's acceleration in W, ≈ (0, 0, 9.81) at hover.
+  /// It shows the cable's pull at once (the swing), where the position shows it only twice
+  /// integrated. Optional: a controller works without it.
+  Eigen::Vector3d specific_force = Eigen::Vector3d::Zero();
+  bool specific_force_valid = false;  ///< true when this tick carries a new accelerometer sample
 };
 
 /// A point the UAV should reach at time t (thesis 5.3.8, preview).
@@ -54,6 +60,10 @@ struct Output {
   Eigen::Vector2d payload_angles_estimate = Eigen::Vector2d::Constant(
       std::numeric_limits<double>::quiet_NaN());
   double solve_time_us = 0.0;  ///< time spent in the optimiser this tick [µs], 0 if none
+  /// Wall time of the trajectory generator's plan() whose plan was adopted this tick [ms]
+  /// (set-up + QP solve + output; TrajectoryGenerator's PlanInfo::plan_time); 0 on every other
+  /// tick and for controllers without a generator.
+  double plan_solve_time_ms = 0.0;
 };
 
 class Controller {

@@ -94,6 +94,7 @@ class SlungController final : public Controller, public GroundTruthInput {
   model::State truth_ = model::State::Zero();
   double truth_yaw_ = 0.0;
   SlungTickInfo info_;
+  const ReferenceTrajectory* adopted_ = nullptr;  ///< plan tracked last tick (a swap changes it)
 };
 
 }  // namespace slung::control

@@ -29,6 +29,7 @@ struct LogRow {
   double cmd_roll = 0, cmd_pitch = 0, cmd_yaw = 0, cmd_thrust = 0;
   double status = 0;  ///< control::Status as an integer; the CSV also writes its name
   double solve_time_us = 0;
+  double plan_solve_time_ms = 0;  ///< generator plan adopted this tick: its wall time [ms], else 0
   // environment and actuators
   double wind_x = 0, wind_y = 0, wind_z = 0;
   double rotor0 = 0, rotor1 = 0, rotor2 = 0, rotor3 = 0;  ///< actual rotor thrusts [N]

@@ -34,6 +34,17 @@ struct Metrics {
   /// pendulum period T_l = 2π·sqrt(l/g); 0 if it never exceeds that band, empty when there is no
   /// impulse, no estimate, or the error is still above the band when the log ends.
   std::optional<double> est_converge_time;
+  /// MPC stack figures (empty when the controller produces none, e.g. the se3 baseline).
+  /// Over the ticks from the first adopted generator plan on (LogRow::plan_solve_time_ms > 0;
+  /// before it the MPC holds a position, not a plan), with ref = LogRow::ref_x/y/z, the
+  /// generator's reference the controller tracks: tg_err_mean = mean |ref − target| [m] (thesis
+  /// Table 6.1 "generated vs target"), pos_err_ref_mean/std = |p_uav − ref| [m] ("MPC vs
+  /// generated"). Empty when no plan was adopted.
+  std::optional<double> tg_err_mean, pos_err_ref_mean, pos_err_ref_std;
+  /// Median and max of LogRow::solve_time_us over the ticks where it is > 0 [µs]; empty if none.
+  std::optional<double> mpc_solve_us_median, mpc_solve_us_max;
+  /// Largest wall time of one generator plan() (LogRow::plan_solve_time_ms > 0) [ms]; empty if none.
+  std::optional<double> tg_solve_ms_max;
   int nan_commands = 0;      ///< ticks with a non-finite command
   double min_altitude = 0;   ///< lowest true UAV height [m]
   double sim_time = 0;       ///< [s] simulated
@@ -57,7 +68,7 @@ Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& referenc
                        const MetricsContext& context, double wall_time,
                        const SettleCriterion& c = {});
 
-/// metrics.json: exactly the keys of Metrics, settle_time null when never.
+/// metrics.json: exactly the keys of Metrics, each empty optional as null.
 std::string metricsJson(const Metrics& m);
 /// A short human table.
 void printMetricsTable(std::ostream& out, const Metrics& m, const std::string& title);
