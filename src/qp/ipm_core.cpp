@@ -23,32 +23,107 @@ void sizeAll(std::vector<M>& v, std::size_t n, Eigen::Index rows, Eigen::Index c
   for (auto& e : v) e = M::Zero(rows, cols);
 }
 
-// Largest α ∈ (0, 1] with v + α·dv ≥ 0 elementwise (∞ when no component decreases).
-double boundaryStep(const Eigen::VectorXd& v, const Eigen::VectorXd& dv, double amax) {
-  for (Eigen::Index i = 0; i < v.size(); ++i)
+// Largest α ∈ (0, amax] with v + α·dv ≥ 0 on the first n elements (∞ when no component decreases).
+double boundaryStep(const Eigen::VectorXd& v, const Eigen::VectorXd& dv, int n, double amax) {
+  for (int i = 0; i < n; ++i)
     if (dv[i] < 0.0) amax = std::min(amax, -v[i] / dv[i]);
   return amax;
 }
 
 }  // namespace
 
+bool dataSized(const OcpQpDims& d, const OcpQp& qp) {
+  const auto& q = qp.dims;
+  if (q.N != d.N || q.nx != d.nx || q.nu != d.nu || q.nbu != d.nbu || q.nbx != d.nbx ||
+      q.nsu != d.nsu || q.nsx != d.nsx || qp.stage.size() != static_cast<std::size_t>(d.N + 1) ||
+      qp.x0.size() != d.nx)
+    return false;
+  for (int k = 0; k <= d.N; ++k) {
+    const auto& s = qp.stage[k];
+    const int nu = d.nuAt(k);
+    const int nxn = k < d.N ? d.nx : 0;
+    if (s.A.rows() != nxn || s.A.cols() != (nxn ? d.nx : 0) || s.B.rows() != nxn ||
+        s.B.cols() != (nxn ? nu : 0) || s.b.size() != nxn || s.Q.rows() != d.nx ||
+        s.Q.cols() != d.nx || s.S.rows() != nu || s.S.cols() != d.nx || s.R.rows() != nu ||
+        s.R.cols() != nu || s.q.size() != d.nx || s.r.size() != nu)
+      return false;
+    auto hard = [](const HardBox& h, int n) {
+      return h.idx.size() == n && h.lower.size() == n && h.upper.size() == n;
+    };
+    auto soft = [&](const SoftBox& h, int n) {
+      return h.idx.size() == n && h.lower.size() == n && h.upper.size() == n &&
+             h.Zl.size() == n && h.Zu.size() == n && h.zl.size() == n && h.zu.size() == n;
+    };
+    if (!hard(s.bu, d.nbu[k]) || !hard(s.bx, d.nbx[k]) || !soft(s.su, d.nsu[k]) ||
+        !soft(s.sx, d.nsx[k]))
+      return false;
+  }
+  return true;
+}
+
+bool solutionSized(const OcpQpDims& d, const OcpQpSolution& sol) {
+  const auto n1 = static_cast<std::size_t>(d.N + 1), n = static_cast<std::size_t>(d.N);
+  bool sized = sol.x.size() == n1 && sol.u.size() == n && sol.pi.size() == n &&
+               sol.K0.rows() == d.nu && sol.K0.cols() == d.nx && sol.lam_lb.size() == n1 &&
+               sol.lam_ub.size() == n1 && sol.t_lb.size() == n1 && sol.t_ub.size() == n1 &&
+               sol.sl.size() == n1 && sol.su.size() == n1 && sol.lam_ls.size() == n1 &&
+               sol.lam_us.size() == n1 && sol.t_ls.size() == n1 && sol.t_us.size() == n1;
+  for (int k = 0; sized && k <= d.N; ++k) {
+    const int nb = d.nbAt(k), ns = d.nsAt(k);
+    sized = sol.x[k].size() == d.nx &&
+            (k == d.N || (sol.u[k].size() == d.nu && sol.pi[k].size() == d.nx)) &&
+            sol.lam_lb[k].size() == nb && sol.lam_ub[k].size() == nb && sol.t_lb[k].size() == nb &&
+            sol.t_ub[k].size() == nb && sol.sl[k].size() == ns && sol.su[k].size() == ns &&
+            sol.lam_ls[k].size() == ns && sol.lam_us[k].size() == ns &&
+            sol.t_ls[k].size() == ns && sol.t_us[k].size() == ns;
+  }
+  return sized;
+}
+
 template <int NX, int NU>
-Core<NX, NU>::Core(const OcpQpDims& dims)
-    : dims_(dims), N_(dims.N), nx_(dims.nx), nu_(dims.nu) {
+Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> us)
+    : dims_(dims),
+      N_(dims.N),
+      nx_(xs.empty() ? dims.nx : static_cast<int>(xs.size())),
+      nu_(us.empty() ? dims.nu : static_cast<int>(us.size())),
+      full_(xs.empty() && us.empty()),
+      xs_(std::move(xs)),
+      us_(std::move(us)) {
   const auto n1 = static_cast<std::size_t>(N_ + 1);
   const auto n = static_cast<std::size_t>(N_);
+  if (full_) {
+    for (int i = 0; i < nx_; ++i) xs_.push_back(i);
+    for (int i = 0; i < nu_; ++i) us_.push_back(i);
+  }
+  xloc_.assign(static_cast<std::size_t>(dims.nx), -1);
+  uloc_.assign(static_cast<std::size_t>(dims.nu), -1);
+  for (int i = 0; i < nx_; ++i) xloc_[xs_[i]] = i;
+  for (int i = 0; i < nu_; ++i) uloc_[us_[i]] = i;
+  if (!full_) {
+    const auto sx = static_cast<std::size_t>(nx_), su = static_cast<std::size_t>(nu_);
+    gA_.assign(n * sx * sx, 0.0);
+    gB_.assign(n * sx * su, 0.0);
+    gQ_.assign(n1 * sx * sx, 0.0);
+    gS_.assign(n * su * sx, 0.0);
+    gR_.assign(n * su * su, 0.0);
+    gb_.assign(n * sx, 0.0);
+    gq_.assign(n1 * sx, 0.0);
+    gr_.assign(n * su, 0.0);
+    gx0_.assign(sx, 0.0);
+  }
+  int cap = 0, scap = 0;
+  for (int k = 0; k <= N_; ++k) {
+    cap += dims.nbAt(k);
+    scap += dims.nsAt(k);
+  }
   off_.assign(n1 + 1, 0);
   soff_.assign(n1 + 1, 0);
-  for (int k = 0; k <= N_; ++k) {
-    off_[k + 1] = off_[k] + dims.nbAt(k);
-    soff_[k + 1] = soff_[k] + dims.nsAt(k);
-  }
-  nrows_ = off_[n1];
-  nsoft_ = soff_[n1];
-  const auto nr = static_cast<std::size_t>(nrows_), ns = static_cast<std::size_t>(nsoft_);
+  const auto nr = static_cast<std::size_t>(cap), ns = static_cast<std::size_t>(scap);
   comp_.assign(nr, 0);
   is_u_.assign(nr, 0);
   sidx_.assign(nr, -1);
+  src_.assign(nr, 0);
+  ssrc_.assign(ns, 0);
   lb_.assign(nr, -kInf);
   ub_.assign(nr, kInf);
   ml_.assign(nr, 0.0);
@@ -61,12 +136,12 @@ Core<NX, NU>::Core(const OcpQpDims& dims)
   sizeAll(x_, n1, nx_);
   sizeAll(pi_, n, nx_);
   sizeAll(u_, n, nu_);
-  for (auto* v : {&lam_l_, &lam_u_, &t_l_, &t_u_, &rpl_, &rpu_, &rcl_, &rcu_, &Wl_, &Wu_, &rhol_,
-                  &rhou_, &dlam_l_, &dlam_u_, &dt_l_, &dt_u_})
-    *v = Eigen::VectorXd::Zero(nrows_);
+  for (auto* v : {&lam_l_, &lam_u_, &t_l_, &t_u_, &rpl_, &rpu_, &rcl_, &rcu_, &Wl_, &Wu_, &hrow_,
+                  &grow_, &dlam_l_, &dlam_u_, &dt_l_, &dt_u_})
+    *v = Eigen::VectorXd::Zero(cap);
   for (auto* v : {&s_l_, &s_u_, &lam_sl_, &lam_su_, &rsl_, &rsu_, &rcsl_, &rcsu_, &cl_, &cu_,
                   &gsl_, &gsu_, &ds_l_, &ds_u_, &dlam_sl_, &dlam_su_})
-    *v = Eigen::VectorXd::Zero(nsoft_);
+    *v = Eigen::VectorXd::Zero(scap);
   sizeAll(rx_, n1, nx_);
   sizeAll(rdyn_, n, nx_);
   sizeAll(ru_, n, nu_);
@@ -94,41 +169,61 @@ Core<NX, NU>::Core(const OcpQpDims& dims)
 // ---- data -----------------------------------------------------------------------------------
 
 template <int NX, int NU>
-typename Core<NX, NU>::Load Core<NX, NU>::loadData(const OcpQp& qp) {
+Load Core<NX, NU>::load(const OcpQp& qp) {
   const auto& d = qp.dims;
-  if (d.N != N_ || d.nx != nx_ || d.nu != nu_ || qp.stage.size() != static_cast<std::size_t>(N_ + 1) ||
-      qp.x0.size() != nx_)
-    return Load::invalid;
-  if (qp.x0.hasNaN() || std::isnan(qp.constant)) return Load::nan;
+  if (std::isnan(qp.constant)) return Load::nan;
+  if (!full_) {
+    // Gather the slice (column-major blocks, as the user's MatrixXd storage).
+    auto gather = [](const Eigen::MatrixXd& M, const std::vector<int>& rows,
+                     const std::vector<int>& cols, double* out) {
+      for (std::size_t c = 0; c < cols.size(); ++c)
+        for (std::size_t r = 0; r < rows.size(); ++r) *out++ = M(rows[r], cols[c]);
+    };
+    auto gatherV = [](const Eigen::VectorXd& v, const std::vector<int>& idx, double* out) {
+      for (std::size_t i = 0; i < idx.size(); ++i) out[i] = v[idx[i]];
+    };
+    gatherV(qp.x0, xs_, gx0_.data());
+    for (int k = 0; k <= N_; ++k) {
+      const auto& s = qp.stage[k];
+      gather(s.Q, xs_, xs_, &gQ_[k * nx_ * nx_]);
+      gatherV(s.q, xs_, &gq_[k * nx_]);
+      if (k == N_) break;
+      gather(s.A, xs_, xs_, &gA_[k * nx_ * nx_]);
+      gather(s.B, xs_, us_, &gB_[k * nx_ * nu_]);
+      gather(s.S, us_, xs_, &gS_[k * nu_ * nx_]);
+      gather(s.R, us_, us_, &gR_[k * nu_ * nu_]);
+      gatherV(s.b, xs_, &gb_[k * nx_]);
+      gatherV(s.r, us_, &gr_[k * nu_]);
+    }
+  }
+  if (x0v(qp).hasNaN()) return Load::nan;
   npairs_ = 0;
   bool infeasible = false;
+  int row = 0, srow = 0;
   for (int k = 0; k <= N_; ++k) {
     const auto& s = qp.stage[k];
     const int nu = d.nuAt(k);
-    const int nxn = k < N_ ? nx_ : 0;
-    if (d.nbu[k] != dims_.nbu[k] || d.nbx[k] != dims_.nbx[k] || d.nsu[k] != dims_.nsu[k] ||
-        d.nsx[k] != dims_.nsx[k])
-      return Load::invalid;
-    if (s.A.rows() != nxn || s.A.cols() != (nxn ? nx_ : 0) || s.B.rows() != nxn ||
-        s.B.cols() != (nxn ? nu : 0) || s.b.size() != nxn || s.Q.rows() != nx_ ||
-        s.Q.cols() != nx_ || s.S.rows() != nu || s.S.cols() != nx_ || s.R.rows() != nu ||
-        s.R.cols() != nu || s.q.size() != nx_ || s.r.size() != nu)
-      return Load::invalid;
-    if (s.A.hasNaN() || s.B.hasNaN() || s.b.hasNaN() || s.Q.hasNaN() || s.S.hasNaN() ||
-        s.R.hasNaN() || s.q.hasNaN() || s.r.hasNaN())
+    if (k < N_ && (A(qp, k).hasNaN() || B(qp, k).hasNaN() || bv(qp, k).hasNaN() ||
+                   S(qp, k).hasNaN() || R(qp, k).hasNaN() || rv(qp, k).hasNaN()))
       return Load::nan;
-    int row = off_[k], srow = soff_[k];
+    if (Q(qp, k).hasNaN() || qv(qp, k).hasNaN()) return Load::nan;
+    off_[k] = row;
+    soff_[k] = srow;
+    int pos = 0, spos = 0;  // position among the full problem's rows / soft rows of stage k
     auto addRows = [&](const Eigen::VectorXi& idx, const Eigen::VectorXd& lo,
                        const Eigen::VectorXd& up, int count, bool isU, const SoftBox* soft) {
-      if (idx.size() != count || lo.size() != count || up.size() != count) return false;
-      if (soft && (soft->Zl.size() != count || soft->Zu.size() != count ||
-                   soft->zl.size() != count || soft->zu.size() != count))
-        return false;
-      const int n = isU ? nu : nx_;
-      for (int j = 0; j < count; ++j, ++row) {
+      const int n = isU ? nu : dims_.nx;
+      const std::vector<int>& loc = isU ? uloc_ : xloc_;
+      for (int j = 0; j < count; ++j, ++pos) {
         if (idx[j] < 0 || idx[j] >= n) return false;
-        comp_[row] = idx[j];
+        const int c = loc[idx[j]];
+        if (c < 0) {  // another slice's row
+          if (soft) ++spos;
+          continue;
+        }
+        comp_[row] = c;
         is_u_[row] = isU ? 1 : 0;
+        src_[row] = pos;
         lb_[row] = lo[j];
         ub_[row] = up[j];
         ml_[row] = std::isfinite(lo[j]) ? 1.0 : 0.0;
@@ -136,29 +231,42 @@ typename Core<NX, NU>::Load Core<NX, NU>::loadData(const OcpQp& qp) {
         npairs_ += static_cast<int>(ml_[row] + mu_[row]);
         if (soft) {
           sidx_[row] = srow;
+          ssrc_[srow] = spos++;
           Zl_[srow] = soft->Zl[j];
           Zu_[srow] = soft->Zu[j];
           zl_[srow] = soft->zl[j];
           zu_[srow] = soft->zu[j];
+          if (!std::isfinite(Zl_[srow] + Zu_[srow] + zl_[srow] + zu_[srow])) return false;
           npairs_ += 2;
           ++srow;
         } else {
           sidx_[row] = -1;
           if (lo[j] > up[j]) infeasible = true;  // an empty box: no point can satisfy it
         }
+        if (std::isnan(lo[j]) || std::isnan(up[j])) return false;
+        ++row;
       }
       return true;
     };
-    if (!addRows(s.bu.idx, s.bu.lower, s.bu.upper, d.nbu[k], true, nullptr) ||
-        !addRows(s.bx.idx, s.bx.lower, s.bx.upper, d.nbx[k], false, nullptr) ||
-        !addRows(s.su.idx, s.su.lower, s.su.upper, d.nsu[k], true, &s.su) ||
-        !addRows(s.sx.idx, s.sx.lower, s.sx.upper, d.nsx[k], false, &s.sx))
-      return Load::invalid;
+    // A false return is a bad index (invalid) or NaN; tell them apart below.
+    const bool ok = addRows(s.bu.idx, s.bu.lower, s.bu.upper, d.nbu[k], true, nullptr) &&
+                    addRows(s.bx.idx, s.bx.lower, s.bx.upper, d.nbx[k], false, nullptr) &&
+                    addRows(s.su.idx, s.su.lower, s.su.upper, d.nsu[k], true, &s.su) &&
+                    addRows(s.sx.idx, s.sx.lower, s.sx.upper, d.nsx[k], false, &s.sx);
+    if (!ok) {
+      auto badIdx = [](const Eigen::VectorXi& idx, int n) {
+        return idx.size() > 0 && (idx.minCoeff() < 0 || idx.maxCoeff() >= n);
+      };
+      if (badIdx(s.bu.idx, nu) || badIdx(s.su.idx, nu) || badIdx(s.bx.idx, dims_.nx) ||
+          badIdx(s.sx.idx, dims_.nx))
+        return Load::invalid;
+      return Load::nan;
+    }
   }
-  for (int i = 0; i < nrows_; ++i)
-    if (std::isnan(lb_[i]) || std::isnan(ub_[i])) return Load::nan;
-  for (int i = 0; i < nsoft_; ++i)
-    if (!std::isfinite(Zl_[i] + Zu_[i] + zl_[i] + zu_[i])) return Load::nan;
+  off_[N_ + 1] = row;
+  soff_[N_ + 1] = srow;
+  nrows_ = row;
+  nsoft_ = srow;
   return infeasible ? Load::infeasible : Load::ok;
 }
 
@@ -182,9 +290,9 @@ void Core<NX, NU>::initCold(const OcpQp& qp, const OcpQpSettings& set) {
       }
     }
   }
-  x_[0] = qp.x0;
+  x_[0] = x0v(qp);
   for (int k = 0; k < N_; ++k)
-    x_[k + 1].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + qp.stage[k].b;
+    x_[k + 1].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + bv(qp, k);
   for (int k = 0; k < N_; ++k) pi_[k].setZero();
   const double thr = 1.0;
   for (int k = 0; k <= N_; ++k) {
@@ -208,21 +316,24 @@ void Core<NX, NU>::initCold(const OcpQp& qp, const OcpQpSettings& set) {
 
 template <int NX, int NU>
 void Core<NX, NU>::initWarm(const OcpQp& qp, const OcpQpSolution& sol, const OcpQpSettings& set) {
-  x_[0] = qp.x0;
-  for (int k = 1; k <= N_; ++k) x_[k] = sol.x[k];
+  x_[0] = x0v(qp);
+  for (int k = 1; k <= N_; ++k)
+    for (int i = 0; i < nx_; ++i) x_[k][i] = sol.x[k][xs_[i]];
   for (int k = 0; k < N_; ++k) {
-    u_[k] = sol.u[k];
-    pi_[k] = sol.pi[k];
+    for (int i = 0; i < nu_; ++i) u_[k][i] = sol.u[k][us_[i]];
+    for (int i = 0; i < nx_; ++i) pi_[k][i] = sol.pi[k][xs_[i]];
   }
   const double m = set.warm_start_min;
   for (int k = 0; k <= N_; ++k) {
-    for (int i = off_[k], j = 0; i < off_[k + 1]; ++i, ++j) {
+    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+      const int j = src_[i];
       t_l_[i] = ml_[i] > 0 ? std::max(sol.t_lb[k][j], m) : 1.0;
       t_u_[i] = mu_[i] > 0 ? std::max(sol.t_ub[k][j], m) : 1.0;
       lam_l_[i] = ml_[i] * std::max(sol.lam_lb[k][j], m);
       lam_u_[i] = mu_[i] * std::max(sol.lam_ub[k][j], m);
     }
-    for (int i = soff_[k], j = 0; i < soff_[k + 1]; ++i, ++j) {
+    for (int i = soff_[k]; i < soff_[k + 1]; ++i) {
+      const int j = ssrc_[i];
       s_l_[i] = std::max(sol.sl[k][j], m);
       s_u_[i] = std::max(sol.su[k][j], m);
       lam_sl_[i] = std::max(sol.lam_ls[k][j], m);
@@ -230,8 +341,11 @@ void Core<NX, NU>::initWarm(const OcpQp& qp, const OcpQpSolution& sol, const Ocp
     }
   }
   // A warm start must not bring NaN in: fall back to a cold start if the point is not finite.
-  bool finite = lam_l_.allFinite() && lam_u_.allFinite() && t_l_.allFinite() && t_u_.allFinite() &&
-                s_l_.allFinite() && s_u_.allFinite() && lam_sl_.allFinite() && lam_su_.allFinite();
+  const Eigen::Index nr = nrows_, ns = nsoft_;
+  bool finite = lam_l_.head(nr).allFinite() && lam_u_.head(nr).allFinite() &&
+                t_l_.head(nr).allFinite() && t_u_.head(nr).allFinite() &&
+                s_l_.head(ns).allFinite() && s_u_.head(ns).allFinite() &&
+                lam_sl_.head(ns).allFinite() && lam_su_.head(ns).allFinite();
   for (int k = 0; k <= N_ && finite; ++k) finite = x_[k].allFinite();
   for (int k = 0; k < N_ && finite; ++k) finite = u_[k].allFinite() && pi_[k].allFinite();
   if (!finite) initCold(qp, set);
@@ -243,14 +357,13 @@ template <int NX, int NU>
 void Core<NX, NU>::residuals(const OcpQp& qp) {
   double stat = 0.0, eq = 0.0, ineq = 0.0, comp = 0.0, musum = 0.0;
   for (int k = 0; k <= N_; ++k) {
-    const auto& s = qp.stage[k];
     if (k < N_) {
-      ru_[k].noalias() = R(qp, k) * u_[k] + S(qp, k) * x_[k] + s.r + B(qp, k).transpose() * pi_[k];
-      rdyn_[k].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + s.b - x_[k + 1];
+      ru_[k].noalias() = R(qp, k) * u_[k] + S(qp, k) * x_[k] + rv(qp, k) + B(qp, k).transpose() * pi_[k];
+      rdyn_[k].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + bv(qp, k) - x_[k + 1];
       eq = std::max(eq, rdyn_[k].cwiseAbs().maxCoeff());
     }
     if (k > 0) {
-      rx_[k].noalias() = Q(qp, k) * x_[k] + s.q - pi_[k - 1];
+      rx_[k].noalias() = Q(qp, k) * x_[k] + qv(qp, k) - pi_[k - 1];
       if (k < N_) {
         rx_[k].noalias() += S(qp, k).transpose() * u_[k];
         rx_[k].noalias() += A(qp, k).transpose() * pi_[k];
@@ -309,6 +422,7 @@ bool Core<NX, NU>::factorize(const OcpQp& qp, double reg) {
         cu_[si] = eu + wu;
         h = wl * el / cl_[si] + wu * eu / cu_[si];
       }
+      hrow_[i] = h;
       (is_u_[i] ? dR_[k][comp_[i]] : dQ_[k][comp_[i]]) += h;
     }
   }
@@ -349,8 +463,6 @@ void Core<NX, NU>::step(const OcpQp& qp) {
     for (int i = off_[k]; i < off_[k + 1]; ++i) {
       const double rl = ml_[i] * (rcl_[i] + lam_l_[i] * rpl_[i]) / t_l_[i];
       const double rr = mu_[i] * (rcu_[i] + lam_u_[i] * rpu_[i]) / t_u_[i];
-      rhol_[i] = rl;
-      rhou_[i] = rr;
       double g = rl - rr;
       const int si = sidx_[i];
       if (si >= 0) {
@@ -361,6 +473,7 @@ void Core<NX, NU>::step(const OcpQp& qp) {
         g = ((cl_[si] - Wl_[i]) * rl - Wl_[i] * al) / cl_[si] -
             ((cu_[si] - Wu_[i]) * rr - Wu_[i] * au) / cu_[si];
       }
+      grow_[i] = g;
       (is_u_[i] ? gu_[k][comp_[i]] : gx_[k][comp_[i]]) += g;
     }
   }
@@ -398,13 +511,28 @@ void Core<NX, NU>::step(const OcpQp& qp) {
       if (si >= 0) {
         dsl = ds_l_[si] = -(gsl_[si] + Wl_[i] * dv) / cl_[si];
         dsu = ds_u_[si] = -(gsu_[si] - Wu_[i] * dv) / cu_[si];
-        dlam_sl_[si] = -(rcsl_[si] + lam_sl_[si] * dsl) / s_l_[si];
-        dlam_su_[si] = -(rcsu_[si] + lam_su_[si] * dsu) / s_u_[si];
       }
       dt_l_[i] = ml_[i] * (dv + dsl + rpl_[i]);
       dt_u_[i] = mu_[i] * (-dv + dsu + rpu_[i]);
-      dlam_l_[i] = -ml_[i] * (rcl_[i] + lam_l_[i] * dt_l_[i]) / t_l_[i];
-      dlam_u_[i] = -mu_[i] * (rcu_[i] + lam_u_[i] * dt_u_[i]) / t_u_[i];
+      // The multiplier of the tighter side (larger W = lam/t) from the reduced stationarity the
+      // Riccati step satisfied, dlam_l − dlam_u = −(h·dv + g), the other from its complementarity
+      // (the same step in exact arithmetic): dividing by a tiny t would amplify round-off into
+      // the stationarity residual and stall the last iterations.
+      const double net = -(hrow_[i] * dv + grow_[i]);
+      if (Wu_[i] >= Wl_[i]) {
+        dlam_l_[i] = -ml_[i] * (rcl_[i] + lam_l_[i] * dt_l_[i]) / t_l_[i];
+        dlam_u_[i] = mu_[i] * (dlam_l_[i] - net);
+      } else {
+        dlam_u_[i] = -mu_[i] * (rcu_[i] + lam_u_[i] * dt_u_[i]) / t_u_[i];
+        dlam_l_[i] = ml_[i] * (dlam_u_[i] + net);
+      }
+      if (si >= 0) {
+        // The slack multipliers from the linearised slack stationarity Z·s + z − lam − lam_s
+        // rather than from lam_s·s (same step in exact arithmetic): on a degenerate soft row
+        // (t, s → 0 together) dividing by s amplifies round-off into that residual.
+        dlam_sl_[si] = rsl_[si] + Zl_[si] * dsl - dlam_l_[i];
+        dlam_su_[si] = rsu_[si] + Zu_[si] * dsu - dlam_u_[i];
+      }
     }
   }
 }
@@ -412,14 +540,14 @@ void Core<NX, NU>::step(const OcpQp& qp) {
 template <int NX, int NU>
 double Core<NX, NU>::maxStep() const {
   double a = kInf;
-  a = boundaryStep(t_l_, dt_l_, a);
-  a = boundaryStep(t_u_, dt_u_, a);
-  a = boundaryStep(lam_l_, dlam_l_, a);
-  a = boundaryStep(lam_u_, dlam_u_, a);
-  a = boundaryStep(s_l_, ds_l_, a);
-  a = boundaryStep(s_u_, ds_u_, a);
-  a = boundaryStep(lam_sl_, dlam_sl_, a);
-  a = boundaryStep(lam_su_, dlam_su_, a);
+  a = boundaryStep(t_l_, dt_l_, nrows_, a);
+  a = boundaryStep(t_u_, dt_u_, nrows_, a);
+  a = boundaryStep(lam_l_, dlam_l_, nrows_, a);
+  a = boundaryStep(lam_u_, dlam_u_, nrows_, a);
+  a = boundaryStep(s_l_, ds_l_, nsoft_, a);
+  a = boundaryStep(s_u_, ds_u_, nsoft_, a);
+  a = boundaryStep(lam_sl_, dlam_sl_, nsoft_, a);
+  a = boundaryStep(lam_su_, dlam_su_, nsoft_, a);
   return a;
 }
 
@@ -439,8 +567,8 @@ bool Core<NX, NU>::infeasibilityCertificate(const OcpQp& qp) {
     // Reuse w_/rb_ as scratch: they are rebuilt by every step().
     if (k < N_) {
       rb_.noalias() = B(qp, k).transpose() * pi_[k];
-      w_ = qp.stage[k].b;
-      if (k == 0) w_.noalias() += A(qp, 0) * qp.x0;
+      w_ = bv(qp, k);
+      if (k == 0) w_.noalias() += A(qp, 0) * x0v(qp);
       val += pi_[k].dot(w_);
     }
     if (k > 0) {
@@ -464,12 +592,11 @@ bool Core<NX, NU>::infeasibilityCertificate(const OcpQp& qp) {
 
 template <int NX, int NU>
 double Core<NX, NU>::objectiveValue(const OcpQp& qp) const {
-  double f = qp.constant;
+  double f = full_ ? qp.constant : 0.0;  // a slice's objective is a part of the sum
   for (int k = 0; k <= N_; ++k) {
-    const auto& s = qp.stage[k];
-    f += 0.5 * x_[k].dot(Q(qp, k) * x_[k]) + s.q.dot(x_[k]);
+    f += 0.5 * x_[k].dot(Q(qp, k) * x_[k]) + qv(qp, k).dot(x_[k]);
     if (k < N_)
-      f += 0.5 * u_[k].dot(R(qp, k) * u_[k]) + u_[k].dot(S(qp, k) * x_[k]) + s.r.dot(u_[k]);
+      f += 0.5 * u_[k].dot(R(qp, k) * u_[k]) + u_[k].dot(S(qp, k) * x_[k]) + rv(qp, k).dot(u_[k]);
   }
   for (int i = 0; i < nsoft_; ++i)
     f += 0.5 * Zl_[i] * s_l_[i] * s_l_[i] + zl_[i] * s_l_[i] + 0.5 * Zu_[i] * s_u_[i] * s_u_[i] +
@@ -478,20 +605,23 @@ double Core<NX, NU>::objectiveValue(const OcpQp& qp) const {
 }
 
 template <int NX, int NU>
-void Core<NX, NU>::writeSolution(const OcpQp& qp, OcpQpSolution& sol) const {
-  for (int k = 0; k <= N_; ++k) sol.x[k] = x_[k];
+void Core<NX, NU>::writeSolution(OcpQpSolution& sol) const {
+  for (int k = 0; k <= N_; ++k)
+    for (int i = 0; i < nx_; ++i) sol.x[k][xs_[i]] = x_[k][i];
   for (int k = 0; k < N_; ++k) {
-    sol.u[k] = u_[k];
-    sol.pi[k] = pi_[k];
+    for (int i = 0; i < nu_; ++i) sol.u[k][us_[i]] = u_[k][i];
+    for (int i = 0; i < nx_; ++i) sol.pi[k][xs_[i]] = pi_[k][i];
   }
   for (int k = 0; k <= N_; ++k) {
-    for (int i = off_[k], j = 0; i < off_[k + 1]; ++i, ++j) {
+    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+      const int j = src_[i];
       sol.lam_lb[k][j] = lam_l_[i];
       sol.lam_ub[k][j] = lam_u_[i];
       sol.t_lb[k][j] = ml_[i] > 0 ? t_l_[i] : kInf;
       sol.t_ub[k][j] = mu_[i] > 0 ? t_u_[i] : kInf;
     }
-    for (int i = soff_[k], j = 0; i < soff_[k + 1]; ++i, ++j) {
+    for (int i = soff_[k]; i < soff_[k + 1]; ++i) {
+      const int j = ssrc_[i];
       sol.sl[k][j] = s_l_[i];
       sol.su[k][j] = s_u_[i];
       sol.lam_ls[k][j] = lam_sl_[i];
@@ -500,15 +630,16 @@ void Core<NX, NU>::writeSolution(const OcpQp& qp, OcpQpSolution& sol) const {
       sol.t_us[k][j] = s_u_[i];
     }
   }
-  sol.K0 = K_[0];
-  sol.objective = objectiveValue(qp);
+  // This slice's block of K0 (the caller zeroes the coupling blocks of a decomposed problem).
+  for (int j = 0; j < nx_; ++j)
+    for (int i = 0; i < nu_; ++i) sol.K0(us_[i], xs_[j]) = K_[0](i, j);
 }
 
 // ---- the iteration --------------------------------------------------------------------------
 
 template <int NX, int NU>
-SolveInfo Core<NX, NU>::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
-                              const OcpQpSettings& set) {
+SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
+                                const OcpQpSettings& set) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   SolveInfo info;
@@ -518,28 +649,6 @@ SolveInfo Core<NX, NU>::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
     info.solve_time = elapsed();
     return info;
   };
-
-  // The solution must be sized for these dimensions (it is written without allocating).
-  bool sized = sol.x.size() == static_cast<std::size_t>(N_ + 1) &&
-               sol.u.size() == static_cast<std::size_t>(N_) &&
-               sol.pi.size() == static_cast<std::size_t>(N_) && sol.K0.rows() == nu_ &&
-               sol.K0.cols() == nx_ && sol.lam_lb.size() == static_cast<std::size_t>(N_ + 1) &&
-               sol.sl.size() == static_cast<std::size_t>(N_ + 1);
-  for (int k = 0; sized && k <= N_; ++k) {
-    const int nb = dims_.nbAt(k), ns = dims_.nsAt(k);
-    sized = sol.x[k].size() == nx_ && (k == N_ || (sol.u[k].size() == nu_ && sol.pi[k].size() == nx_)) &&
-            sol.lam_lb[k].size() == nb && sol.lam_ub[k].size() == nb && sol.t_lb[k].size() == nb &&
-            sol.t_ub[k].size() == nb && sol.sl[k].size() == ns && sol.su[k].size() == ns &&
-            sol.lam_ls[k].size() == ns && sol.lam_us[k].size() == ns &&
-            sol.t_ls[k].size() == ns && sol.t_us[k].size() == ns;
-  }
-  if (!sized) return finish(SolveStatus::invalid_input);
-  switch (loadData(qp)) {
-    case Load::invalid: return finish(SolveStatus::invalid_input);
-    case Load::nan: return finish(SolveStatus::nan_in_data);
-    case Load::infeasible: return finish(SolveStatus::infeasible);
-    case Load::ok: break;
-  }
 
   if (warm) initWarm(qp, sol, set);
   else initCold(qp, set);
@@ -576,10 +685,11 @@ SolveInfo Core<NX, NU>::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
     }
     factorized = true;
     // Predictor (affine scaling): r_c = lam∘t.
-    rcl_ = lam_l_.cwiseProduct(t_l_);
-    rcu_ = lam_u_.cwiseProduct(t_u_);
-    rcsl_ = lam_sl_.cwiseProduct(s_l_);
-    rcsu_ = lam_su_.cwiseProduct(s_u_);
+    const Eigen::Index nr = nrows_, ns = nsoft_;
+    rcl_.head(nr) = lam_l_.head(nr).cwiseProduct(t_l_.head(nr));
+    rcu_.head(nr) = lam_u_.head(nr).cwiseProduct(t_u_.head(nr));
+    rcsl_.head(ns) = lam_sl_.head(ns).cwiseProduct(s_l_.head(ns));
+    rcsu_.head(ns) = lam_su_.head(ns).cwiseProduct(s_u_.head(ns));
     step(qp);
     double alpha = std::min(1.0, maxStep());
     if (npairs_ > 0) {
@@ -610,8 +720,10 @@ SolveInfo Core<NX, NU>::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
       break;
     }
     // Never take a non-finite step (would put NaN in the output).
-    bool finite = std::isfinite(dlam_l_.sum() + dlam_u_.sum() + dt_l_.sum() + dt_u_.sum() +
-                                ds_l_.sum() + ds_u_.sum() + dlam_sl_.sum() + dlam_su_.sum());
+    bool finite = std::isfinite(dlam_l_.head(nr).sum() + dlam_u_.head(nr).sum() +
+                                dt_l_.head(nr).sum() + dt_u_.head(nr).sum() +
+                                ds_l_.head(ns).sum() + ds_u_.head(ns).sum() +
+                                dlam_sl_.head(ns).sum() + dlam_su_.head(ns).sum());
     for (int k = 0; finite && k < N_; ++k)
       finite = std::isfinite(du_[k].sum() + dx_[k + 1].sum() + dpi_[k].sum());
     if (!finite) {
@@ -623,14 +735,14 @@ SolveInfo Core<NX, NU>::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
       x_[k + 1] += alpha * dx_[k + 1];
       pi_[k] += alpha * dpi_[k];
     }
-    lam_l_ += alpha * dlam_l_;
-    lam_u_ += alpha * dlam_u_;
-    t_l_ += alpha * dt_l_;
-    t_u_ += alpha * dt_u_;
-    s_l_ += alpha * ds_l_;
-    s_u_ += alpha * ds_u_;
-    lam_sl_ += alpha * dlam_sl_;
-    lam_su_ += alpha * dlam_su_;
+    lam_l_.head(nr) += alpha * dlam_l_.head(nr);
+    lam_u_.head(nr) += alpha * dlam_u_.head(nr);
+    t_l_.head(nr) += alpha * dt_l_.head(nr);
+    t_u_.head(nr) += alpha * dt_u_.head(nr);
+    s_l_.head(ns) += alpha * ds_l_.head(ns);
+    s_u_.head(ns) += alpha * ds_u_.head(ns);
+    lam_sl_.head(ns) += alpha * dlam_sl_.head(ns);
+    lam_su_.head(ns) += alpha * dlam_su_.head(ns);
     ++info.iterations;
   }
   if (!factorized) {
@@ -638,12 +750,16 @@ SolveInfo Core<NX, NU>::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
     if (!factorize(qp, set.reg)) K_[0].setZero();
   }
   info.residuals = {res_stat_, res_eq_, res_ineq_, res_comp_};
-  writeSolution(qp, sol);
-  info.objective = sol.objective;
+  writeSolution(sol);
+  info.objective = objectiveValue(qp);
+  if (full_) sol.objective = info.objective;
   return finish(status);
 }
 
 template class Core<Eigen::Dynamic, Eigen::Dynamic>;
 template class Core<12, 3>;
+// The independent chains of the slung hover model in the heading frame (ocp_qp_solver.cpp).
+template class Core<5, 1>;
+template class Core<2, 1>;
 
 }  // namespace slung::qp::detail

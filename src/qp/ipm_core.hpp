@@ -17,13 +17,30 @@
 
 namespace slung::qp::detail {
 
+/// Sizes of qp's data and of sol against dims (the only checks shared by every core).
+bool dataSized(const OcpQpDims& dims, const OcpQp& qp);
+bool solutionSized(const OcpQpDims& dims, const OcpQpSolution& sol);
+
+/// Outcome of loading the data into a core (before any iteration).
+enum class Load { ok, invalid, nan, infeasible };
+
 class CoreBase {
  public:
   virtual ~CoreBase() = default;
-  virtual SolveInfo solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
-                          const OcpQpSettings& set) = 0;
+  /// Gathers this core's part of qp (its slice of states and inputs, its bound rows) and
+  /// checks it for NaN and empty boxes. qp must be sized (dataSized). Does not touch sol.
+  virtual Load load(const OcpQp& qp) = 0;
+  /// Runs the IPM on the loaded data and writes this core's part of sol (its components of x,
+  /// u, pi, its bound rows, its block of K0). info.objective excludes OcpQp::constant unless
+  /// the core covers the whole problem. Call only after load() returned Load::ok.
+  virtual SolveInfo iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
+                            const OcpQpSettings& set) = 0;
 };
 
+/// The IPM on one slice of the problem: the states xs and inputs us of the full problem (both
+/// empty: the whole problem, read in place without copying). A slice must be closed under the
+/// coupling of A, B, Q, S, R (an independent sub-problem): its data are gathered into owned
+/// buffers by load() and the other components are not read.
 template <int NX, int NU>
 class Core final : public CoreBase {
  public:
@@ -34,13 +51,12 @@ class Core final : public CoreBase {
   using MXU = Eigen::Matrix<double, NX, NU>;
   using MUU = Eigen::Matrix<double, NU, NU>;
 
-  explicit Core(const OcpQpDims& dims);
-  SolveInfo solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
-                  const OcpQpSettings& set) override;
+  explicit Core(const OcpQpDims& dims, std::vector<int> xs = {}, std::vector<int> us = {});
+  Load load(const OcpQp& qp) override;
+  SolveInfo iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
+                    const OcpQpSettings& set) override;
 
  private:
-  enum class Load { ok, invalid, nan, infeasible };
-  Load loadData(const OcpQp& qp);
   void initCold(const OcpQp& qp, const OcpQpSettings& set);
   void initWarm(const OcpQp& qp, const OcpQpSolution& sol, const OcpQpSettings& set);
   /// Residuals of the current iterate; fills the norms and mu.
@@ -50,35 +66,56 @@ class Core final : public CoreBase {
   void step(const OcpQp& qp);
   double maxStep() const;
   bool infeasibilityCertificate(const OcpQp& qp);
-  void writeSolution(const OcpQp& qp, OcpQpSolution& sol) const;
+  void writeSolution(OcpQpSolution& sol) const;
   double objectiveValue(const OcpQp& qp) const;
 
-  // Stage data views (column-major MatrixXd storage of the user's data).
+  // Stage data views: the user's column-major MatrixXd storage (whole problem) or the gathered
+  // slice (sub-problem).
   Eigen::Map<const MXX> A(const OcpQp& qp, int k) const {
-    return {qp.stage[k].A.data(), nx_, nx_};
+    return {full_ ? qp.stage[k].A.data() : &gA_[k * nx_ * nx_], nx_, nx_};
   }
   Eigen::Map<const MXU> B(const OcpQp& qp, int k) const {
-    return {qp.stage[k].B.data(), nx_, nu_};
+    return {full_ ? qp.stage[k].B.data() : &gB_[k * nx_ * nu_], nx_, nu_};
   }
   Eigen::Map<const MXX> Q(const OcpQp& qp, int k) const {
-    return {qp.stage[k].Q.data(), nx_, nx_};
+    return {full_ ? qp.stage[k].Q.data() : &gQ_[k * nx_ * nx_], nx_, nx_};
   }
   Eigen::Map<const MUX> S(const OcpQp& qp, int k) const {
-    return {qp.stage[k].S.data(), nu_, nx_};
+    return {full_ ? qp.stage[k].S.data() : &gS_[k * nu_ * nx_], nu_, nx_};
   }
   Eigen::Map<const MUU> R(const OcpQp& qp, int k) const {
-    return {qp.stage[k].R.data(), nu_, nu_};
+    return {full_ ? qp.stage[k].R.data() : &gR_[k * nu_ * nu_], nu_, nu_};
+  }
+  Eigen::Map<const VX> bv(const OcpQp& qp, int k) const {
+    return {full_ ? qp.stage[k].b.data() : &gb_[k * nx_], nx_};
+  }
+  Eigen::Map<const VX> qv(const OcpQp& qp, int k) const {
+    return {full_ ? qp.stage[k].q.data() : &gq_[k * nx_], nx_};
+  }
+  Eigen::Map<const VU> rv(const OcpQp& qp, int k) const {
+    return {full_ ? qp.stage[k].r.data() : &gr_[k * nu_], nu_};
+  }
+  Eigen::Map<const VX> x0v(const OcpQp& qp) const {
+    return {full_ ? qp.x0.data() : gx0_.data(), nx_};
   }
 
-  OcpQpDims dims_;
-  int N_, nx_, nu_;
-  int nrows_ = 0, nsoft_ = 0, npairs_ = 0;
+  OcpQpDims dims_;  // of the full problem
+  int N_, nx_, nu_;  // nx_, nu_: of this slice
+  bool full_;        // the slice is the whole problem
+  std::vector<int> xs_, us_;      // slice → full index
+  std::vector<int> xloc_, uloc_;  // full → slice index, −1 outside the slice
+  // Gathered slice data, stage k at k·(block size) (only for a proper slice).
+  std::vector<double> gA_, gB_, gQ_, gS_, gR_, gb_, gq_, gr_, gx0_;
 
-  // Flattened bound rows: stage k owns rows off_[k]..off_[k+1]-1, ordered as OcpQpDims::nbAt.
+  // Bound rows of this slice: stage k owns rows off_[k]..off_[k+1]-1, ordered as
+  // OcpQpDims::nbAt; rows_cap_ / soft_cap_ (all rows of the full problem) bound their number.
+  int nrows_ = 0, nsoft_ = 0, npairs_ = 0;
   std::vector<int> off_, soff_;
-  std::vector<int> comp_;   // component index within u (is_u_) or x
+  std::vector<int> comp_;   // component index within u (is_u_) or x, in the slice
   std::vector<char> is_u_;
   std::vector<int> sidx_;   // soft index or -1
+  std::vector<int> src_;    // row → position among the full problem's rows of its stage
+  std::vector<int> ssrc_;   // soft row → position among the full problem's soft rows of its stage
   std::vector<double> lb_, ub_, ml_, mu_;  // bounds and open-side masks (1: bound present)
   std::vector<double> Zl_, Zu_, zl_, zu_;  // per soft row
 
@@ -93,7 +130,8 @@ class Core final : public CoreBase {
   Eigen::VectorXd rpl_, rpu_, rsl_, rsu_;
   Eigen::VectorXd rcl_, rcu_, rcsl_, rcsu_;  // complementarity right-hand sides of the step
   // Reduction and Riccati.
-  Eigen::VectorXd Wl_, Wu_, cl_, cu_, gsl_, gsu_, rhol_, rhou_;
+  Eigen::VectorXd Wl_, Wu_, cl_, cu_, gsl_, gsu_;
+  Eigen::VectorXd hrow_, grow_;  // per row: d(lam_l − lam_u) = hrow·dv + grow in the reduction
   std::vector<VX> dQ_, gx_, p_;
   std::vector<VU> dR_, gu_, kff_;
   std::vector<MXX> P_;

@@ -1,11 +1,17 @@
-// OcpQpSolver: settings checks, kernel selection, status names.
+// OcpQpSolver: settings checks, kernel selection, the split into independent sub-problems,
+// status names.
 #include "slung/qp/ocp_qp_solver.hpp"
 
 #include "ipm_core.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace slung::qp {
 
@@ -45,11 +51,206 @@ InputCheck checkSettings(const OcpQpSettings& s) {
   return {};
 }
 
+namespace {
+
+using detail::CoreBase;
+using detail::Load;
+
+// Fixed-size kernels for the sizes slung meets (the full 12×3 model and its 5×1 / 2×1 chains);
+// any other size runs the same algorithm on dynamic-size Eigen matrices.
+std::unique_ptr<CoreBase> makeCore(const OcpQpDims& dims, std::vector<int> xs,
+                                   std::vector<int> us) {
+  const int nx = xs.empty() ? dims.nx : static_cast<int>(xs.size());
+  const int nu = us.empty() ? dims.nu : static_cast<int>(us.size());
+  if (nx == 12 && nu == 3)
+    return std::make_unique<detail::Core<12, 3>>(dims, std::move(xs), std::move(us));
+  if (nx == 5 && nu == 1)
+    return std::make_unique<detail::Core<5, 1>>(dims, std::move(xs), std::move(us));
+  if (nx == 2 && nu == 1)
+    return std::make_unique<detail::Core<2, 1>>(dims, std::move(xs), std::move(us));
+  return std::make_unique<detail::Core<Eigen::Dynamic, Eigen::Dynamic>>(dims, std::move(xs),
+                                                                        std::move(us));
+}
+
+SolveStatus toStatus(Load l) {
+  switch (l) {
+    case Load::invalid: return SolveStatus::invalid_input;
+    case Load::nan: return SolveStatus::nan_in_data;
+    case Load::infeasible: return SolveStatus::infeasible;
+    case Load::ok: break;
+  }
+  return SolveStatus::solved;
+}
+
+// Severity order for merging the sub-problems' statuses (the worst is reported).
+int severity(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::solved: return 0;
+    case SolveStatus::max_iterations: return 1;
+    case SolveStatus::time_limit: return 2;
+    case SolveStatus::step_failure: return 3;
+    case SolveStatus::infeasible: return 4;
+    case SolveStatus::nan_in_data: return 5;
+    case SolveStatus::invalid_input: return 6;
+  }
+  return 6;
+}
+
+}  // namespace
+
 struct OcpQpSolver::Impl {
   OcpQpDims dims;
   OcpQpSettings settings;
-  std::unique_ptr<detail::CoreBase> core;
+  std::unique_ptr<CoreBase> coupled;
+
+  // The split: one core per independent sub-problem (empty: none found yet / not separable).
+  bool analysed = false;
+  std::vector<std::unique_ptr<CoreBase>> parts;
+  // 1 where an entry would couple two sub-problems (state/input labels differ), else 0.
+  Eigen::MatrixXd crossXX, crossXU, crossUX, crossUU;
+
+  int analyse(const OcpQp& qp);
+  bool stillSeparable(const OcpQp& qp) const;
+  SolveInfo solve(const OcpQp& qp, OcpQpSolution& sol, bool warm);
 };
+
+int OcpQpSolver::Impl::analyse(const OcpQp& qp) {
+  analysed = true;
+  parts.clear();
+  if (!detail::dataSized(dims, qp)) return 1;
+  const int nx = dims.nx, nu = dims.nu, n = nx + nu;
+  // Union-find on the variables: states 0..nx-1, inputs nx..nx+nu-1.
+  std::vector<int> parent(static_cast<std::size_t>(n));
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  auto join = [&](int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  // Any entry other than an exact 0 couples (NaN included: the coupled path reports it).
+  auto scan = [&](const Eigen::MatrixXd& M, int roff, int coff) {
+    for (Eigen::Index c = 0; c < M.cols(); ++c)
+      for (Eigen::Index r = 0; r < M.rows(); ++r)
+        if (!(M(r, c) == 0.0)) join(roff + static_cast<int>(r), coff + static_cast<int>(c));
+  };
+  for (int k = 0; k <= dims.N; ++k) {
+    const auto& s = qp.stage[k];
+    scan(s.Q, 0, 0);
+    if (k == dims.N) break;
+    scan(s.A, 0, 0);
+    scan(s.B, 0, nx);
+    scan(s.S, nx, 0);
+    scan(s.R, nx, nx);
+  }
+  // Components by root; one without states or without inputs is no OCP-QP of its own (nothing
+  // to control, or an input acting on nothing): fold it into the first proper component.
+  std::vector<int> label(static_cast<std::size_t>(n), -1);
+  std::vector<int> root_label(static_cast<std::size_t>(n), -1);
+  std::vector<int> cx, cu;  // states / inputs per label
+  for (int i = 0; i < n; ++i) {
+    const int r = find(i);
+    if (root_label[r] < 0) {
+      root_label[r] = static_cast<int>(cx.size());
+      cx.push_back(0);
+      cu.push_back(0);
+    }
+    label[i] = root_label[r];
+    (i < nx ? cx : cu)[label[i]]++;
+  }
+  int host = -1;
+  for (std::size_t c = 0; c < cx.size() && host < 0; ++c)
+    if (cx[c] > 0 && cu[c] > 0) host = static_cast<int>(c);
+  if (host < 0) return 1;
+  std::vector<int> renumber(cx.size(), -1);
+  int ncomp = 0;
+  for (std::size_t c = 0; c < cx.size(); ++c)
+    if (cx[c] > 0 && cu[c] > 0) renumber[c] = ncomp++;
+  for (std::size_t c = 0; c < cx.size(); ++c)
+    if (renumber[c] < 0) renumber[c] = renumber[host];
+  for (int& l : label) l = renumber[l];
+  if (ncomp <= 1) return 1;
+
+  for (int c = 0; c < ncomp; ++c) {
+    std::vector<int> xs, us;
+    for (int i = 0; i < nx; ++i)
+      if (label[i] == c) xs.push_back(i);
+    for (int i = 0; i < nu; ++i)
+      if (label[nx + i] == c) us.push_back(i);
+    parts.push_back(makeCore(dims, std::move(xs), std::move(us)));
+  }
+  auto cross = [&](int rows, int roff, int cols, int coff) {
+    Eigen::MatrixXd m(rows, cols);
+    for (int c = 0; c < cols; ++c)
+      for (int r = 0; r < rows; ++r) m(r, c) = label[roff + r] != label[coff + c] ? 1.0 : 0.0;
+    return m;
+  };
+  crossXX = cross(nx, 0, nx, 0);
+  crossXU = cross(nx, 0, nu, nx);
+  crossUX = cross(nu, nx, nx, 0);
+  crossUU = cross(nu, nx, nu, nx);
+  return ncomp;
+}
+
+bool OcpQpSolver::Impl::stillSeparable(const OcpQp& qp) const {
+  // Σ |M|∘cross = 0 exactly iff no entry crosses the split; NaN/∞ anywhere makes it fail
+  // (0·NaN = NaN), so such data go to the coupled path, which reports them.
+  double sum = 0.0;
+  for (int k = 0; k <= dims.N; ++k) {
+    const auto& s = qp.stage[k];
+    sum += s.Q.cwiseAbs().cwiseProduct(crossXX).sum();
+    if (k == dims.N) break;
+    sum += s.A.cwiseAbs().cwiseProduct(crossXX).sum() + s.B.cwiseAbs().cwiseProduct(crossXU).sum() +
+           s.S.cwiseAbs().cwiseProduct(crossUX).sum() + s.R.cwiseAbs().cwiseProduct(crossUU).sum();
+  }
+  return sum == 0.0;
+}
+
+SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  SolveInfo info;
+  auto fail = [&](SolveStatus st) {
+    info.status = st;
+    info.solve_time = elapsed();
+    return info;
+  };
+  if (!detail::dataSized(dims, qp) || !detail::solutionSized(dims, sol))
+    return fail(SolveStatus::invalid_input);
+  if (settings.decompose && !analysed) analyse(qp);
+  if (!settings.decompose || parts.empty() || !stillSeparable(qp)) {
+    if (const Load l = coupled->load(qp); l != Load::ok) return fail(toStatus(l));
+    info = coupled->iterate(qp, sol, warm, settings);
+    info.solve_time = elapsed();
+    return info;
+  }
+  // Load every part before iterating any, so that bad data leave sol untouched.
+  info.components = static_cast<int>(parts.size());
+  for (auto& p : parts)
+    if (const Load l = p->load(qp); l != Load::ok) return fail(toStatus(l));
+  sol.K0.setZero();  // the blocks coupling two sub-problems
+  info.status = SolveStatus::solved;
+  info.objective = qp.constant;
+  OcpQpSettings set = settings;
+  for (auto& p : parts) {
+    set.time_limit = std::max(settings.time_limit - elapsed(), 1e-12);
+    const SolveInfo pi = p->iterate(qp, sol, warm, set);
+    if (severity(pi.status) > severity(info.status)) info.status = pi.status;
+    info.iterations = std::max(info.iterations, pi.iterations);
+    info.residuals.stat = std::max(info.residuals.stat, pi.residuals.stat);
+    info.residuals.eq = std::max(info.residuals.eq, pi.residuals.eq);
+    info.residuals.ineq = std::max(info.residuals.ineq, pi.residuals.ineq);
+    info.residuals.comp = std::max(info.residuals.comp, pi.residuals.comp);
+    info.objective += pi.objective;
+  }
+  sol.objective = info.objective;
+  info.solve_time = elapsed();
+  return info;
+}
 
 OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpSettings& settings)
     : impl_(std::make_unique<Impl>()) {
@@ -57,12 +258,7 @@ OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpSettings& settings)
   if (auto c = checkSettings(settings); !c.ok()) throw std::invalid_argument(c.message);
   impl_->dims = dims;
   impl_->settings = settings;
-  // Fixed-size kernels for the slung MPC/generator model (12 states, 3 inputs); any other size
-  // runs the same algorithm on dynamic-size Eigen matrices.
-  if (dims.nx == 12 && dims.nu == 3)
-    impl_->core = std::make_unique<detail::Core<12, 3>>(dims);
-  else
-    impl_->core = std::make_unique<detail::Core<Eigen::Dynamic, Eigen::Dynamic>>(dims);
+  impl_->coupled = makeCore(dims, {}, {});
 }
 
 OcpQpSolver::~OcpQpSolver() = default;
@@ -78,12 +274,17 @@ InputCheck OcpQpSolver::setSettings(const OcpQpSettings& settings) {
   return c;
 }
 
+int OcpQpSolver::prepare(const OcpQp& qp) {
+  const int n = impl_->analyse(qp);
+  return impl_->parts.empty() ? 1 : n;
+}
+
 SolveInfo OcpQpSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {
-  return impl_->core->solve(qp, sol, false, impl_->settings);
+  return impl_->solve(qp, sol, false);
 }
 
 SolveInfo OcpQpSolver::solveWarm(const OcpQp& qp, OcpQpSolution& sol) {
-  return impl_->core->solve(qp, sol, true, impl_->settings);
+  return impl_->solve(qp, sol, true);
 }
 
 }  // namespace slung::qp

@@ -2,7 +2,7 @@
 # the shipped reference problem (tests/qp/data), statuses, input errors, allocation counting.
 slung_add_gtest(test_qp
   SOURCES test_vs_dense.cpp test_unconstrained.cpp test_reference_problem.cpp
-          test_status_errors.cpp test_warm_alloc.cpp
+          test_status_errors.cpp test_warm_alloc.cpp test_decompose.cpp
   LIBS slung::qp slung::model
   ALLOC_COUNTER)
 target_include_directories(test_qp PRIVATE ${PROJECT_SOURCE_DIR}/bench)

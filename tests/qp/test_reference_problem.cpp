@@ -27,12 +27,19 @@ json::ReferenceSolution* ReferenceProblem::ref_ = nullptr;
 
 TEST_F(ReferenceProblem, DataIsValid) { EXPECT_TRUE(checkData(*qp_).ok()) << checkData(*qp_).message; }
 
-TEST_F(ReferenceProblem, ObjectiveInputAndActiveSetsMatchHpipm) {
+// Both paths: the three independent chains (x: 5 states + θ_d, y: 5 + φ_d, z: 2 + F) solved
+// apart, and the coupled 12×3 problem.
+class ReferenceBothPaths : public ReferenceProblem, public ::testing::WithParamInterface<bool> {};
+
+TEST_P(ReferenceBothPaths, ObjectiveInputAndActiveSetsMatchHpipm) {
   const OcpQp& qp = *qp_;
-  OcpQpSolver solver(qp.dims);
+  OcpQpSettings set;
+  set.decompose = GetParam();
+  OcpQpSolver solver(qp.dims, set);
   OcpQpSolution sol(qp.dims);
   const SolveInfo info = solver.solve(qp, sol);
   ASSERT_EQ(info.status, SolveStatus::solved);
+  EXPECT_EQ(info.components, GetParam() ? 3 : 1);
   EXPECT_NEAR(info.objective, 171825.15252504576, 1e-6 * 171825.15252504576);
   EXPECT_NEAR(ref_->obj_full, 171825.15252504576, 1e-9);
   const Eigen::Vector3d u0(0.5, -0.5, 12.2625);
@@ -45,14 +52,16 @@ TEST_F(ReferenceProblem, ObjectiveInputAndActiveSetsMatchHpipm) {
     EXPECT_LT((sol.x[k] - ref_->x[k]).lpNorm<Eigen::Infinity>(), 1e-5) << "x_" << k;
 
   // Active sets: 100 input-bound rows (of 300), 15 soft velocity bounds (upper slacks > 0), the
-  // same rows as HPIPM's.
+  // same rows as HPIPM's. A row of ours is active when its multiplier exceeds its slack (the
+  // IPM's own classification: at tol_comp = 1e-8 a weakly active row, lam ≈ 0.06, may still sit
+  // a few 1e-6 inside its bound); HPIPM's when its input is within 1e-6 of the bound.
   const auto& lb = qp.stage[0].bu.lower;
   const auto& ub = qp.stage[0].bu.upper;
   int activeU = 0, agreeU = 0, activeS = 0, agreeS = 0;
   for (int k = 0; k < qp.dims.N; ++k) {
     for (int j = 0; j < 3; ++j) {
       auto atBound = [&](double v) { return std::abs(v - lb[j]) < 1e-6 || std::abs(v - ub[j]) < 1e-6; };
-      const bool a = atBound(sol.u[k][j]);
+      const bool a = sol.lam_lb[k][j] > sol.t_lb[k][j] || sol.lam_ub[k][j] > sol.t_ub[k][j];
       activeU += a;
       agreeU += a == atBound(ref_->u[k][j]);
     }
@@ -70,6 +79,9 @@ TEST_F(ReferenceProblem, ObjectiveInputAndActiveSetsMatchHpipm) {
   EXPECT_EQ(agreeS, 200);
 }
 
+INSTANTIATE_TEST_SUITE_P(Paths, ReferenceBothPaths, ::testing::Values(true, false),
+                         [](const auto& i) { return i.param ? "decomposed" : "coupled"; });
+
 TEST_F(ReferenceProblem, RediscretisedModelMatchesTheFile) {
   // The loader's --horizon path rebuilds A, B with slung::model's exact ZOH; at the file's own
   // step it must reproduce the file's matrices.
@@ -83,10 +95,12 @@ TEST_F(ReferenceProblem, RediscretisedModelMatchesTheFile) {
   EXPECT_TRUE(checkData(q250).ok());
 }
 
-TEST_F(ReferenceProblem, Horizon250Solves) {
+TEST_P(ReferenceBothPaths, Horizon250Solves) {
   // The trajectory-generator horizon: T = 2.5·2π·sqrt(l/g)/250, same weights and limits.
   const OcpQp q = json::loadProblem(kDir + "uav_payload_N100.json", 250);
-  OcpQpSolver solver(q.dims);
+  OcpQpSettings set;
+  set.decompose = GetParam();
+  OcpQpSolver solver(q.dims, set);
   OcpQpSolution sol(q.dims);
   const SolveInfo info = solver.solve(q, sol);
   ASSERT_EQ(info.status, SolveStatus::solved) << toString(info.status);

@@ -12,20 +12,28 @@ namespace {
 const std::string kProblem = std::string(SLUNG_SOURCE_DIR) + "/tests/qp/data/uav_payload_N100.json";
 
 TEST(Allocation, SolveAndWarmSolveAllocateNothing) {
-  for (const OcpQp& qp : {json::loadProblem(kProblem),
-                          test::randomProblem(10, 5, 2, test::Bounds::mixed, 1)}) {
-    OcpQpSolver solver(qp.dims);
-    OcpQpSolution sol(qp.dims);
-    SolveInfo cold, warm;
-    {
-      slung::test::AllocationScope scope;
-      cold = solver.solve(qp, sol);
-      shiftSolution(sol);
-      warm = solver.solveWarm(qp, sol);
-      EXPECT_EQ(scope.count(), 0u);
+  // The reference problem splits into 3 independent chains, the random one is coupled. After
+  // prepare() (decomposed) or with decompose = false, no solve allocates — the first included.
+  for (const bool decompose : {true, false}) {
+    for (const OcpQp& qp : {json::loadProblem(kProblem),
+                            test::randomProblem(10, 5, 2, test::Bounds::mixed, 1)}) {
+      OcpQpSettings set;
+      set.decompose = decompose;
+      OcpQpSolver solver(qp.dims, set);
+      OcpQpSolution sol(qp.dims);
+      if (decompose) solver.prepare(qp);
+      SolveInfo cold, warm;
+      {
+        slung::test::AllocationScope scope;
+        cold = solver.solve(qp, sol);
+        shiftSolution(sol);
+        warm = solver.solveWarm(qp, sol);
+        EXPECT_EQ(scope.count(), 0u) << decompose;
+      }
+      EXPECT_EQ(cold.status, SolveStatus::solved);
+      EXPECT_EQ(warm.status, SolveStatus::solved);
+      EXPECT_EQ(cold.components, decompose && qp.dims.nx == 12 ? 3 : 1);
     }
-    EXPECT_EQ(cold.status, SolveStatus::solved);
-    EXPECT_EQ(warm.status, SolveStatus::solved);
   }
 }
 

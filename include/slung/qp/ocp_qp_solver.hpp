@@ -6,8 +6,15 @@
 // model predictive control" (2020); Rao, Wright & Rawlings, "Application of interior-point
 // methods to model predictive control" (1998); Mehrotra (1992).
 //
-// Use: construct once from the dimensions (allocates the workspace), then call solve() every
-// tick; solve() allocates nothing, never throws and never writes NaN into the solution.
+// Independent sub-problems: when the states and inputs split into groups that no entry of any
+// A_k, B_k, Q_k, S_k, R_k links (e.g. the slung hover model in the heading frame: an x-chain
+// of 5 states and θ_d, a y-chain of 5 states and φ_d, a z-chain of 2 states and F), the
+// OCP-QP is a sum of independent OCP-QPs (box rows act on one component each), and each is
+// solved by its own IPM on fixed-size kernels; see OcpQpSettings::decompose.
+//
+// Use: construct once from the dimensions (allocates the workspace), call prepare(qp) once the
+// data are filled (sizes the sub-problem workspaces), then call solve() every tick; solve()
+// allocates nothing, never throws and never writes NaN into the solution.
 #include "slung/qp/ocp_qp.hpp"
 
 #include <limits>
@@ -46,6 +53,11 @@ struct OcpQpSettings {
   double reg = 1e-12;          ///< added to the reduced input Hessians' diagonal; ≥ 0
   /// Wall-time limit per solve [s]; the solve stops after the iteration that crosses it.
   double time_limit = std::numeric_limits<double>::infinity();  ///< > 0
+  /// Split the problem into its independent sub-problems (connected components of the union
+  /// sparsity of A_k, B_k, Q_k, S_k, R_k over all stages) and solve each on its own; every
+  /// solve checks that the data still have no coupling entry across the split and otherwise
+  /// solves the coupled problem. false: always the coupled problem (one IPM on all variables).
+  bool decompose = true;
 };
 
 /// Checks the settings' ranges; the message names the field, its value and the allowed range.
@@ -58,6 +70,9 @@ struct SolveInfo {
   KktResiduals residuals;  ///< at the returned point
   double objective = 0.0;  ///< objective at the returned point (incl. OcpQp::constant)
   double solve_time = 0.0; ///< wall time of the solve [s]
+  /// Independent sub-problems solved (1: the coupled problem). With several, status is the
+  /// worst of theirs, iterations the largest count and residuals the largest of each kind.
+  int components = 1;
 };
 
 class OcpQpSolver {
@@ -75,6 +90,12 @@ class OcpQpSolver {
   const OcpQpSettings& settings() const;
   /// Replaces the settings (not allocating); returns the check, settings unchanged if invalid.
   InputCheck setSettings(const OcpQpSettings& settings);
+
+  /// Finds the independent sub-problems of qp (see OcpQpSettings::decompose) and sizes their
+  /// workspaces; allocates. Call it at setup with representative data (the sparsity the later
+  /// solves will have). Without it, the first solve with decompose = true does it (and that
+  /// solve allocates). Returns the number of sub-problems (1: coupled, or data of wrong size).
+  int prepare(const OcpQp& qp);
 
   /// Solves qp from a cold start (mu0). sol must be sized for dims() (OcpQpSolution(dims)).
   /// Cheap checks only (sizes, NaN); call checkData() once when the data change shape.
