@@ -2,7 +2,9 @@
 // cold solve for N = 25..250, one interior-point iteration (load + init + one factorisation and
 // two Riccati solves: the per-iteration kernel cost), a warm-started receding-horizon step, the
 // generic dynamic-size kernels on the same problem (nx = 12 padded to 13 with a decoupled
-// state), and the data check. Reports median/min/max via --benchmark_repetitions.
+// state), and the data check. Second argument of the solves: 1 = independent sub-problems solved
+// apart (OcpQpSettings::decompose, default), 0 = the coupled problem. Reports median/min/max
+// via --benchmark_repetitions.
 #include "qp_problem_json.hpp"
 #include "slung/qp/ocp_qp_solver.hpp"
 
@@ -25,10 +27,17 @@ const OcpQp& problem(int N) {
   return it->second;
 }
 
+OcpQpSettings settingsFor(const benchmark::State& st) {
+  OcpQpSettings set;
+  set.decompose = st.range(1) != 0;
+  return set;
+}
+
 void BM_ColdSolve(benchmark::State& st) {
   const OcpQp& qp = problem(static_cast<int>(st.range(0)));
-  OcpQpSolver solver(qp.dims);
+  OcpQpSolver solver(qp.dims, settingsFor(st));
   OcpQpSolution sol(qp.dims);
+  solver.prepare(qp);
   SolveInfo info;
   for (auto _ : st) {
     info = solver.solve(qp, sol);
@@ -37,25 +46,29 @@ void BM_ColdSolve(benchmark::State& st) {
   st.counters["iterations"] = info.iterations;
   st.counters["solved"] = info.status == SolveStatus::solved;
 }
-BENCHMARK(BM_ColdSolve)->Arg(25)->Arg(50)->Arg(100)->Arg(250)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ColdSolve)
+    ->ArgsProduct({{25, 50, 100, 250}, {1, 0}})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_OneIteration(benchmark::State& st) {
   const OcpQp& qp = problem(static_cast<int>(st.range(0)));
-  OcpQpSettings set;
+  OcpQpSettings set = settingsFor(st);
   set.max_iterations = 1;
   OcpQpSolver solver(qp.dims, set);
   OcpQpSolution sol(qp.dims);
+  solver.prepare(qp);
   for (auto _ : st) {
     solver.solve(qp, sol);
     benchmark::DoNotOptimize(sol.u[0].data());
   }
 }
-BENCHMARK(BM_OneIteration)->Arg(100)->Arg(250)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OneIteration)->ArgsProduct({{100, 250}, {1, 0}})->Unit(benchmark::kMicrosecond);
 
 void BM_RecedingStep(benchmark::State& st) {
   OcpQp qp = problem(100);
-  OcpQpSolver solver(qp.dims);
+  OcpQpSolver solver(qp.dims, settingsFor(st));
   OcpQpSolution sol(qp.dims);
+  solver.prepare(qp);
   solver.solve(qp, sol);
   double iters = 0;
   std::int64_t n = 0;
@@ -69,7 +82,7 @@ void BM_RecedingStep(benchmark::State& st) {
   }
   st.counters["iterations"] = n ? iters / static_cast<double>(n) : 0.0;
 }
-BENCHMARK(BM_RecedingStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RecedingStep)->Args({100, 1})->Args({100, 0})->Unit(benchmark::kMicrosecond);
 
 void BM_ColdSolveDynamicKernels(benchmark::State& st) {
   // Same problem with one extra decoupled, uncosted state: nx = 13 takes the dynamic-size path.
@@ -97,7 +110,9 @@ void BM_ColdSolveDynamicKernels(benchmark::State& st) {
     t.sx = s.sx;
   }
   qp.constant = base.constant;
-  OcpQpSolver solver(qp.dims);
+  OcpQpSettings set;
+  set.decompose = false;  // the coupled 13×3 problem (split, the 13th state joins a chain)
+  OcpQpSolver solver(qp.dims, set);
   OcpQpSolution sol(qp.dims);
   SolveInfo info;
   for (auto _ : st) {

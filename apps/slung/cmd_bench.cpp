@@ -1,8 +1,10 @@
-// `slung bench qp [FILE.json] [--runs R] [--receding STEPS] [--horizon N]`: times the OCP-QP
+// `slung bench qp [FILE.json] [--runs R] [--receding STEPS] [--horizon N] [--no-decompose]`:
+// times the OCP-QP
 // solver on a problem in the reference JSON format (default: the shipped N = 100 UAV + payload
 // MPC problem) and prints one JSON line. Cold solves: median/min/max over R runs. --receding:
 // a closed loop on the nominal model (apply u_0, shift, warm start) with per-step median/max.
 // --horizon N rebuilds the problem for horizon N with T = 2.5·2π·sqrt(l/g)/N (exact ZOH).
+// --no-decompose solves the coupled problem (OcpQpSettings::decompose = false).
 #include "command.hpp"
 
 #include "../../bench/qp_problem_json.hpp"
@@ -25,6 +27,7 @@ struct Options {
   int receding = 0;
   int horizon = 0;
   double mu0 = slung::qp::OcpQpSettings{}.mu0;
+  bool no_decompose = false;
 };
 
 struct Stats {
@@ -55,8 +58,10 @@ int runQp(const Options& o) {
     throw std::runtime_error(o.file + ": " + c.message);
   OcpQpSettings set;
   set.mu0 = o.mu0;
+  set.decompose = !o.no_decompose;
   OcpQpSolver solver(qp0.dims, set);
   OcpQpSolution sol(qp0.dims);
+  solver.prepare(qp0);  // setup: find the independent sub-problems, size their workspaces
 
   // Cold solves (a few untimed first, to warm the caches).
   SolveInfo info;
@@ -79,6 +84,7 @@ int runQp(const Options& o) {
                         {"min_us", cold.min},
                         {"max_us", cold.max},
                         {"iterations", info.iterations},
+                        {"components", info.components},
                         {"objective", info.objective},
                         {"status", toString(info.status)}};
 
@@ -121,6 +127,8 @@ const bool registered = slung::app::registerCommand(
                       "rebuild for this horizon, T = 2.5*2*pi*sqrt(l/g)/N (0: the file's N)")
            ->check(CLI::Range(0, 100000));
        qp->add_option("--mu0", o->mu0, "initial barrier of the cold start")->check(CLI::PositiveNumber);
+       qp->add_flag("--no-decompose", o->no_decompose,
+                    "solve the coupled problem, not its independent sub-problems");
        return [o, qp] { return qp->parsed() ? runQp(*o) : 1; };
      }});
 
