@@ -24,3 +24,61 @@ estimator:
   force_std: [0.05, 0.05, 0.05]      # [N/sqrt(s)]
   estimate_attitude_bias: false
   max_gap: 0.5                       # [s]
+# Tracking MPC (thesis ch. 4, 5.3; Table 5.3 weights, Table 5.4 limits): io/include/slung/io/mpc_yaml.hpp
+# and the README's "MPC" section. Every key is optional; these are the defaults. Weights are on
+# the state [x y z phi_l theta_l vx vy vz dphi_l dtheta_l theta phi] (entries left out: default,
+# here 0) and the input (theta_d, phi_d, thrust).
+mpc:
+  horizon: 100              # N [-], [2, 400]
+  step: 0                   # T_d [s]: 0 = thesis rule clamp(2.5*T_l/N, 0.02, 0.15) (50 ms at 1 m)
+  tick: 0.01                # controller tick = first stage [s] (100 Hz)
+  weights:
+    q: {x: 100, y: 100, z: 1000, phi_l: 100, theta_l: 100}   # [1/m^2], [1/rad^2]
+    r: {theta_d: 50, phi_d: 50, thrust: 0.01}                # [1/rad^2], [1/N^2]
+    terminal_scale: 1.0     # terminal cost = scale * DARE cost-to-go [-]
+  limits:
+    tilt_max: 0.5           # soft |theta_d|, |phi_d| [rad]
+    speed_max: 5.0          # soft |vx|, |vy| in the heading frame [m/s]
+    thrust_min_ratio: 0.3   # hard F >= ratio * M_t * g [-]
+    thrust_max_ratio: 1.5   # hard F <= ratio * M_t * g [-]
+    soft_quadratic: 1000    # l2 penalty on a soft-limit slack
+    soft_linear: 1000       # l1 (exact) penalty on a soft-limit slack
+  use_disturbance: true     # filter's force estimate in the prediction (offset-free)
+  warm_start: false
+  max_iterations: 30        # QP iterations per tick
+  # time_limit: 0.008       # QP wall-time budget per tick [s]; left unset so that the
+  #                         # simulator keeps its 1 s (a run then depends on its seed only)
+  tolerance: 1.0e-6         # QP KKT tolerances
+  fallback_max_age: 0.5     # shifted previous plan used for at most this long, then hover [s]
+# Sway-free trajectory generator (thesis 5.3.2, 5.3.5, 5.3.7, 5.3.8; Table 5.3 weights):
+# io/include/slung/io/mpc_yaml.hpp and the README's "Trajectory generator" section. Every key is
+# optional; these are the defaults.
+generator:
+  horizon: 250              # N [-]
+  step: 0.1                 # T [s]: 0 = automatic in [step_min, step_max] (N*T covers the waypoints)
+  step_min: 0.04            # [s]
+  step_max: 0.2             # [s]
+  q: {x: 1, y: 1, z: 100, phi_l: 100, theta_l: 100}   # [1/m^2], [1/rad^2]
+  r: {theta_d: 0.01, phi_d: 0.01, thrust: 0.001}      # on (theta_d, phi_d, F - M_t*g)
+  terminal_scale: 10        # Q_N = scale * Q + terminal_rate_weight on the rates [-]
+  terminal_rate_weight: 100 # the plan ends at rest
+  arrival_weight: 30        # on the position at each waypoint's arrival [1/m^2]
+  tilt_max: 0.3             # hard |theta_d|, |phi_d|, soft |theta|, |phi| [rad]
+  speed_max: 4.0            # soft |vx|, |vy| [m/s]
+  swing_max: 0.3            # soft |phi_l|, |theta_l| [rad]
+  thrust_min_ratio: 0.5     # hard F >= ratio * M_t * g [-]
+  thrust_max_ratio: 1.5     # hard F <= ratio * M_t * g [-]
+  slack_linear: 1000        # l1 penalty on a soft-limit slack
+  slack_quadratic: 100      # l2 penalty on a soft-limit slack
+  retime_accel: 0.5         # fraction of g*tan(tilt_max) assumed when re-timing waypoints [-]
+  retime_settle: 0.5        # swing settling margin when re-timing [pendulum periods T_l]
+  vz_nominal: 1.5           # vertical speed assumed when re-timing [m/s]
+  yaw_rate_max: 1.0         # heading reference rate limit [rad/s]
+  max_waypoints: 10000
+  max_iterations: 100       # interior-point iterations per plan
+  discretization: zoh       # or euler
+  planner:
+    # mode: threaded        # threaded | synchronous; left unset so that the simulator keeps
+    #                       # its synchronous planner (deterministic)
+    replan_period: 1.0      # receding re-plan from the current estimate [s] (0: only on new waypoints)
+    latency: 0.0            # synchronous mode: simulated planning delay [s]

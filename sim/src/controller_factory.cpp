@@ -3,6 +3,7 @@
 #include "slung/control/observed_controller.hpp"
 #include "slung/control/se3_controller.hpp"
 #include "slung/control/slung_controller.hpp"
+#include "slung/io/mpc_yaml.hpp"
 #include "slung/sim/scenario.hpp"
 #include "slung/sim/scenario_yaml.hpp"
 
@@ -11,15 +12,20 @@
 namespace slung::sim {
 
 namespace {
+/// The MPC stack's settings in the simulator: the vehicle file's `mpc:` and `generator:`
+/// sections (io/mpc_yaml.hpp) over the simulator's own defaults — a synchronous planner and a
+/// 1 s QP budget, so that a run depends on its seed only — which stay unless the file sets them.
+/// The `_no_dhat` entry then turns the disturbance estimate off whatever the file says.
 control::SlungControllerSettings mpcSimSettings(const ControllerContext& c, bool truth, bool use_disturbance) {
   control::SlungControllerSettings s;
-  s.estimator = c.estimator;
   s.planner.mode = control::PlannerMode::Synchronous;
   // Receding re-plan from the estimate: one plan spans only N·T = 25 s, and a scenario longer than
   // that (the 40 s figure-8) would otherwise track the plan's frozen last knot after it ends.
   s.planner.replan_period = 1.0;
   s.mpc.time_limit = 1.0;
-  s.mpc.use_disturbance = use_disturbance;
+  if (!c.vehicle_file.empty()) s = io::loadMpcStackSettings(c.vehicle_file, s);
+  s.estimator = c.estimator;
+  if (!use_disturbance) s.mpc.use_disturbance = false;
   s.use_ground_truth = truth;
   return s;
 }
