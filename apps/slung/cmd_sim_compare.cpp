@@ -1,13 +1,13 @@
 // `slung compare SCENARIO [--out DIR]`: flies the scenario twice on the same MuJoCo plant and
 // seed — the MPC stack (filter + sway-free generator + MPC, control/slung_controller.hpp) and
-// the SE(3) baseline — and prints a side-by-side table (settling time, overshoot of UAV and
+// the SE(3) baseline, both built by sim::makeController exactly as `slung sim` builds
+// `controller: mpc` and `controller: se3` — and prints a side-by-side table (settling time, overshoot of UAV and
 // payload, peak and residual swing, tracking error, solve times). Writes DIR/mpc/ and DIR/se3/
 // (log.csv, metrics.json) and DIR/compare.png with both runs in one plot.
 #include "command.hpp"
 
-#include "slung/control/se3_controller.hpp"
-#include "slung/control/slung_controller.hpp"
 #include "slung/model/helpers.hpp"
+#include "slung/sim/controller_factory.hpp"
 #include "slung/sim/outputs.hpp"
 #include "slung/sim/runner.hpp"
 #include "slung/sim/scenario_yaml.hpp"
@@ -39,16 +39,6 @@ double residualSwing(const std::vector<slung::sim::LogRow>& log, double window) 
   for (const auto& r : log)
     if (r.t >= t_end - window) m = std::max(m, slung::model::swing(r.phi_l, r.theta_l));
   return m;
-}
-
-double percentileSolve(const std::vector<slung::sim::LogRow>& log, double q) {
-  std::vector<double> v;
-  v.reserve(log.size());
-  for (const auto& r : log)
-    if (r.solve_time_us > 0.0) v.push_back(r.solve_time_us);
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
 }
 
 std::string fmtOpt(const std::optional<double>& v) {
@@ -92,11 +82,13 @@ int runCompare(const CompareOptions& opt) {
   const slung::sim::Scenario& s = file.scenario;
   const std::string out = opt.out.empty() ? (fs::path("out") / ("compare_" + s.name)).string() : opt.out;
 
-  slung::control::SlungControllerSettings ms;
-  ms.planner.mode = slung::control::PlannerMode::Synchronous;  // same seed → same log
-  ms.mpc.time_limit = 1.0;  // no wall-clock dependence in a simulation
-  slung::control::SlungController mpc(s.vehicle, ms);
-  slung::control::Se3Controller se3(s.vehicle, slung::control::Se3Params{});
+  // The simulator's own factory, so that each half equals `slung sim` with `controller: mpc` /
+  // `controller: se3` on this file (same settings: vehicle file sections, planner, budget).
+  const slung::sim::ControllerContext context = slung::sim::contextFor(file);
+  const std::unique_ptr<slung::control::Controller> mpc_ptr = slung::sim::makeController("mpc", context);
+  const std::unique_ptr<slung::control::Controller> se3_ptr = slung::sim::makeController("se3", context);
+  slung::control::Controller& mpc = *mpc_ptr;
+  slung::control::Controller& se3 = *se3_ptr;
 
   std::cout << "slung compare: " << s.name << " (" << opt.scenario << "), " << s.duration
             << " s, seed " << s.seed << "\n";
@@ -117,8 +109,8 @@ int runCompare(const CompareOptions& opt) {
               residualSwing(b.log, window));
   std::printf("%-28s %12.3f %12.3f\n", "tracking error mean [m]", a.metrics.pos_err_mean, b.metrics.pos_err_mean);
   std::printf("%-28s %12.3f %12.3f\n", "tracking error max [m]", a.metrics.pos_err_max, b.metrics.pos_err_max);
-  std::printf("%-28s %12.0f %12s\n", "MPC solve median [us]", percentileSolve(a.log, 0.5), "-");
-  std::printf("%-28s %12.0f %12s\n", "MPC solve max [us]", percentileSolve(a.log, 1.0), "-");
+  std::printf("%-28s %12.0f %12s\n", "MPC solve median [us]", a.metrics.mpc_solve_us_median.value_or(0.0), "-");
+  std::printf("%-28s %12.0f %12s\n", "MPC solve max [us]", a.metrics.mpc_solve_us_max.value_or(0.0), "-");
   std::printf("(residual swing: largest swing over the last %.1f s)\n", window);
   if (opt.plots) {
     const std::string py = (fs::path(out) / "compare_plot.py").string();
