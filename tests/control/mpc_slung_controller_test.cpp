@@ -148,5 +148,31 @@ TEST(SlungController, TickAllocatesNothingAndBadMeasurementIsReported) {
   EXPECT_EQ(st, Status::BadMeasurement);
 }
 
+TEST(SlungController, PlanTimeReportedOnTheTicksAPlanIsAdopted) {
+  const model::VehicleParams v;
+  SlungControllerSettings s = simSettings();
+  s.planner.replan_period = 0.5;
+  s.planner.latency = 0.03;  // a plan becomes visible 3 ticks after it was computed
+  SlungController c(v, s);
+  const std::vector<Waypoint> wps = {{0.5, Eigen::Vector3d(1, 0, 1), 0.0}};
+  ASSERT_TRUE(c.setWaypoints(wps));
+  Measurement m;
+  m.position = Eigen::Vector3d(0, 0, 1);
+  std::vector<int> adopted;
+  for (int i = 0; i < 160; ++i) {
+    m.t = 0.01 * i;
+    const Output o = c.update(m);
+    ASSERT_GE(o.plan_solve_time_ms, 0.0);
+    if (o.plan_solve_time_ms > 0.0) {
+      adopted.push_back(i);
+      // The figure is the adopted plan's own plan() wall time.
+      EXPECT_DOUBLE_EQ(o.plan_solve_time_ms, c.planner().currentInfo().plan_time * 1e3);
+    }
+  }
+  // Requested at the first tick with a ready filter (tick 0), then every 0.5 s; each visible
+  // 30 ms later: ticks 3, 53, 103, 153 — once each, never on the ticks in between.
+  EXPECT_EQ(adopted, (std::vector<int>{3, 53, 103, 153}));
+}
+
 }  // namespace
 }  // namespace slung::control
