@@ -30,6 +30,54 @@ double boundaryStep(const Eigen::VectorXd& v, const Eigen::VectorXd& dv, int n, 
   return amax;
 }
 
+// Small dense Cholesky and triangular solves, written out: nu is 1..3 here, where Eigen's LLT
+// and triangular views go through its general blocked kernels (they dominated the 5×1 chains).
+// n is the runtime size; for fixed-size types the compile-time size is used instead.
+// The factor keeps 1/L(i,i) on its diagonal: the solves multiply instead of dividing (the
+// division latency sat on the backward recursion's critical path).
+template <class M>
+bool cholesky(const M& A, M& L, int n) {  // A = L Lᵀ, L lower; false unless A ≻ 0
+  constexpr int kN = M::RowsAtCompileTime;
+  if constexpr (kN != Eigen::Dynamic) n = kN;
+  for (int j = 0; j < n; ++j) {
+    double d = A(j, j);
+    for (int p = 0; p < j; ++p) d -= L(j, p) * L(j, p);
+    if (!(d > 0.0)) return false;  // also NaN
+    const double inv = 1.0 / std::sqrt(d);
+    L(j, j) = inv;
+    for (int i = j + 1; i < n; ++i) {
+      double v = A(i, j);
+      for (int p = 0; p < j; ++p) v -= L(i, p) * L(j, p);
+      L(i, j) = v * inv;
+    }
+  }
+  return true;
+}
+
+template <class M, class X>
+void lowerSolve(const M& L, X& x, int n) {  // x ← L⁻¹x (x: n×m)
+  constexpr int kN = M::RowsAtCompileTime;
+  if constexpr (kN != Eigen::Dynamic) n = kN;
+  for (Eigen::Index c = 0; c < x.cols(); ++c)
+    for (int i = 0; i < n; ++i) {
+      double v = x(i, c);
+      for (int p = 0; p < i; ++p) v -= L(i, p) * x(p, c);
+      x(i, c) = v * L(i, i);
+    }
+}
+
+template <class M, class X>
+void upperSolve(const M& L, X& x, int n) {  // x ← L⁻ᵀx (x: n×m)
+  constexpr int kN = M::RowsAtCompileTime;
+  if constexpr (kN != Eigen::Dynamic) n = kN;
+  for (Eigen::Index c = 0; c < x.cols(); ++c)
+    for (int i = n - 1; i >= 0; --i) {
+      double v = x(i, c);
+      for (int p = i + 1; p < n; ++p) v -= L(p, i) * x(p, c);
+      x(i, c) = v * L(i, i);
+    }
+}
+
 }  // namespace
 
 bool dataSized(const OcpQpDims& d, const OcpQp& qp) {
@@ -153,8 +201,7 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
   sizeAll(kff_, n, nu_);
   sizeAll(P_, n1, nx_, nx_);
   sizeAll(K_, n, nu_, nx_);
-  llt_.resize(n);
-  for (auto& l : llt_) l.compute(MUU::Identity(nu_, nu_));  // sizes the factor's storage
+  sizeAll(L_, n, nu_, nu_);
   PA_ = MXX::Zero(nx_, nx_);
   PB_ = MXU::Zero(nx_, nu_);
   Rb_ = MUU::Zero(nu_, nu_);
@@ -323,6 +370,11 @@ void Core<NX, NU>::initWarm(const OcpQp& qp, const OcpQpSolution& sol, const Ocp
     for (int i = 0; i < nu_; ++i) u_[k][i] = sol.u[k][us_[i]];
     for (int i = 0; i < nx_; ++i) pi_[k][i] = sol.pi[k][xs_[i]];
   }
+  // Every slack and multiplier at least m (a converged point has t or lam ≈ 0 on each row; the
+  // IPM needs them inside). Measured on the reference receding loop: m = 1e-5 takes 3.5
+  // iterations per step, 1e-4 4.2; raising only the smaller of each pair to t·lam ≥ m (so mu
+  // starts lower) took 3.1-3.2 but let 5-10 % of the steps end in step_failure (a t of 1e-10
+  // on a row that must leave the bound blocks the step).
   const double m = set.warm_start_min;
   for (int k = 0; k <= N_; ++k) {
     for (int i = off_[k]; i < off_[k + 1]; ++i) {
@@ -436,14 +488,14 @@ bool Core<NX, NU>::factorize(const OcpQp& qp, double reg) {
     Rb_ = R(qp, k);
     Rb_.diagonal() += dR_[k];
     Rb_.noalias() += Bk.transpose() * PB_;
-    llt_[k].compute(Rb_);
-    if (llt_[k].info() != Eigen::Success) return false;
+    if (!cholesky(Rb_, L_[k], nu_)) return false;
     PA_.noalias() = P_[k + 1] * Ak;
     Sb_ = S(qp, k);
     Sb_.noalias() += PB_.transpose() * Ak;  // Bᵀ P A (P symmetric)
     // Square-root form: Ls = L⁻¹S̄, P = Q̄ − LsᵀLs (symmetric by construction), K = −L⁻ᵀLs.
-    llt_[k].matrixL().solveInPlace(Sb_);
-    K_[k] = -llt_[k].matrixU().solve(Sb_);
+    lowerSolve(L_[k], Sb_, nu_);
+    K_[k] = -Sb_;
+    upperSolve(L_[k], K_[k], nu_);
     if (k > 0) {
       P_[k] = Q(qp, k);
       P_[k].diagonal() += dQ_[k];
@@ -484,7 +536,9 @@ void Core<NX, NU>::step(const OcpQp& qp) {
     w_ += p_[k + 1];
     rb_ = gu_[k];
     rb_.noalias() += B(qp, k).transpose() * w_;
-    kff_[k] = -llt_[k].solve(rb_);
+    kff_[k] = -rb_;
+    lowerSolve(L_[k], kff_[k], nu_);
+    upperSolve(L_[k], kff_[k], nu_);
     if (k > 0) {
       p_[k] = gx_[k];
       p_[k].noalias() += A(qp, k).transpose() * w_;

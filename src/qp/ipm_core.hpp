@@ -10,7 +10,6 @@
 // solved by a Riccati recursion (Rao, Wright & Rawlings 1998; Frison & Diehl 2020, sec. 3).
 #include "slung/qp/ocp_qp_solver.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include <vector>
@@ -136,7 +135,7 @@ class Core final : public CoreBase {
   std::vector<VU> dR_, gu_, kff_;
   std::vector<MXX> P_;
   std::vector<MUX> K_;
-  std::vector<Eigen::LLT<MUU>> llt_;
+  std::vector<MUU> L_;  // Cholesky factor (lower) of the reduced input Hessian, 1/L(i,i) on the diagonal
   MXX PA_;
   MXU PB_;
   MUU Rb_;

@@ -46,8 +46,9 @@ struct OcpQpSettings {
   /// Initial barrier for a cold start: slacks and multipliers start at t·lam = mu0 (≈ HPIPM's
   /// mu0). On the reference MPC problem 1e3 takes 12 iterations, 1e2 16; > 0.
   double mu0 = 1e3;
-  /// Barrier for a warm start: multipliers/slacks closer than this to 0 are pushed to it; > 0.
-  double warm_start_min = 1e-4;
+  /// Warm start: multipliers and slacks closer than this to 0 are pushed to it; > 0. On the
+  /// reference receding-horizon loop 1e-5 takes 3.5 iterations per step, 1e-4 4.2.
+  double warm_start_min = 1e-5;
   double fraction_to_boundary = 0.995;  ///< step stays this fraction inside t, lam > 0; (0, 1)
   double min_step = 1e-10;     ///< step length below this → step_failure; (0, 1)
   double reg = 1e-12;          ///< added to the reduced input Hessians' diagonal; ≥ 0
