@@ -28,7 +28,8 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
                                                     const estimation::EstimatorSettings& base) {
   e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "position_latency", "estimate_force",
                "force_std", "estimate_attitude_bias", "attitude_bias_std", "initial_std", "max_gap",
-               "dt_reuse_tolerance", "discretization"});
+               "dt_reuse_tolerance", "discretization", "detect_kicks", "kick_threshold", "kick_window",
+               "kick_swing_rate_std", "kick_holdoff", "kick_max_tilt", "kick_max_speed"});
   estimation::EstimatorSettings s = base;
   readVector(e, "process_std", s.process_std);
   readVector(e, "position_std", s.position_std);
@@ -50,6 +51,13 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
     readDouble(*init, "attitude_bias", s.initial_attitude_bias_std);
   }
   readDouble(e, "max_gap", s.max_gap);
+  s.detect_kicks = e.get<bool>("detect_kicks", s.detect_kicks);
+  readDouble(e, "kick_threshold", s.kick_threshold);
+  readDouble(e, "kick_window", s.kick_window);
+  readDouble(e, "kick_swing_rate_std", s.kick_swing_rate_std);
+  readDouble(e, "kick_holdoff", s.kick_holdoff);
+  readDouble(e, "kick_max_tilt", s.kick_max_tilt);
+  readDouble(e, "kick_max_speed", s.kick_max_speed);
   readDouble(e, "dt_reuse_tolerance", s.dt_reuse_tolerance);
   if (e.has("discretization")) {
     const auto d = e.get<std::string>("discretization");

@@ -80,7 +80,9 @@ Result runScenario(const Scenario& scenario, control::Controller& controller,
     const double t = static_cast<double>(k) * dt;  // exact tick times, no drift
     const TruthState truth = plant.truth();
     const Eigen::Quaterniond fc_attitude(truth.uav_orientation.toRotationMatrix() * offset);
-    sensors.sample(t, truth.uav_position, eulerFromRotation(fc_attitude.toRotationMatrix()));
+    const Eigen::Matrix3d fc_rotation = fc_attitude.toRotationMatrix();
+    sensors.sample(t, truth.uav_position, truth.uav_velocity, eulerFromRotation(fc_rotation), fc_rotation,
+                   scenario.plant.gravity);
 
     if (k % ctrl_every == 0) {
       const control::Measurement m = sensors.measure(t);

@@ -112,14 +112,15 @@ Reference readReference(const YamlMap& r, std::optional<Eigen::Vector3d>& start)
   r.fail("type", "'" + type + "' is not a reference type: allowed are figure8, step, waypoints");
 }
 
-void readChannel(const YamlMap& c, SensorChannelParams& p, bool is_attitude, Eigen::Vector3d* offset) {
-  if (is_attitude) {
-    c.allowOnly({"rate", "noise_std", "latency", "dropout_probability", "outages", "offset"});
+void readChannel(const YamlMap& c, SensorChannelParams& p, const char* unit, Eigen::Vector3d* offset) {
+  if (offset) {
+    c.allowOnly({"enabled", "rate", "noise_std", "latency", "dropout_probability", "outages", "offset"});
   } else {
-    c.allowOnly({"rate", "noise_std", "latency", "dropout_probability", "outages"});
+    c.allowOnly({"enabled", "rate", "noise_std", "latency", "dropout_probability", "outages"});
   }
+  p.enabled = c.get<bool>("enabled", p.enabled);
   p.rate_hz = number(c, "rate", p.rate_hz, 0.0, 1000.0, "Hz", true);
-  p.noise_std = number(c, "noise_std", p.noise_std, 0.0, 10.0, is_attitude ? "rad" : "m");
+  p.noise_std = number(c, "noise_std", p.noise_std, 0.0, 10.0, unit);
   p.latency = number(c, "latency", p.latency, 0.0, 1.0, "s");
   p.dropout_probability = number(c, "dropout_probability", p.dropout_probability, 0.0, 0.99, "");
   if (c.has("outages")) {
@@ -272,9 +273,10 @@ ScenarioFile read(const io::YamlFile& file, const std::string& base_dir) {
     }
   }
   if (auto sn = root.optionalMap("sensors")) {
-    sn->allowOnly({"position", "attitude"});
-    if (auto p = sn->optionalMap("position")) readChannel(*p, s.sensors.position, false, nullptr);
-    if (auto a = sn->optionalMap("attitude")) readChannel(*a, s.sensors.attitude, true, &s.sensors.attitude_offset);
+    sn->allowOnly({"position", "attitude", "accelerometer"});
+    if (auto p = sn->optionalMap("position")) readChannel(*p, s.sensors.position, "m", nullptr);
+    if (auto a = sn->optionalMap("attitude")) readChannel(*a, s.sensors.attitude, "rad", &s.sensors.attitude_offset);
+    if (auto a = sn->optionalMap("accelerometer")) readChannel(*a, s.sensors.accelerometer, "m/s^2", nullptr);
   }
   if (auto p = root.optionalMap("plant")) readPlant(*p, s.plant);
   if (auto il = root.optionalMap("inner_loop")) readInnerLoop(*il, s.inner_loop);

@@ -22,6 +22,9 @@ Output ObservedController::update(const Measurement& m) noexcept {
                          ? estimator_.updateAttitude(m.t, m.attitude(0), m.attitude(1), m.attitude(2))
                          : EstimatorStatus::Ok;
   position_status_ = m.position_valid ? estimator_.updatePosition(m.t, m.position) : EstimatorStatus::Ok;
+  if (m.specific_force_valid) {
+    estimator_.updateSpecificForce(m.t, m.specific_force, m.attitude(0), m.attitude(1), m.attitude(2));
+  }
   Output out = inner_->update(m);
   // The command just computed is what the flight controller holds from m.t on.
   predict_status_ = estimator_.predict(

@@ -46,6 +46,12 @@ std::vector<SettingsError> validate(const EstimatorSettings& s) {
   check(e, "initial_attitude_bias_std", s.initial_attitude_bias_std,
         s.initial_attitude_bias_std > 0, "> 0", "rad");
   check(e, "max_gap", s.max_gap, s.max_gap > 0, "> 0", "s");
+  check(e, "kick_threshold", s.kick_threshold, s.kick_threshold > 1, "> 1", "");
+  check(e, "kick_window", s.kick_window, s.kick_window > 0, "> 0", "s");
+  check(e, "kick_swing_rate_std", s.kick_swing_rate_std, s.kick_swing_rate_std > 0, "> 0", "rad/s");
+  check(e, "kick_holdoff", s.kick_holdoff, s.kick_holdoff >= 0, ">= 0", "s");
+  check(e, "kick_max_tilt", s.kick_max_tilt, s.kick_max_tilt > 0, "> 0", "rad");
+  check(e, "kick_max_speed", s.kick_max_speed, s.kick_max_speed > 0, "> 0", "m/s");
   check(e, "dt_reuse_tolerance", s.dt_reuse_tolerance, s.dt_reuse_tolerance >= 0, ">= 0", "s");
   return e;
 }

@@ -109,6 +109,31 @@ void SwingEstimator::reset() noexcept {
   position_init_ = attitude_init_ = false;
   position_seen_ = attitude_seen_ = specific_force_seen_ = false;
   counters_ = {};
+  kick_position_ = kick_specific_force_ = KickWatch{};
+  kick_last_ = -1e300;
+}
+
+void SwingEstimator::watchForKick(KickWatch& w, double t, const Eigen::Vector3d& e) noexcept {
+  if (!settings_.detect_kicks || !e.allFinite()) return;
+  // Weight of this sample for an average over kick_window of time (any sample rate).
+  const double a = w.started ? 1.0 - std::exp(-std::max(0.0, t - w.t) / settings_.kick_window) : 1.0;
+  w.started = true;
+  w.t = t;
+  w.mean += a * (e - w.mean);
+  w.var = (1.0 - a) * (1.0 - a) * w.var + a * a;  // variance of the average under no kick
+  const double limit = settings_.kick_threshold * std::sqrt(w.var);
+  if (w.mean.head<2>().cwiseAbs().maxCoeff() <= limit || t - kick_last_ < settings_.kick_holdoff) return;
+  const bool near_hover =
+      std::max(std::abs(z_(ix::THETA)), std::abs(z_(ix::PHI))) < settings_.kick_max_tilt &&
+      std::hypot(z_(ix::VX), z_(ix::VY)) < settings_.kick_max_speed;
+  if (!near_hover) return;
+  const double v = settings_.kick_swing_rate_std * settings_.kick_swing_rate_std;
+  P_(ix::DPHI_L, ix::DPHI_L) += v;
+  P_(ix::DTHETA_L, ix::DTHETA_L) += v;
+  kick_last_ = t;
+  kick_position_.mean.setZero();
+  kick_specific_force_.mean.setZero();
+  ++counters_.kicks_detected;
 }
 
 EstimatorStatus SwingEstimator::count(EstimatorStatus s) noexcept {
@@ -185,12 +210,14 @@ bool SwingEstimator::covarianceHealthy() const noexcept {
 template <int M>
 bool SwingEstimator::fuse(const Eigen::Matrix<double, M, 1>& innovation,
                           const Eigen::Matrix<double, M, kNumStates>& H,
-                          const Eigen::Matrix<double, M, 1>& r_diag) noexcept {
+                          const Eigen::Matrix<double, M, 1>& r_diag,
+                          Eigen::Matrix<double, M, 1>* normalised) noexcept {
   const Eigen::Matrix<double, kNumStates, M> PHt = P_ * H.transpose();
   Eigen::Matrix<double, M, M> S = H * PHt;
   S.diagonal() += r_diag;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   if (llt.info() != Eigen::Success) return false;
+  if (normalised != nullptr) *normalised = innovation.cwiseQuotient(S.diagonal().cwiseSqrt());
   // K = P Hᵀ S⁻¹ (S symmetric): solve S Kᵀ = H P.
   const Eigen::Matrix<double, kNumStates, M> K = llt.solve(PHt.transpose()).transpose();
   z_.noalias() += K * innovation;
@@ -235,11 +262,13 @@ EstimatorStatus SwingEstimator::updatePosition(double t, const Eigen::Vector3d& 
     return count(s == EstimatorStatus::Ok ? EstimatorStatus::Initialised : s);
   }
   const Eigen::Vector3d innovation = p - Hp_ * z_;
-  if (!fuse<3>(innovation, Hp_, r_position_) || !covarianceHealthy()) {
+  Eigen::Vector3d normalised;
+  if (!fuse<3>(innovation, Hp_, r_position_, &normalised) || !covarianceHealthy()) {
     P_ = P0_;
     if (!z_.allFinite()) z_.setZero();
     return count(EstimatorStatus::CovarianceReset);
   }
+  watchForKick(kick_position_, t, normalised);
   return count(s);
 }
 
@@ -292,11 +321,13 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
                                 .toRotationMatrix();
   const Eigen::Vector3d y = R * f_body;
   const Eigen::Vector3d innovation = y - (Hf_ * z_ + Df_ * u_ + cf_);
-  if (!fuse<3>(innovation, Hf_, r_specific_force_) || !covarianceHealthy()) {
+  Eigen::Vector3d normalised;
+  if (!fuse<3>(innovation, Hf_, r_specific_force_, &normalised) || !covarianceHealthy()) {
     P_ = P0_;
     if (!z_.allFinite()) z_.setZero();
     return count(EstimatorStatus::CovarianceReset);
   }
+  watchForKick(kick_specific_force_, t, normalised);
   return count(s);
 }
 

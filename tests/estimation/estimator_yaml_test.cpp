@@ -19,7 +19,8 @@ TEST(EstimatorYaml, ShippedVehicleFileLoads) {
   const auto s = io::loadEstimatorSettings(std::string(SLUNG_SOURCE_DIR) + "/config/f450.yaml");
   EXPECT_DOUBLE_EQ(s.position_latency, 0.05);
   EXPECT_TRUE(s.estimate_force);
-  EXPECT_DOUBLE_EQ(s.process_std(model::ix::DTHETA_L), 0.1);
+  EXPECT_DOUBLE_EQ(s.process_std(model::ix::DTHETA_L), 0.05);
+  EXPECT_DOUBLE_EQ(s.process_std(model::ix::VX), 0.03);
 }
 
 TEST(EstimatorYaml, EveryKeyIsRead) {
@@ -36,7 +37,13 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
       "  initial_std: {position: 2, swing: 0.5, velocity: 3, swing_rate: 4, attitude: 0.2, force: 5, attitude_bias: 0.1}\n"
       "  max_gap: 1.5\n"
       "  dt_reuse_tolerance: 0.0\n"
-      "  discretization: euler\n"));
+      "  discretization: euler\n"
+      "  specific_force_std: [0.3, 0.4, 0.5]\n"
+      "  detect_kicks: false\n"
+      "  kick_threshold: 5\n"
+      "  kick_window: 0.3\n"
+      "  kick_swing_rate_std: 2\n"
+      "  kick_holdoff: 1\n"));
   EXPECT_DOUBLE_EQ(s.process_std(11), 12.0);
   EXPECT_DOUBLE_EQ(s.position_std(2), 0.3);
   EXPECT_DOUBLE_EQ(s.attitude_std(1), 0.02);
@@ -48,6 +55,21 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
   EXPECT_DOUBLE_EQ(s.initial_attitude_bias_std, 0.1);
   EXPECT_DOUBLE_EQ(s.max_gap, 1.5);
   EXPECT_EQ(s.discretization, model::Discretization::Euler);
+  EXPECT_DOUBLE_EQ(s.specific_force_std(2), 0.5);
+  EXPECT_FALSE(s.detect_kicks);
+  EXPECT_DOUBLE_EQ(s.kick_threshold, 5.0);
+  EXPECT_DOUBLE_EQ(s.kick_window, 0.3);
+  EXPECT_DOUBLE_EQ(s.kick_swing_rate_std, 2.0);
+  EXPECT_DOUBLE_EQ(s.kick_holdoff, 1.0);
+}
+
+TEST(EstimatorYaml, OverridesKeepTheBaseForAbsentKeys) {
+  estimation::EstimatorSettings base;
+  base.max_gap = 2.0;
+  base.position_latency = 0.05;
+  const auto s = io::readEstimatorSettings(section("estimator:\n  position_latency: 0.01\n"), base);
+  EXPECT_DOUBLE_EQ(s.position_latency, 0.01);
+  EXPECT_DOUBLE_EQ(s.max_gap, 2.0);
 }
 
 TEST(EstimatorYaml, ErrorsNameFileLineAndKey) {
@@ -68,6 +90,12 @@ TEST(EstimatorYaml, ErrorsNameFileLineAndKey) {
     FAIL();
   } catch (const io::YamlError& e) {
     EXPECT_THAT(e.what(), HasSubstr("estimator.initial_std.swing: initial_swing_std = 0 is out of range"));
+  }
+  try {
+    io::readEstimatorSettings(section("estimator:\n  kick_threshold: 0.5\n"));
+    FAIL();
+  } catch (const io::YamlError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("test.yaml:2: estimator.kick_threshold: kick_threshold = 0.5 is out of range: must be > 1"));
   }
   EXPECT_THROW(io::readEstimatorSettings(section("estimator:\n  gain: 1\n")), io::YamlError);
   EXPECT_THROW(io::readEstimatorSettings(section("estimator:\n  discretization: rk4\n")), io::YamlError);

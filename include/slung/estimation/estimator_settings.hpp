@@ -23,8 +23,9 @@ struct EstimatorSettings {
   /// [x y z φ_l θ_l ẋ ẏ ż φ̇_l θ̇_l θ φ]; units [m, rad, m/s, rad/s] per √s, each ≥ 0.
   /// Velocities: unmodelled accelerations; swing rates: unmodelled load dynamics (the largest,
   /// as in the thesis); attitude: inner-loop mismatch.
+  /// The swing rates' 0.05 is for smooth flight; knocks are left to the kick detector below.
   model::State process_std = (model::State() << 1e-3, 1e-3, 1e-3, 1e-3, 1e-3,  //
-                              0.1, 0.1, 0.1, 0.1, 0.1, 0.05, 0.05).finished();
+                              0.03, 0.03, 0.1, 0.05, 0.05, 0.05, 0.05).finished();
 
   /// Position fix noise per axis [m], > 0 (RTK GPS ≈ 0.01, motion capture ≈ 0.001).
   Eigen::Vector3d position_std = Eigen::Vector3d::Constant(0.01);
@@ -58,6 +59,24 @@ struct EstimatorSettings {
   double initial_attitude_std = 0.1;    ///< θ, φ [rad] (replaced by attitude_std at the first sample)
   double initial_force_std = 2.0;       ///< [N]
   double initial_attitude_bias_std = 0.05;  ///< [rad]
+
+  /// Kick detection (a knock on the payload, a gust on it): the swing's process noise is tuned
+  /// for smooth flight, so a sudden change of the swing rate would take seconds to show in the
+  /// estimate. The normalised innovations ν_i/√S_ii of the accelerometer and of the position
+  /// fixes are averaged per axis (exponentially, time constant kick_window); when an average
+  /// leaves ±kick_threshold of its own no-kick standard deviation, the innovations have turned
+  /// one-signed: the swing-rate variance is raised by kick_swing_rate_std² so the next samples
+  /// re-fit the swing at once.
+  bool detect_kicks = true;
+  double kick_threshold = 4.0;         ///< standard deviations of the average, > 1
+  double kick_window = 0.2;            ///< [s], > 0
+  double kick_swing_rate_std = 1.0;    ///< [rad/s], > 0
+  double kick_holdoff = 0.5;           ///< [s] between two kicks, ≥ 0
+  /// The detector watches only near hover (estimated tilt and horizontal speed below these),
+  /// where the hover model predicts the acceleration well; in a manoeuvre its own linearisation
+  /// error (thrust × tilt) makes the innovations one-signed too.
+  double kick_max_tilt = 0.1;   ///< [rad], > 0
+  double kick_max_speed = 1.0;  ///< [m/s], > 0
 
   /// A step longer than this [s] (> 0) is a gap: the prediction over it is not trusted, the swing
   /// and velocities are reset (status GapReset).

@@ -69,6 +69,7 @@ class InvalidEstimatorSettings : public std::invalid_argument {
 struct EstimatorCounters {
   long ok = 0, initialised = 0, rejected_non_finite = 0, rejected_time_backwards = 0,
        repeated_timestamp = 0, gap_reset = 0, covariance_reset = 0;
+  long kicks_detected = 0;  ///< swing-rate variance raised by the kick detector
 };
 
 class SwingEstimator {
@@ -153,10 +154,22 @@ class SwingEstimator {
   EstimatorStatus advance(double t) noexcept;  // time update to t (t ≥ t_ checked by caller)
   void discretiseFor(double dt) noexcept;
   void resetSwingAndVelocity() noexcept;
+  /// Returns false when S is not positive definite; *normalised = ν_i/√S_ii when given.
   template <int M>
   bool fuse(const Eigen::Matrix<double, M, 1>& innovation,
             const Eigen::Matrix<double, M, kNumStates>& H,
-            const Eigen::Matrix<double, M, 1>& r_diag) noexcept;
+            const Eigen::Matrix<double, M, 1>& r_diag,
+            Eigen::Matrix<double, M, 1>* normalised = nullptr) noexcept;
+  /// Kick detector of one sensor (EstimatorSettings::detect_kicks): the exponential average of
+  /// its normalised innovations per axis. Without a kick each is zero-mean with variance
+  /// a/(2 − a) for a per-sample weight a; a kick makes them one-signed.
+  struct KickWatch {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    double var = 0.0;  // variance of `mean` under no kick
+    double t = 0.0;
+    bool started = false;
+  };
+  void watchForKick(KickWatch& w, double t, const Eigen::Vector3d& normalised) noexcept;
   bool covarianceHealthy() const noexcept;
 
   model::VehicleParams params_;
@@ -186,6 +199,8 @@ class SwingEstimator {
   double t_position_ = 0.0;
   double t_attitude_ = 0.0;
   double t_specific_force_ = 0.0;
+  KickWatch kick_position_, kick_specific_force_;
+  double kick_last_ = -1e300;  // time of the last detected kick [s]
   double yaw_ = 0.0;
   bool has_time_ = false;
   bool has_step_ = false;
