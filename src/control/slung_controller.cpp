@@ -76,7 +76,20 @@ Output SlungController::update(const Measurement& m) noexcept {
   in.yaw = truth ? truth_yaw_ : estimator_.yaw();
   in.disturbance = estimator_.ready() ? estimator_.disturbanceTerm() : model::State::Zero();
 
-  const ReferenceTrajectory& plan = planner_.update(t, in.x);
+  // Where a re-plan starts (settings.replan_from_plan_radius): the current plan at t when the
+  // vehicle follows it, else x̂.
+  model::State x_plan_from = in.x;
+  if (!planner_.current().empty() && settings_.replan_from_plan_radius > 0.0) {
+    model::State xs = model::State::Zero();
+    model::Input us = model::Input::Zero();
+    double ys = 0.0;
+    planner_.current().sample(t, xs, us, ys);
+    const bool close = (xs.head<3>() - in.x.head<3>()).norm() < settings_.replan_from_plan_radius &&
+                       std::hypot(xs(ix::PHI_L) - in.x(ix::PHI_L), xs(ix::THETA_L) - in.x(ix::THETA_L)) <
+                           settings_.replan_from_plan_swing;
+    if (close && xs.allFinite()) x_plan_from = xs;
+  }
+  const ReferenceTrajectory& plan = planner_.update(t, x_plan_from);
   info_.has_plan = !plan.empty();
   // The planner's triple buffer hands a new plan over by swapping slots: a new address.
   if (info_.has_plan && &plan != adopted_) out.plan_solve_time_ms = planner_.currentInfo().plan_time * 1e3;

@@ -174,5 +174,37 @@ TEST(SlungController, PlanTimeReportedOnTheTicksAPlanIsAdopted) {
   EXPECT_EQ(adopted, (std::vector<int>{3, 53, 103, 153}));
 }
 
+TEST(SlungController, RecedingReplanStartsFromThePlanWhileTrackingItElseFromTheEstimate) {
+  const model::VehicleParams v;
+  for (const double radius : {0.3, 0.0}) {
+    SlungControllerSettings s = simSettings();
+    s.planner.replan_period = 0.5;
+    s.replan_from_plan_radius = radius;
+    SlungController c(v, s);
+    const std::vector<Waypoint> wps = {{1.0, Eigen::Vector3d(1, 0, 1), 0.0}};
+    ASSERT_TRUE(c.setWaypoints(wps));
+    Measurement m;
+    m.position = Eigen::Vector3d(0, 0, 1);  // the vehicle stays put: 5 cm off the plan at 0.5 s
+    model::State on_plan = model::State::Zero();
+    for (int i = 0; i <= 50; ++i) {
+      m.t = 0.01 * i;
+      if (i == 50) {  // re-plan tick: the plan in use, sampled now
+        model::Input u;
+        double yaw = 0.0;
+        c.planner().current().sample(m.t, on_plan, u, yaw);
+      }
+      c.update(m);
+    }
+    const model::State& knot0 = c.planner().current().x[0];
+    ASSERT_DOUBLE_EQ(c.planner().current().t0, 0.5);
+    if (radius > 0.0) {
+      EXPECT_LT((knot0 - on_plan).norm(), 1e-9) << "re-plan should start on the plan";
+    } else {
+      EXPECT_LT((knot0.head<3>() - c.lastTick().x_used.head<3>()).norm(), 1e-9) << "from x̂";
+      EXPECT_GT((knot0 - on_plan).head<3>().norm(), 1e-3);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace slung::control

@@ -8,7 +8,9 @@
 //     the filter's prediction is used);
 //  2. x̂ = filter state (or, in ground-truth mode, the simulator's true state; see
 //     mpc_ground_truth.hpp), d̂ = filter's disturbanceTerm() (the force estimate as ẋ term);
-//  3. the planner is given (t, x̂) and returns the plan to track; before the first plan the MPC
+//  3. the planner is given (t, x_start) and returns the plan to track — x_start is x̂, or the
+//     tracked plan's own state at t while the vehicle follows it (replan_from_plan_radius, so
+//     receding re-plans stay consistent instead of restarting from the filter's noise); before the first plan the MPC
 //     holds the position where the filter became ready (heading: the measured one);
 //  4. the MPC solves (fallbacks inside it) and the command goes to the flight controller and,
 //     converted to world-aligned tilt, back into the filter as the input held from now on.
@@ -42,6 +44,14 @@ struct SlungControllerSettings {
   estimation::EstimatorSettings estimator;
   /// Fly on the true state handed over through GroundTruthInput (thesis 6.4) instead of x̂.
   bool use_ground_truth = false;
+  /// Receding re-plans start from the tracked plan's own state at t while the vehicle is within
+  /// this distance of it [m] and its swing within replan_from_plan_swing [rad] of the plan's,
+  /// else from x̂ (the first plan always from x̂). Planning from the plan keeps consecutive plans
+  /// consistent: from x̂ every plan re-started from the filter's noise (swing estimate ±0.02 rad)
+  /// and the plan wandered by ~9 cm around a reached target (2.5 m cable); the MPC corrects the
+  /// deviation from the plan. 0 (or any value not > 0): always from x̂.
+  double replan_from_plan_radius = 0.3;
+  double replan_from_plan_swing = 0.1;
 };
 
 /// Diagnostics of the last tick (for logs, metrics and tests).
