@@ -109,7 +109,7 @@ void SwingEstimator::reset() noexcept {
   position_init_ = attitude_init_ = false;
   position_seen_ = attitude_seen_ = specific_force_seen_ = false;
   counters_ = {};
-  kick_position_ = kick_specific_force_ = KickWatch{};
+  kick_specific_force_ = KickWatch{};
   kick_last_ = -1e300;
 }
 
@@ -131,7 +131,6 @@ void SwingEstimator::watchForKick(KickWatch& w, double t, const Eigen::Vector3d&
   P_(ix::DPHI_L, ix::DPHI_L) += v;
   P_(ix::DTHETA_L, ix::DTHETA_L) += v;
   kick_last_ = t;
-  kick_position_.mean.setZero();
   kick_specific_force_.mean.setZero();
   ++counters_.kicks_detected;
 }
@@ -262,13 +261,11 @@ EstimatorStatus SwingEstimator::updatePosition(double t, const Eigen::Vector3d& 
     return count(s == EstimatorStatus::Ok ? EstimatorStatus::Initialised : s);
   }
   const Eigen::Vector3d innovation = p - Hp_ * z_;
-  Eigen::Vector3d normalised;
-  if (!fuse<3>(innovation, Hp_, r_position_, &normalised) || !covarianceHealthy()) {
+  if (!fuse<3>(innovation, Hp_, r_position_) || !covarianceHealthy()) {
     P_ = P0_;
     if (!z_.allFinite()) z_.setZero();
     return count(EstimatorStatus::CovarianceReset);
   }
-  watchForKick(kick_position_, t, normalised);
   return count(s);
 }
 

@@ -1,4 +1,5 @@
-// After construction nothing allocates: predict (new step each time), both updates, resets.
+// After construction nothing allocates: predict (new step each time), every update (with kicks
+// detected), resets.
 #include "alloc_counter.hpp"
 #include "slung/estimation/swing_estimator.hpp"
 #include "slung/model/helpers.hpp"
@@ -23,14 +24,18 @@ TEST(Allocation, FilterLoopAllocatesNothing) {
     t += 0.009 + 0.002 * (k % 3);  // a new step (new discretisation) on most ticks
     kf.updateAttitude(t, 0.01, -0.01, 0.3);
     if (k % 10 == 0) kf.updatePosition(t, Eigen::Vector3d(0, 0, 1));
+    // Alternating pulls: one-signed innovations, so the kick detector fires now and then.
+    kf.updateSpecificForce(t, Eigen::Vector3d((k / 50) % 2 ? 1.5 : -1.5, 0.0, 9.81), 0.01, -0.01, 0.3);
     kf.predict(t, kf.commandToInput(0.0, 0.01, u(model::iu::F)));
     (void)kf.disturbanceTerm();
   }
   kf.updatePosition(t - 1.0, Eigen::Vector3d(0, 0, 1));  // rejected
   kf.updateAttitude(t + 0.01, std::numeric_limits<double>::quiet_NaN(), 0, 0);
   kf.predict(t + 5.0, u);  // gap
+  const long kicks = kf.counters().kicks_detected;
   kf.reset();
   EXPECT_EQ(scope.count(), 0u);
+  EXPECT_GT(kicks, 0);  // the detector's path ran too
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include "slung/model/dynamics.hpp"
 #include "slung/model/helpers.hpp"
 
+#include <Eigen/Geometry>
+
 #include <functional>
 #include <random>
 
@@ -18,6 +20,8 @@ struct LoopOptions {
   double attitude_noise = 0.005; ///< [rad]
   bool hold = true;              ///< PD position hold on the estimate (else hover thrust, level)
   unsigned seed = 3;
+  /// Accelerometer noise [m/s²] at 100 Hz; negative: no accelerometer (needs Plant::specific_force).
+  double accel_noise = -1.0;
 };
 
 /// Truth plant: advances over dt with input u. `measured_tilt` returns the attitude (θ, φ) the
@@ -26,6 +30,8 @@ struct Plant {
   std::function<void(double dt, const model::Input& u)> step;
   std::function<Eigen::Vector2d()> measured_tilt;
   std::function<Eigen::Vector3d()> position;
+  /// Specific force a + g·e_z of the UAV in W [m/s²] (optional).
+  std::function<Eigen::Vector3d()> specific_force = nullptr;
 };
 
 /// Runs the loop; calls `each(t)` after every tick.
@@ -40,6 +46,15 @@ inline void runLoop(estimation::SwingEstimator& kf, Plant& plant, const LoopOpti
   while (t < o.duration - 1e-9) {
     const Eigen::Vector2d att = plant.measured_tilt();
     kf.updateAttitude(t, att(1) + o.attitude_noise * n(rng), att(0) + o.attitude_noise * n(rng), 0.0);
+    if (o.accel_noise >= 0.0 && plant.specific_force) {
+      // Body frame of the reported attitude (heading 0): f_b = R(φ, θ)ᵀ f_W.
+      const Eigen::Matrix3d R = (Eigen::AngleAxisd(att(0), Eigen::Vector3d::UnitY()) *
+                                 Eigen::AngleAxisd(att(1), Eigen::Vector3d::UnitX()))
+                                    .toRotationMatrix();
+      Eigen::Vector3d f = R.transpose() * plant.specific_force();
+      for (int i = 0; i < 3; ++i) f(i) += o.accel_noise * n(rng);
+      kf.updateSpecificForce(t, f, att(1), att(0), 0.0);
+    }
     if (k % 10 == 0) {
       Eigen::Vector3d pos = plant.position();
       for (int i = 0; i < 3; ++i) pos(i) += o.position_noise * n(rng);

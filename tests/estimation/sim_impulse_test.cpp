@@ -1,9 +1,8 @@
-// The filter beside the SE(3) baseline on the MuJoCo plant, impulse on the payload at hover
-// (scenarios/hover_impulse.yaml, thesis 6.2.2): the estimate tracks the true angles and the
-// error after the kick dies out within about one pendulum period.
+// The filter beside the SE(3) baseline on the MuJoCo plant (thesis 6.2): after an impulse on the
+// payload at hover (scenarios/hover_impulse.yaml, 6.2.2) the estimate converges — with the
+// accelerometer within 1.5·T_l (the thesis's figure), without it slower; in steady wind the
+// force estimate recovers the drag, and an attitude offset is recovered as its equivalent force.
 #include "slung/control/observed_controller.hpp"
-#include "slung/io/estimator_yaml.hpp"
-#include "slung/model/helpers.hpp"
 #include "slung/sim/controller_factory.hpp"
 #include "slung/sim/runner.hpp"
 #include "slung/sim/scenario_yaml.hpp"
@@ -12,43 +11,82 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 namespace {
 
 using namespace slung;
 
-// KNOWN FAILURE, disabled so the suite stays green: on the MuJoCo plant the estimate lags and
-// overshoots the true swing after the kick (measured: est_err mean 0.078 rad, max 0.285 rad, not
-// converged within 3·T_l), and re-tuning Q/R/latency does not change it — a model mismatch between
-// the plant and the hover model to find (run with SLUNG_EST_DEBUG=1 for the trace and
-// --gtest_also_run_disabled_tests). The linear/nonlinear-model tests pass.
-TEST(SimImpulse, DISABLED_EstimateConvergesAfterImpulseOnPayload) {
-  const sim::ScenarioFile file = sim::loadScenario(std::string(SLUNG_SOURCE_DIR) + "/scenarios/hover_impulse.yaml");
-  sim::Scenario s = file.scenario;
-  s.duration = 9.0;  // kick at 3 s, ~3 periods after
-  control::ObservedController c(sim::makeController(s.controller, sim::contextFor(file)), s.vehicle,
-                                io::loadEstimatorSettings(file.vehicle_file));
-  const sim::Result r = sim::runScenario(s, c);
-  ASSERT_TRUE(r.metrics.est_err_mean.has_value());
-  const double T_l = model::pendulumPeriod(s.vehicle);
-  // Convergence: time after the kick until the error stays below 10 % of the peak true swing.
-  double peak = 0.0, last_bad = 3.0;
-  for (const auto& row : r.log)
-    if (row.t >= 3.0) peak = std::max(peak, std::hypot(row.phi_l, row.theta_l));
-  for (const auto& row : r.log)
-    if (row.t >= 3.0 && std::hypot(row.est_phi_l - row.phi_l, row.est_theta_l - row.theta_l) > 0.1 * peak)
-      last_bad = row.t;
-  if (std::getenv("SLUNG_EST_DEBUG"))
-    for (std::size_t i = 0; i < r.log.size(); i += 25)
-      std::printf("t %.2f phi %.3f/%.3f theta %.3f/%.3f\n", r.log[i].t, r.log[i].phi_l, r.log[i].est_phi_l,
-                  r.log[i].theta_l, r.log[i].est_theta_l);
-  const double converge = (last_bad - 3.0) / T_l;
-  std::printf("hover_impulse + se3: peak swing %.3f rad, est_err mean %.4f max %.4f rad, converged in %.2f T_l\n",
-              peak, *r.metrics.est_err_mean, *r.metrics.est_err_max, converge);
-  EXPECT_GT(peak, 0.1);
+sim::ScenarioFile impulseScenario() {
+  sim::ScenarioFile f = sim::loadScenario(std::string(SLUNG_SOURCE_DIR) + "/scenarios/hover_impulse.yaml");
+  f.scenario.observe = true;  // the filter beside se3
+  f.scenario.duration = 12.0;  // kick at 3 s, ~4.5 periods after
+  return f;
+}
+
+TEST(SimImpulse, WithTheAccelerometerTheEstimateConvergesWithinThesisTime) {
+  const sim::ScenarioFile f = impulseScenario();
+  auto c = sim::makeController(f.scenario.controller, sim::contextFor(f));
+  const sim::Result r = sim::runScenario(f.scenario, *c);
+  ASSERT_TRUE(r.metrics.est_converge_time.has_value());
+  std::printf("hover_impulse + se3 + filter: est_err mean %.4f max %.4f rad, converged in %.2f T_l\n",
+              *r.metrics.est_err_mean, *r.metrics.est_err_max, *r.metrics.est_converge_time);
+  EXPECT_GT(r.metrics.swing_max, 0.2);  // the kick did swing the payload
+  EXPECT_LT(*r.metrics.est_converge_time, 1.5);
   EXPECT_LT(*r.metrics.est_err_mean, 0.03);
-  EXPECT_LT(converge, 1.5);  // the thesis's filter: ≈ 1.5·T_l
+  EXPECT_LT(*r.metrics.est_err_max, 0.6 * r.metrics.swing_max);
+}
+
+TEST(SimImpulse, WithoutTheAccelerometerItIsSlower) {
+  sim::ScenarioFile f = impulseScenario();
+  f.scenario.sensors.accelerometer.enabled = false;
+  auto c = sim::makeController(f.scenario.controller, sim::contextFor(f));
+  const sim::Result r = sim::runScenario(f.scenario, *c);
+  ASSERT_TRUE(r.metrics.est_err_mean.has_value());
+  std::printf("hover_impulse, position + attitude only: est_err mean %.4f max %.4f rad, converged in %s T_l\n",
+              *r.metrics.est_err_mean, *r.metrics.est_err_max,
+              r.metrics.est_converge_time ? std::to_string(*r.metrics.est_converge_time).c_str() : "never");
+  EXPECT_LT(*r.metrics.est_err_mean, 0.07);
+  EXPECT_LT(*r.metrics.est_err_max, 1.05 * r.metrics.swing_max);
+  // Slower but it still converges before the run ends.
+  ASSERT_TRUE(r.metrics.est_converge_time.has_value());
+  EXPECT_GT(*r.metrics.est_converge_time, 1.5);
+}
+
+/// Hovers `duration` s with the filter beside se3 and returns the filter's force estimate [N].
+Eigen::Vector3d hoverForceEstimate(const sim::Scenario& base, double duration,
+                                   Eigen::Vector2d* offset_reading = nullptr) {
+  sim::Scenario s = base;
+  s.forces.clear();
+  s.duration = duration;
+  auto ctx = sim::contextFor(s, "");
+  ctx.observe = true;
+  auto c = sim::makeController("se3", ctx);
+  sim::runScenario(s, *c);
+  const auto& obs = dynamic_cast<const control::ObservedController&>(*c);
+  if (offset_reading) *offset_reading = obs.estimator().equivalentAttitudeOffset();
+  return obs.estimator().force();
+}
+
+TEST(SimDisturbance, RecoversASteadyWindForce) {
+  sim::Scenario s = impulseScenario().scenario;
+  s.wind.mean = Eigen::Vector3d(5.0, 0.0, 0.0);
+  const Eigen::Vector3d f = hoverForceEstimate(s, 20.0);
+  // Drag at hover: UAV c·|w|·w plus the payload sphere's ½ρC_dA·|w|·w.
+  const double area = M_PI * s.plant.payload_radius * s.plant.payload_radius;
+  const double drag = (s.plant.uav_drag_coeff + 0.5 * s.plant.air_density * s.plant.payload_drag_coeff * area) * 25.0;
+  std::printf("wind 5 m/s: force estimate (%.3f, %.3f, %.3f) N, drag %.3f N\n", f.x(), f.y(), f.z(), drag);
+  EXPECT_NEAR(f.x(), drag, 0.15 * drag);
+  EXPECT_NEAR(f.y(), 0.0, 0.1);
+}
+
+TEST(SimDisturbance, RecoversAnAttitudeOffsetAsItsEquivalentForce) {
+  sim::Scenario s = impulseScenario().scenario;
+  s.sensors.attitude_offset = Eigen::Vector3d(0.0, 0.04, 0.0);  // (φ, θ, ψ): pitch mis-mounted
+  Eigen::Vector2d offset;  // (θ, φ)
+  hoverForceEstimate(s, 20.0, &offset);
+  std::printf("attitude offset (θ, φ) = (0.04, 0): read as (%.4f, %.4f) rad\n", offset(0), offset(1));
+  EXPECT_NEAR(std::abs(offset(0)), 0.04, 0.008);
+  EXPECT_NEAR(offset(1), 0.0, 0.008);
 }
 
 }  // namespace

@@ -62,11 +62,12 @@ struct EstimatorSettings {
 
   /// Kick detection (a knock on the payload, a gust on it): the swing's process noise is tuned
   /// for smooth flight, so a sudden change of the swing rate would take seconds to show in the
-  /// estimate. The normalised innovations ν_i/√S_ii of the accelerometer and of the position
-  /// fixes are averaged per axis (exponentially, time constant kick_window); when an average
+  /// estimate. The accelerometer's normalised innovations ν_i/√S_ii are averaged per axis
+  /// (exponentially, time constant kick_window); when an average
   /// leaves ±kick_threshold of its own no-kick standard deviation, the innovations have turned
   /// one-signed: the swing-rate variance is raised by kick_swing_rate_std² so the next samples
-  /// re-fit the swing at once.
+  /// re-fit the swing at once. Without an accelerometer it does nothing: 10 Hz position fixes
+  /// tell a kick from noise too late, and raising the variance on them overshoots (measured).
   bool detect_kicks = true;
   double kick_threshold = 4.0;         ///< standard deviations of the average, > 1
   double kick_window = 0.2;            ///< [s], > 0

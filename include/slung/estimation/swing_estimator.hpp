@@ -160,8 +160,8 @@ class SwingEstimator {
             const Eigen::Matrix<double, M, kNumStates>& H,
             const Eigen::Matrix<double, M, 1>& r_diag,
             Eigen::Matrix<double, M, 1>* normalised = nullptr) noexcept;
-  /// Kick detector of one sensor (EstimatorSettings::detect_kicks): the exponential average of
-  /// its normalised innovations per axis. Without a kick each is zero-mean with variance
+  /// Kick detector on the accelerometer (EstimatorSettings::detect_kicks): the exponential
+  /// average of its normalised innovations per axis. Without a kick each is zero-mean with variance
   /// a/(2 − a) for a per-sample weight a; a kick makes them one-signed.
   struct KickWatch {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -199,7 +199,7 @@ class SwingEstimator {
   double t_position_ = 0.0;
   double t_attitude_ = 0.0;
   double t_specific_force_ = 0.0;
-  KickWatch kick_position_, kick_specific_force_;
+  KickWatch kick_specific_force_;
   double kick_last_ = -1e300;  // time of the last detected kick [s]
   double yaw_ = 0.0;
   bool has_time_ = false;

@@ -1,0 +1,167 @@
+// The accelerometer measurement and the kick detector, on the filter's own linear model and on
+// the nonlinear model: the accelerometer shows the swing sooner than the position does; a knock
+// on the payload is detected and re-fitted; quiet hover raises no false kick; bad samples are
+// rejected with their status.
+#include "linear_truth.hpp"
+#include "plant_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace {
+
+using namespace slung;
+namespace ix = model::ix;
+
+double swingError(const estimation::SwingEstimator& kf, const test::Vz& z) {
+  return std::hypot(kf.payloadAngles()(0) - z(ix::PHI_L), kf.payloadAngles()(1) - z(ix::THETA_L));
+}
+
+/// Linear truth plant, the accelerometer reading the truth's acceleration rows.
+test::Plant linearPlant(test::LinearTruth& truth, const model::VehicleParams& p,
+                        const estimation::EstimatorSettings& s, model::Input& u_held) {
+  const auto m = test::augmentedModel(p, s.estimate_force);
+  return test::Plant{
+      [&truth, &u_held](double dt, const model::Input& u) { u_held = u; truth.step(dt, u); },
+      [&truth] { return Eigen::Vector2d(truth.z(ix::THETA), truth.z(ix::PHI)); },
+      [&truth] { return Eigen::Vector3d(truth.z.head<3>()); },
+      [&truth, &u_held, m, g = p.gravity] {
+        const test::Vz zdot = m.A * truth.z + m.B * u_held + m.c;
+        return Eigen::Vector3d(zdot.segment<3>(ix::VX) + Eigen::Vector3d(0, 0, g));
+      }};
+}
+
+/// Mean swing-estimate error over [from, to] of a run from a wrong initial swing.
+double meanErrorFromWrongSwing(double accel_noise, double from, double to) {
+  const model::VehicleParams p;
+  estimation::EstimatorSettings s;
+  test::LinearTruth truth(p, s, 21);
+  truth.noise = false;
+  truth.z(ix::Z) = 2.0;
+  truth.z(ix::THETA_L) = 0.3;
+  model::Input u = model::hoverInput(p);
+  test::Plant plant = linearPlant(truth, p, s, u);
+  estimation::SwingEstimator kf(p, s);
+  test::LoopOptions o;
+  o.duration = to;
+  o.accel_noise = accel_noise;
+  double sum = 0.0;
+  int n = 0;
+  test::runLoop(kf, plant, o, [&](double t) {
+    if (t >= from) { sum += swingError(kf, truth.z); ++n; }
+  });
+  return sum / n;
+}
+
+TEST(SpecificForce, ShowsTheSwingSoonerThanThePositionAlone) {
+  const double T_l = model::pendulumPeriod(model::VehicleParams{});
+  const double without = meanErrorFromWrongSwing(-1.0, 0.25 * T_l, 0.75 * T_l);
+  const double with = meanErrorFromWrongSwing(0.2, 0.25 * T_l, 0.75 * T_l);
+  std::printf("swing error over [T_l/4, 3T_l/4]: %.4f rad with the accelerometer, %.4f without\n", with, without);
+  EXPECT_LT(with, 0.5 * without);
+  EXPECT_LT(with, 0.05);
+}
+
+TEST(SpecificForce, MatchesTheNonlinearModelAtHoverAndInATiltedAcceleration) {
+  // The filter's measurement model is the hover linearisation: at a steady tilt of 0.05 rad the
+  // nonlinear model's specific force and the filter's prediction agree to first order.
+  const model::VehicleParams p;
+  const model::Dynamics dyn(p);
+  estimation::SwingEstimator kf(p);
+  model::State x = model::State::Zero();
+  x(ix::Z) = 2.0;
+  x(ix::THETA) = 0.05;
+  model::Input u = model::hoverInput(p);
+  model::State xdot;
+  ASSERT_EQ(dyn.derivative(x, u, xdot), model::ModelStatus::Ok);
+  const Eigen::Vector3d f_w = xdot.segment<3>(ix::VX) + Eigen::Vector3d(0, 0, p.gravity);
+  estimation::SwingEstimator::AugState z = estimation::SwingEstimator::AugState::Zero();
+  z.head<ix::N>() = x;
+  kf.setEstimate(0.0, z, estimation::SwingEstimator::Covariance::Identity() * 1e-6, u);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  // A consistent sample moves nothing: the innovation is (nearly) zero.
+  ASSERT_EQ(kf.updateSpecificForce(0.01, R.transpose() * f_w, 0.0, 0.05, 0.0), estimation::EstimatorStatus::Ok);
+  EXPECT_NEAR(kf.payloadAngles()(1), 0.0, 1e-3);
+}
+
+TEST(SpecificForce, BadSamplesGetTheirStatusAndChangeNothing) {
+  const model::VehicleParams p;
+  estimation::SwingEstimator kf(p);
+  const Eigen::Vector3d hover(0, 0, p.gravity);
+  // Before ready(): only the time moves.
+  EXPECT_EQ(kf.updateSpecificForce(0.0, hover, 0, 0, 0), estimation::EstimatorStatus::Ok);
+  EXPECT_FALSE(kf.ready());
+  kf.updateAttitude(0.01, 0, 0, 0);
+  kf.updatePosition(0.01, Eigen::Vector3d(0, 0, 2));
+  ASSERT_TRUE(kf.ready());
+  const auto z = kf.augmentedState();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(kf.updateSpecificForce(0.02, Eigen::Vector3d(nan, 0, 9.81), 0, 0, 0),
+            estimation::EstimatorStatus::RejectedNonFinite);
+  EXPECT_EQ(kf.updateSpecificForce(0.02, hover, 0, nan, 0), estimation::EstimatorStatus::RejectedNonFinite);
+  EXPECT_EQ(kf.updateSpecificForce(0.005, hover, 0, 0, 0), estimation::EstimatorStatus::RejectedTimeBackwards);
+  EXPECT_TRUE(kf.augmentedState() == z);
+  EXPECT_EQ(kf.updateSpecificForce(0.02, hover, 0, 0, 0), estimation::EstimatorStatus::Ok);
+  EXPECT_EQ(kf.updateSpecificForce(0.02, hover, 0, 0, 0), estimation::EstimatorStatus::RepeatedTimestamp);
+  EXPECT_EQ(kf.counters().rejected_non_finite, 2);
+}
+
+/// A knock on the payload at t_kick: the swing rate jumps by 1 rad/s. Returns the mean error
+/// over one pendulum period after it and the number of detected kicks.
+std::pair<double, long> knock(bool detect, double duration = 8.0) {
+  const model::VehicleParams p;
+  estimation::EstimatorSettings s;
+  s.detect_kicks = detect;
+  test::LinearTruth truth(p, s, 5);
+  truth.z(ix::Z) = 2.0;
+  model::Input u = model::hoverInput(p);
+  test::Plant plant = linearPlant(truth, p, s, u);
+  const auto step = plant.step;
+  const double t_kick = 3.0, T_l = model::pendulumPeriod(p);
+  double t_now = 0.0;
+  plant.step = [&](double dt, const model::Input& in) {
+    step(dt, in);
+    if (t_now < t_kick && t_now + dt >= t_kick) truth.z(ix::DTHETA_L) += 1.0;
+    t_now += dt;
+  };
+  estimation::SwingEstimator kf(p, s);
+  test::LoopOptions o;
+  o.duration = duration;
+  o.accel_noise = 0.2;
+  double sum = 0.0;
+  int n = 0;
+  test::runLoop(kf, plant, o, [&](double t) {
+    if (t > t_kick && t <= t_kick + T_l) { sum += swingError(kf, truth.z); ++n; }
+  });
+  return {sum / n, kf.counters().kicks_detected};
+}
+
+TEST(KickDetector, RefitsTheSwingAfterAKnock) {
+  const auto [err_off, kicks_off] = knock(false);
+  const auto [err_on, kicks_on] = knock(true);
+  std::printf("mean error over one period after the knock: %.4f rad with the detector (%ld kicks), %.4f without\n", err_on, kicks_on, err_off);
+  EXPECT_EQ(kicks_off, 0);
+  EXPECT_GE(kicks_on, 1);
+  EXPECT_LT(err_on, 0.8 * err_off) << "mean error over one period after the knock: " << err_on
+                                   << " rad with the detector, " << err_off << " without";
+}
+
+TEST(KickDetector, NoFalseKickInQuietHover) {
+  const model::VehicleParams p;
+  estimation::EstimatorSettings s;
+  test::LinearTruth truth(p, s, 8);  // with the filter's own process noise: consistent data
+  truth.z(ix::Z) = 2.0;
+  model::Input u = model::hoverInput(p);
+  test::Plant plant = linearPlant(truth, p, s, u);
+  estimation::SwingEstimator kf(p, s);
+  test::LoopOptions o;
+  o.duration = 60.0;
+  o.accel_noise = 0.2;
+  test::runLoop(kf, plant, o, [](double) {});
+  EXPECT_EQ(kf.counters().kicks_detected, 0);
+}
+
+}  // namespace
