@@ -45,6 +45,21 @@ void BM_PredictAttitudePositionUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_PredictAttitudePositionUpdate);
 
+// The tick of a vehicle with an accelerometer: attitude and specific force every tick.
+void BM_PredictAttitudeSpecificForceUpdate(benchmark::State& state) {
+  auto kf = readyFilter();
+  const model::Input u = model::hoverInput(kf.params());
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 0.01;
+    kf.updateAttitude(t, 0.001, -0.001, 0.0);
+    kf.updateSpecificForce(t, Eigen::Vector3d(0.01, -0.01, 9.81), 0.001, -0.001, 0.0);
+    kf.predict(t, u);
+    benchmark::DoNotOptimize(kf.augmentedState().data());
+  }
+}
+BENCHMARK(BM_PredictAttitudeSpecificForceUpdate);
+
 void BM_PredictNewStepEveryCall(benchmark::State& state) {
   auto kf = readyFilter();
   const model::Input u = model::hoverInput(kf.params());
