@@ -33,7 +33,20 @@ Reference Reference::step(const Eigen::Vector3d& from, const Eigen::Vector3d& to
   return fromWaypoints({{0.0, from, yaw}, {time, from, yaw}, {time + kStepRise, to, yaw}});
 }
 
+double Figure8::phase(double tau) const {
+  // Ramp: s' = (1 − cos(πτ/ramp))/2 rises 0 → 1; the mirror image at the end.
+  const double L = laps * period, D = duration();
+  const auto in = [this](double x) { return 0.5 * x - ramp / (2.0 * M_PI) * std::sin(M_PI * x / ramp); };
+  if (ramp <= 0.0) return tau;
+  if (tau < ramp) return in(tau);
+  if (tau > D - ramp) return L - in(D - tau);
+  return tau - 0.5 * ramp;
+}
+
 Reference Reference::fromFigure8(const Figure8& f) {
+  if (!(f.ramp >= 0.0) || f.ramp > 0.5 * f.laps * f.period) {
+    throw std::invalid_argument("reference: figure8 ramp must be in [0, laps*period/2] s");
+  }
   if (!(f.period > 0.0) || f.laps < 1 || !(f.sample_interval > 0.0) || !(f.start >= 0.0) ||
       !f.centre.allFinite() || !std::isfinite(f.amplitude_x) || !std::isfinite(f.amplitude_y)) {
     throw std::invalid_argument(
@@ -43,7 +56,7 @@ Reference Reference::fromFigure8(const Figure8& f) {
   Reference r;
   r.kind_ = Kind::Figure8;
   r.figure8_ = f;
-  const double end = f.start + f.laps * f.period;
+  const double end = f.start + f.duration();
   if (f.start > 0.0) r.waypoints_.push_back({0.0, f.centre, 0.0});
   const auto n = static_cast<long>(std::llround((end - f.start) / f.sample_interval));
   for (long k = 0; k <= n; ++k) {
@@ -57,10 +70,10 @@ Eigen::Vector3d Reference::target(double t) const {
   if (kind_ == Kind::Figure8) {
     const Figure8& f = figure8_;
     const double tau = t - f.start;
-    if (tau <= 0.0 || tau >= f.laps * f.period) return f.centre;
-    const double w = 2.0 * M_PI / f.period;
-    return f.centre + Eigen::Vector3d(f.amplitude_x * std::sin(w * tau),
-                                      f.amplitude_y * std::sin(2.0 * w * tau), 0.0);
+    if (tau <= 0.0 || tau >= f.duration()) return f.centre;
+    const double w = 2.0 * M_PI / f.period, s = f.phase(tau);
+    return f.centre + Eigen::Vector3d(f.amplitude_x * std::sin(w * s),
+                                      f.amplitude_y * std::sin(2.0 * w * s), 0.0);
   }
   // Linear in time from one waypoint to the next (arrive at p_i at t_i); the first before it
   // starts, the last after it ends.
@@ -81,7 +94,7 @@ double Reference::yaw(double t) const {
 }
 
 double Reference::lastChangeTime() const {
-  if (kind_ == Kind::Figure8) return figure8_.start + figure8_.laps * figure8_.period;
+  if (kind_ == Kind::Figure8) return figure8_.start + figure8_.duration();
   return waypoints_.back().t;
 }
 

@@ -62,7 +62,7 @@ Eigen::Vector3d positive3(const YamlMap& m, std::string_view key, const Eigen::V
 Reference readReference(const YamlMap& r, std::optional<Eigen::Vector3d>& start) {
   const std::string type = r.get<std::string>("type");
   if (type == "figure8") {
-    r.allowOnly({"type", "centre", "amplitude", "period", "laps", "start", "sample_interval"});
+    r.allowOnly({"type", "centre", "amplitude", "period", "laps", "start", "ramp", "sample_interval"});
     Figure8 f;
     f.centre = vec3(r, "centre", f.centre);
     if (r.has("amplitude")) {
@@ -77,6 +77,7 @@ Reference readReference(const YamlMap& r, std::optional<Eigen::Vector3d>& start)
     f.laps = r.get<int>("laps", f.laps);
     if (f.laps < 1 || f.laps > 100) r.fail("laps", std::to_string(f.laps) + " is out of range: must be in [1, 100]");
     f.start = number(r, "start", f.start, 0.0, 3600.0, "s");
+    f.ramp = number(r, "ramp", f.ramp, 0.0, 0.5 * f.laps * f.period, "s (at most half the figure)");
     f.sample_interval = number(r, "sample_interval", f.sample_interval, 0.0, 1.0, "s", true);
     return Reference::fromFigure8(f);
   }

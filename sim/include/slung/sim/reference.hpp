@@ -17,6 +17,14 @@ struct Figure8 {
   double period = 20.0;       ///< P [s], one lap
   int laps = 2;
   double start = 0.0;         ///< time the figure starts [s] (τ = t − start); holds the centre before
+  /// Speed ramp [s], ≥ 0: the figure's phase speeds up from 0 over the first `ramp` seconds and
+  /// slows to 0 over the last (a raised cosine), so it can be entered from and left to hover;
+  /// the figure then lasts laps·period + ramp. 0: the thesis's form, entered at full speed
+  /// (4.4 m/s for the default), which nothing starting from rest can follow.
+  double ramp = 0.0;
+  /// Phase s(τ) [s] of the figure at τ = t − start (τ itself when ramp = 0), and its end τ.
+  double phase(double tau) const;
+  double duration() const { return laps * period + ramp; }
   double sample_interval = 0.1;  ///< waypoint spacing given to the controller [s]
 };
 
