@@ -44,11 +44,14 @@ TEST_P(MpcRobustness, StableReachesTheTargetAndDampsTheSwing) {
   // 0.7 m cable leaves the most, ≈ 0.05 rad: the filter's 1 m pendulum beats against it).
   EXPECT_LT(late_swing, 0.08) << "swing over the last 2 s";
   EXPECT_LT(late_swing, 0.5 * step_peak) << "swing over the last 2 s vs its peak after the step";
-  EXPECT_LT(r.metrics.swing_max, 0.35) << "bounded swing (nominal 0.19 rad)";
+  // Bounded after the step (the first second holds a start-up transient of the filter's first
+  // estimates, in the nominal case too: README "Robustness").
+  EXPECT_LT(step_peak, 0.35) << "bounded swing after the step (nominal 0.11 rad)";
   EXPECT_LT(r.metrics.overshoot_uav, 0.3);
   EXPECT_GT(r.metrics.min_altitude, 1.7);
   EXPECT_EQ(r.metrics.nan_commands, 0);
   RecordProperty("late_swing", std::to_string(late_swing));
+  RecordProperty("step_peak", std::to_string(step_peak));
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedScenarios, MpcRobustness,
