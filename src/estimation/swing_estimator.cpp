@@ -117,6 +117,9 @@ void SwingEstimator::watchForKick(KickWatch& w, double t, const Eigen::Vector3d&
   if (!settings_.detect_kicks || !e.allFinite()) return;
   // Weight of this sample for an average over kick_window of time (any sample rate).
   const double a = w.started ? 1.0 - std::exp(-std::max(0.0, t - w.t) / settings_.kick_window) : 1.0;
+  // The start is like a kick: the covariance is still large, so wait kick_holdoff before the
+  // first one (the start-up innovations are one-signed while the estimate settles).
+  if (!w.started) kick_last_ = t;
   w.started = true;
   w.t = t;
   w.mean += a * (e - w.mean);
