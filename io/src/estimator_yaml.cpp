@@ -26,7 +26,7 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e) {
 
 estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
                                                     const estimation::EstimatorSettings& base) {
-  e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "position_latency", "estimate_force",
+  e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "specific_force_start_delay", "specific_force_max_tilt", "position_latency", "estimate_force",
                "force_std", "estimate_attitude_bias", "attitude_bias_std", "initial_std", "max_gap",
                "dt_reuse_tolerance", "discretization", "detect_kicks", "kick_threshold", "kick_window",
                "kick_swing_rate_std", "kick_holdoff", "kick_max_tilt", "kick_max_speed"});
@@ -35,6 +35,8 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
   readVector(e, "position_std", s.position_std);
   readVector(e, "attitude_std", s.attitude_std);
   readVector(e, "specific_force_std", s.specific_force_std);
+  readDouble(e, "specific_force_start_delay", s.specific_force_start_delay);
+  readDouble(e, "specific_force_max_tilt", s.specific_force_max_tilt);
   readDouble(e, "position_latency", s.position_latency);
   s.estimate_force = e.get<bool>("estimate_force", s.estimate_force);
   readVector(e, "force_std", s.force_std);

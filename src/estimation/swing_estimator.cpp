@@ -108,6 +108,7 @@ void SwingEstimator::reset() noexcept {
   has_time_ = has_step_ = false;
   position_init_ = attitude_init_ = false;
   position_seen_ = attitude_seen_ = specific_force_seen_ = false;
+  ready_seen_ = false;
   counters_ = {};
   kick_specific_force_ = KickWatch{};
   kick_last_ = -1e300;
@@ -314,13 +315,25 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   specific_force_seen_ = true;
   t_specific_force_ = t;
   if (!ready()) return count(s);
+  if (!ready_seen_) {
+    ready_seen_ = true;
+    t_ready_ = t;
+  }
+  if (t - t_ready_ < settings_.specific_force_start_delay ||
+      std::max(std::abs(z_(ix::THETA)), std::abs(z_(ix::PHI))) > settings_.specific_force_max_tilt)
+    return count(s);
   // R = Rz(ψ)·Ry(θ)·Rx(φ) (controller.hpp): body → W.
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                              Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
                              Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
                                 .toRotationMatrix();
   const Eigen::Vector3d y = R * f_body;
-  const Eigen::Vector3d innovation = y - (Hf_ * z_ + Df_ * u_ + cf_);
+  Eigen::Vector3d predicted = Hf_ * z_ + Df_ * u_ + cf_;
+  // The hover model tilts the hover thrust; the thrust actually held tilts by the same angle.
+  const double thrust_ratio = u_(iu::F) / params_.hoverThrust() - 1.0;
+  predicted(0) += thrust_ratio * Hf_(0, ix::THETA) * z_(ix::THETA);
+  predicted(1) += thrust_ratio * Hf_(1, ix::PHI) * z_(ix::PHI);
+  const Eigen::Vector3d innovation = y - predicted;
   Eigen::Vector3d normalised;
   if (!fuse<3>(innovation, Hf_, r_specific_force_, &normalised) || !covarianceHealthy()) {
     P_ = P0_;

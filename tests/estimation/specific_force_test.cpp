@@ -38,6 +38,7 @@ test::Plant linearPlant(test::LinearTruth& truth, const model::VehicleParams& p,
 double meanErrorFromWrongSwing(double accel_noise, double from, double to) {
   const model::VehicleParams p;
   estimation::EstimatorSettings s;
+  s.specific_force_start_delay = 0.0;  // the measurement itself, from the first sample
   test::LinearTruth truth(p, s, 21);
   truth.noise = false;
   truth.z(ix::Z) = 2.0;
@@ -89,7 +90,9 @@ TEST(SpecificForce, MatchesTheNonlinearModelAtHoverAndInATiltedAcceleration) {
 
 TEST(SpecificForce, BadSamplesGetTheirStatusAndChangeNothing) {
   const model::VehicleParams p;
-  estimation::SwingEstimator kf(p);
+  estimation::EstimatorSettings s;
+  s.specific_force_start_delay = 0.0;
+  estimation::SwingEstimator kf(p, s);
   const Eigen::Vector3d hover(0, 0, p.gravity);
   // Before ready(): only the time moves.
   EXPECT_EQ(kf.updateSpecificForce(0.0, hover, 0, 0, 0), estimation::EstimatorStatus::Ok);
@@ -115,6 +118,7 @@ std::pair<double, long> knock(bool detect, double duration = 8.0) {
   const model::VehicleParams p;
   estimation::EstimatorSettings s;
   s.detect_kicks = detect;
+  s.specific_force_start_delay = 0.0;
   test::LinearTruth truth(p, s, 5);
   truth.z(ix::Z) = 2.0;
   model::Input u = model::hoverInput(p);
@@ -162,6 +166,30 @@ TEST(KickDetector, NoFalseKickInQuietHover) {
   o.accel_noise = 0.2;
   test::runLoop(kf, plant, o, [](double) {});
   EXPECT_EQ(kf.counters().kicks_detected, 0);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SpecificForce, WaitsAfterTheStartAndSkipsHardTilt) {
+  const model::VehicleParams p;
+  estimation::SwingEstimator kf(p);  // defaults: 1 s start delay, 0.35 rad tilt
+  kf.updateAttitude(0.0, 0, 0, 0);
+  kf.updatePosition(0.0, Eigen::Vector3d(0, 0, 2));
+  ASSERT_TRUE(kf.ready());
+  const Eigen::Vector3d pull(1.0, 0.0, p.gravity);  // a swing's pull: would move θ_l at once
+  kf.updateSpecificForce(0.5, pull, 0, 0, 0);
+  EXPECT_DOUBLE_EQ(kf.payloadAngles()(1), 0.0);  // ignored: within the start delay
+  kf.updateSpecificForce(1.5, pull, 0, 0, 0);
+  EXPECT_GT(std::abs(kf.payloadAngles()(1)), 1e-3);  // fused now
+  auto z = kf.augmentedState();
+  z(model::ix::THETA) = 0.5;  // past the tilt gate
+  kf.setEstimate(1.5, z, kf.covariance(), model::hoverInput(p));
+  estimation::SwingEstimator predicted_only = kf;
+  predicted_only.predict(1.51);
+  kf.updateSpecificForce(1.51, pull, 0, 0.5, 0);
+  EXPECT_TRUE(kf.augmentedState() == predicted_only.augmentedState());  // only the time update
 }
 
 }  // namespace

@@ -36,6 +36,12 @@ struct EstimatorSettings {
   /// z also carries the motor lag the model leaves out. The attitude noise's share, g·attitude_std
   /// through the rotation into W, is added on x and y.
   Eigen::Vector3d specific_force_std = Eigen::Vector3d(0.2, 0.2, 0.4);
+  /// The accelerometer is fused from this long after the filter became ready [s], ≥ 0: at the
+  /// start the covariance is large, and a sample taken in a hard manoeuvre (the hover model's
+  /// acceleration is off there) would throw the swing estimate far (measured: 0.7 rad).
+  double specific_force_start_delay = 1.0;
+  /// ... and only while the estimated tilt is below this [rad], > 0 (same reason).
+  double specific_force_max_tilt = 0.35;
   /// Age of a position fix when it arrives [s], ≥ 0 and < 1: the fix is modelled as
   /// p(t − τ) ≈ p(t) − τ·v(t), which removes the lag error at constant velocity.
   double position_latency = 0.0;

@@ -100,7 +100,8 @@ class SwingEstimator {
   EstimatorStatus updateAttitude(double t, double roll, double pitch, double yaw) noexcept;
   /// Fuses an accelerometer sample: specific force f [m/s²] in the body frame of the attitude
   /// (roll φ, pitch θ, yaw ψ) [rad] reported with it, stamped t [s]. Ignored (status Ok, time
-  /// update only) until ready().
+  /// update only) until specific_force_start_delay after ready(), and while the estimated tilt
+  /// exceeds specific_force_max_tilt.
   EstimatorStatus updateSpecificForce(double t, const Eigen::Vector3d& f_body, double roll,
                                       double pitch, double yaw) noexcept;
 
@@ -199,6 +200,8 @@ class SwingEstimator {
   double t_position_ = 0.0;
   double t_attitude_ = 0.0;
   double t_specific_force_ = 0.0;
+  double t_ready_ = 0.0;  // first time ready() held [s]
+  bool ready_seen_ = false;
   KickWatch kick_specific_force_;
   double kick_last_ = -1e300;  // time of the last detected kick [s]
   double yaw_ = 0.0;
