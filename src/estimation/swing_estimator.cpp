@@ -333,14 +333,18 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   const double thrust_ratio = u_(iu::F) / params_.hoverThrust() - 1.0;
   predicted(0) += thrust_ratio * Hf_(0, ix::THETA) * z_(ix::THETA);
   predicted(1) += thrust_ratio * Hf_(1, ix::PHI) * z_(ix::PHI);
-  const Eigen::Vector3d innovation = y - predicted;
-  Eigen::Vector3d normalised;
-  if (!fuse<3>(innovation, Hf_, r_specific_force_, &normalised) || !covarianceHealthy()) {
+  // Horizontal axes only: the swing shows there; vertically the reading is mostly thrust/mass
+  // error and motor lag (a 50 % mass error on z alone cost 0.45 m of altitude, measured).
+  const Eigen::Vector2d innovation = (y - predicted).head<2>();
+  Eigen::Vector2d normalised;
+  const Eigen::Matrix<double, 2, kNumStates> H = Hf_.topRows<2>();
+  if (!fuse<2>(innovation, H, Eigen::Vector2d(r_specific_force_.head<2>()), &normalised) ||
+      !covarianceHealthy()) {
     P_ = P0_;
     if (!z_.allFinite()) z_.setZero();
     return count(EstimatorStatus::CovarianceReset);
   }
-  watchForKick(kick_specific_force_, t, normalised);
+  watchForKick(kick_specific_force_, t, Eigen::Vector3d(normalised(0), normalised(1), 0.0));
   return count(s);
 }
 

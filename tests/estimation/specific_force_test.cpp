@@ -174,7 +174,7 @@ namespace {
 
 TEST(SpecificForce, WaitsAfterTheStartAndSkipsHardTilt) {
   const model::VehicleParams p;
-  estimation::SwingEstimator kf(p);  // defaults: 1 s start delay, 0.35 rad tilt
+  estimation::SwingEstimator kf(p);  // defaults: 1 s start delay, 0.6 rad tilt
   kf.updateAttitude(0.0, 0, 0, 0);
   kf.updatePosition(0.0, Eigen::Vector3d(0, 0, 2));
   ASSERT_TRUE(kf.ready());
@@ -184,11 +184,11 @@ TEST(SpecificForce, WaitsAfterTheStartAndSkipsHardTilt) {
   kf.updateSpecificForce(1.5, pull, 0, 0, 0);
   EXPECT_GT(std::abs(kf.payloadAngles()(1)), 1e-3);  // fused now
   auto z = kf.augmentedState();
-  z(model::ix::THETA) = 0.5;  // past the tilt gate
+  z(model::ix::THETA) = 0.7;  // past the tilt gate
   kf.setEstimate(1.5, z, kf.covariance(), model::hoverInput(p));
   estimation::SwingEstimator predicted_only = kf;
   predicted_only.predict(1.51);
-  kf.updateSpecificForce(1.51, pull, 0, 0.5, 0);
+  kf.updateSpecificForce(1.51, pull, 0, 0.7, 0);
   EXPECT_TRUE(kf.augmentedState() == predicted_only.augmentedState());  // only the time update
 }
 

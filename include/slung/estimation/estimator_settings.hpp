@@ -40,8 +40,10 @@ struct EstimatorSettings {
   /// start the covariance is large, and a sample taken in a hard manoeuvre (the hover model's
   /// acceleration is off there) would throw the swing estimate far (measured: 0.7 rad).
   double specific_force_start_delay = 1.0;
-  /// ... and only while the estimated tilt is below this [rad], > 0 (same reason).
-  double specific_force_max_tilt = 0.35;
+  /// ... and only while the estimated tilt is below this [rad], > 0 (same reason; above the
+  /// MPC's soft 0.5 rad: a tighter gate left the 2.5 m-cable step without it for seconds and
+  /// cost 2 s of settling).
+  double specific_force_max_tilt = 0.6;
   /// Age of a position fix when it arrives [s], ≥ 0 and < 1: the fix is modelled as
   /// p(t − τ) ≈ p(t) − τ·v(t), which removes the lag error at constant velocity.
   double position_latency = 0.0;
