@@ -23,7 +23,7 @@
 // Joseph form, and re-symmetrise: the covariance stays symmetric positive definite.
 // Measurements: position y_p = p − τ·v (latency τ), attitude y_a = (θ_W, φ_W) + b (heading.hpp),
 // and optionally the accelerometer's specific force rotated into W with the reported attitude,
-// y_f = a + g·e_z = rows ẋ ẏ ż of (A z + B u + c) + g·e_z: the UAV's acceleration, in which the
+// y_f = a + g·e_z = rows ẋ ẏ of (A z + B u + c), horizontal only: the UAV's acceleration, in which the
 // cable's pull −(m_l g/m_uav)·θ_l appears directly instead of twice integrated (the frame of the
 // reported attitude is the accelerometer's, so an attitude offset cancels out of y_f).
 //
