@@ -21,4 +21,4 @@ sensors:
 estimator:
   position_std: [0.02, 0.02, 0.02]
   attitude_std: [0.01, 0.01]
-  specific_force_std: [0.3, 0.3, 0.5]
+  specific_force_std: [0.3, 0.3]         # (x, y) [m/s^2]

@@ -85,14 +85,14 @@ SwingEstimator::SwingEstimator(const model::VehicleParams& params, const Estimat
     Ha_(0, iz::B_THETA) = 1.0;
     Ha_(1, iz::B_PHI) = 1.0;
   }
-  // Accelerometer: the UAV's acceleration rows of the augmented model, plus g·e_z (the specific
-  // force is a − g_W). The attitude noise enters through the rotation into W as g·δθ on x, y.
-  Hf_ = aug.A.middleRows<3>(ix::VX);
-  Df_ = aug.B.middleRows<3>(ix::VX);
-  cf_ = aug.c.segment<3>(ix::VX) + Eigen::Vector3d(0.0, 0.0, params.gravity);
-  r_specific_force_ = settings.specific_force_std.cwiseAbs2();
-  r_specific_force_(0) += std::pow(params.gravity * settings.attitude_std(0), 2);
-  r_specific_force_(1) += std::pow(params.gravity * settings.attitude_std(1), 2);
+  // Accelerometer: the UAV's horizontal acceleration rows of the augmented model (the specific
+  // force is a − g_W, whose horizontal part is a's). The attitude noise enters through the
+  // rotation into W as g·δθ.
+  Hf_ = aug.A.middleRows<2>(ix::VX);
+  Df_ = aug.B.middleRows<2>(ix::VX);
+  cf_ = aug.c.segment<2>(ix::VX);
+  r_specific_force_ = settings.specific_force_std.cwiseAbs2() +
+                      (params.gravity * settings.attitude_std).cwiseAbs2();
   r_position_ = settings.position_std.cwiseAbs2();
   r_attitude_ = settings.attitude_std.cwiseAbs2();
   reset();
@@ -114,7 +114,7 @@ void SwingEstimator::reset() noexcept {
   kick_last_ = -1e300;
 }
 
-void SwingEstimator::watchForKick(KickWatch& w, double t, const Eigen::Vector3d& e) noexcept {
+void SwingEstimator::watchForKick(KickWatch& w, double t, const Eigen::Vector2d& e) noexcept {
   if (!settings_.detect_kicks || !e.allFinite()) return;
   // Weight of this sample for an average over kick_window of time (any sample rate).
   const double a = w.started ? 1.0 - std::exp(-std::max(0.0, t - w.t) / settings_.kick_window) : 1.0;
@@ -126,7 +126,7 @@ void SwingEstimator::watchForKick(KickWatch& w, double t, const Eigen::Vector3d&
   w.mean += a * (e - w.mean);
   w.var = (1.0 - a) * (1.0 - a) * w.var + a * a;  // variance of the average under no kick
   const double limit = settings_.kick_threshold * std::sqrt(w.var);
-  if (w.mean.head<2>().cwiseAbs().maxCoeff() <= limit || t - kick_last_ < settings_.kick_holdoff) return;
+  if (w.mean.cwiseAbs().maxCoeff() <= limit || t - kick_last_ < settings_.kick_holdoff) return;
   const bool near_hover =
       std::max(std::abs(z_(ix::THETA)), std::abs(z_(ix::PHI))) < settings_.kick_max_tilt &&
       std::hypot(z_(ix::VX), z_(ix::VY)) < settings_.kick_max_speed;
@@ -135,7 +135,7 @@ void SwingEstimator::watchForKick(KickWatch& w, double t, const Eigen::Vector3d&
   P_(ix::DPHI_L, ix::DPHI_L) += v;
   P_(ix::DTHETA_L, ix::DTHETA_L) += v;
   kick_last_ = t;
-  kick_specific_force_.mean.setZero();
+  w.mean.setZero();
   ++counters_.kicks_detected;
 }
 
@@ -327,24 +327,22 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
                              Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
                              Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
                                 .toRotationMatrix();
-  const Eigen::Vector3d y = R * f_body;
-  Eigen::Vector3d predicted = Hf_ * z_ + Df_ * u_ + cf_;
+  // Horizontal axes only: the swing shows there; vertically the reading is mostly thrust/mass
+  // error and motor lag (a 50 % mass error fused on z cost 0.45 m of altitude, measured).
+  const Eigen::Vector2d y = (R * f_body).head<2>();
+  Eigen::Vector2d predicted = Hf_ * z_ + Df_ * u_ + cf_;
   // The hover model tilts the hover thrust; the thrust actually held tilts by the same angle.
   const double thrust_ratio = u_(iu::F) / params_.hoverThrust() - 1.0;
   predicted(0) += thrust_ratio * Hf_(0, ix::THETA) * z_(ix::THETA);
   predicted(1) += thrust_ratio * Hf_(1, ix::PHI) * z_(ix::PHI);
-  // Horizontal axes only: the swing shows there; vertically the reading is mostly thrust/mass
-  // error and motor lag (a 50 % mass error on z alone cost 0.45 m of altitude, measured).
-  const Eigen::Vector2d innovation = (y - predicted).head<2>();
+  const Eigen::Vector2d innovation = y - predicted;
   Eigen::Vector2d normalised;
-  const Eigen::Matrix<double, 2, kNumStates> H = Hf_.topRows<2>();
-  if (!fuse<2>(innovation, H, Eigen::Vector2d(r_specific_force_.head<2>()), &normalised) ||
-      !covarianceHealthy()) {
+  if (!fuse<2>(innovation, Hf_, r_specific_force_, &normalised) || !covarianceHealthy()) {
     P_ = P0_;
     if (!z_.allFinite()) z_.setZero();
     return count(EstimatorStatus::CovarianceReset);
   }
-  watchForKick(kick_specific_force_, t, Eigen::Vector3d(normalised(0), normalised(1), 0.0));
+  watchForKick(kick_specific_force_, t, normalised);
   return count(s);
 }
 

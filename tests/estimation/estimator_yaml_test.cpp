@@ -38,7 +38,7 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
       "  max_gap: 1.5\n"
       "  dt_reuse_tolerance: 0.0\n"
       "  discretization: euler\n"
-      "  specific_force_std: [0.3, 0.4, 0.5]\n"
+      "  specific_force_std: [0.3, 0.4]\n"
       "  detect_kicks: false\n"
       "  kick_threshold: 5\n"
       "  kick_window: 0.3\n"
@@ -55,7 +55,8 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
   EXPECT_DOUBLE_EQ(s.initial_attitude_bias_std, 0.1);
   EXPECT_DOUBLE_EQ(s.max_gap, 1.5);
   EXPECT_EQ(s.discretization, model::Discretization::Euler);
-  EXPECT_DOUBLE_EQ(s.specific_force_std(2), 0.5);
+  EXPECT_DOUBLE_EQ(s.specific_force_std(0), 0.3);
+  EXPECT_DOUBLE_EQ(s.specific_force_std(1), 0.4);
   EXPECT_FALSE(s.detect_kicks);
   EXPECT_DOUBLE_EQ(s.kick_threshold, 5.0);
   EXPECT_DOUBLE_EQ(s.kick_window, 0.3);

@@ -31,11 +31,11 @@ struct EstimatorSettings {
   Eigen::Vector3d position_std = Eigen::Vector3d::Constant(0.01);
   /// Attitude estimate noise (θ, φ) [rad], > 0.
   Eigen::Vector2d attitude_std = Eigen::Vector2d::Constant(0.005);
-  /// Accelerometer (specific force) noise per axis of W (x, y, z) [m/s²], > 0, when one is fused
-  /// (updateSpecificForce): sensor noise and vibration after the flight controller's filtering;
-  /// z also carries the motor lag the model leaves out. The attitude noise's share, g·attitude_std
-  /// through the rotation into W, is added on x and y.
-  Eigen::Vector3d specific_force_std = Eigen::Vector3d(0.2, 0.2, 0.4);
+  /// Accelerometer (specific force) noise per horizontal axis of W (x, y) [m/s²], > 0, when
+  /// one is fused (updateSpecificForce): sensor noise and vibration after the flight
+  /// controller's filtering. The attitude noise's share, g·attitude_std through the rotation
+  /// into W, is added. (The vertical axis is not fused: it reads mostly mass/thrust error.)
+  Eigen::Vector2d specific_force_std = Eigen::Vector2d::Constant(0.2);
   /// The accelerometer is fused from this long after the filter became ready [s], ≥ 0: at the
   /// start the covariance is large, and a sample taken in a hard manoeuvre (the hover model's
   /// acceleration is off there) would throw the swing estimate far (measured: 0.7 rad).

@@ -165,12 +165,12 @@ class SwingEstimator {
   /// average of its normalised innovations per axis. Without a kick each is zero-mean with variance
   /// a/(2 − a) for a per-sample weight a; a kick makes them one-signed.
   struct KickWatch {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     double var = 0.0;  // variance of `mean` under no kick
     double t = 0.0;
     bool started = false;
   };
-  void watchForKick(KickWatch& w, double t, const Eigen::Vector3d& normalised) noexcept;
+  void watchForKick(KickWatch& w, double t, const Eigen::Vector2d& normalised) noexcept;
   bool covarianceHealthy() const noexcept;
 
   model::VehicleParams params_;
@@ -186,10 +186,11 @@ class SwingEstimator {
   Covariance ikh_ = Covariance::Zero();
   Eigen::Matrix<double, 3, kNumStates> Hp_ = Eigen::Matrix<double, 3, kNumStates>::Zero();
   Eigen::Matrix<double, 2, kNumStates> Ha_ = Eigen::Matrix<double, 2, kNumStates>::Zero();
-  Eigen::Matrix<double, 3, kNumStates> Hf_ = Eigen::Matrix<double, 3, kNumStates>::Zero();
-  Eigen::Matrix<double, 3, model::iu::N> Df_ = Eigen::Matrix<double, 3, model::iu::N>::Zero();
-  Eigen::Vector3d cf_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d r_specific_force_ = Eigen::Vector3d::Zero();
+  // Accelerometer, horizontal axes: y_f = Hf z + Df u + cf (+ the held thrust's tilt term).
+  Eigen::Matrix<double, 2, kNumStates> Hf_ = Eigen::Matrix<double, 2, kNumStates>::Zero();
+  Eigen::Matrix<double, 2, model::iu::N> Df_ = Eigen::Matrix<double, 2, model::iu::N>::Zero();
+  Eigen::Vector2d cf_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d r_specific_force_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d r_position_ = Eigen::Vector3d::Zero();
   Eigen::Vector2d r_attitude_ = Eigen::Vector2d::Zero();
 
