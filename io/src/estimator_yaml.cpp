@@ -16,8 +16,6 @@ void readVector(const YamlMap& m, std::string_view key, Vec& out) {
   for (int i = 0; i < out.size(); ++i) out(i) = v[static_cast<std::size_t>(i)];
 }
 
-void readDouble(const YamlMap& m, std::string_view key, double& out) { out = m.get<double>(key, out); }
-
 }  // namespace
 
 estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e) {
@@ -35,32 +33,32 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
   readVector(e, "position_std", s.position_std);
   readVector(e, "attitude_std", s.attitude_std);
   readVector(e, "specific_force_std", s.specific_force_std);
-  readDouble(e, "specific_force_start_delay", s.specific_force_start_delay);
-  readDouble(e, "specific_force_max_tilt", s.specific_force_max_tilt);
-  readDouble(e, "position_latency", s.position_latency);
+  e.read("specific_force_start_delay", s.specific_force_start_delay);
+  e.read("specific_force_max_tilt", s.specific_force_max_tilt);
+  e.read("position_latency", s.position_latency);
   s.estimate_force = e.get<bool>("estimate_force", s.estimate_force);
   readVector(e, "force_std", s.force_std);
   s.estimate_attitude_bias = e.get<bool>("estimate_attitude_bias", s.estimate_attitude_bias);
   readVector(e, "attitude_bias_std", s.attitude_bias_std);
   if (auto init = e.optionalMap("initial_std")) {
     init->allowOnly({"position", "swing", "velocity", "swing_rate", "attitude", "force", "attitude_bias"});
-    readDouble(*init, "position", s.initial_position_std);
-    readDouble(*init, "swing", s.initial_swing_std);
-    readDouble(*init, "velocity", s.initial_velocity_std);
-    readDouble(*init, "swing_rate", s.initial_swing_rate_std);
-    readDouble(*init, "attitude", s.initial_attitude_std);
-    readDouble(*init, "force", s.initial_force_std);
-    readDouble(*init, "attitude_bias", s.initial_attitude_bias_std);
+    init->read("position", s.initial_position_std);
+    init->read("swing", s.initial_swing_std);
+    init->read("velocity", s.initial_velocity_std);
+    init->read("swing_rate", s.initial_swing_rate_std);
+    init->read("attitude", s.initial_attitude_std);
+    init->read("force", s.initial_force_std);
+    init->read("attitude_bias", s.initial_attitude_bias_std);
   }
-  readDouble(e, "max_gap", s.max_gap);
+  e.read("max_gap", s.max_gap);
   s.detect_kicks = e.get<bool>("detect_kicks", s.detect_kicks);
-  readDouble(e, "kick_threshold", s.kick_threshold);
-  readDouble(e, "kick_window", s.kick_window);
-  readDouble(e, "kick_swing_rate_std", s.kick_swing_rate_std);
-  readDouble(e, "kick_holdoff", s.kick_holdoff);
-  readDouble(e, "kick_max_tilt", s.kick_max_tilt);
-  readDouble(e, "kick_max_speed", s.kick_max_speed);
-  readDouble(e, "dt_reuse_tolerance", s.dt_reuse_tolerance);
+  e.read("kick_threshold", s.kick_threshold);
+  e.read("kick_window", s.kick_window);
+  e.read("kick_swing_rate_std", s.kick_swing_rate_std);
+  e.read("kick_holdoff", s.kick_holdoff);
+  e.read("kick_max_tilt", s.kick_max_tilt);
+  e.read("kick_max_speed", s.kick_max_speed);
+  e.read("dt_reuse_tolerance", s.dt_reuse_tolerance);
   if (e.has("discretization")) {
     const auto d = e.get<std::string>("discretization");
     if (d == "zoh") s.discretization = model::Discretization::ZeroOrderHold;

@@ -15,10 +15,6 @@ constexpr std::array<std::string_view, model::ix::N> kStateNames = {
     "x", "y", "z", "phi_l", "theta_l", "vx", "vy", "vz", "dphi_l", "dtheta_l", "theta", "phi"};
 constexpr std::array<std::string_view, model::iu::N> kInputNames = {"theta_d", "phi_d", "thrust"};
 
-void readDouble(const YamlMap& m, std::string_view key, double& out) { out = m.get<double>(key, out); }
-void readInt(const YamlMap& m, std::string_view key, int& out) { out = m.get<int>(key, out); }
-void readBool(const YamlMap& m, std::string_view key, bool& out) { out = m.get<bool>(key, out); }
-
 /// A state or input vector written as a mapping by entry name (any subset).
 template <class Vec, std::size_t N>
 void readNamed(const YamlMap& parent, std::string_view key, const std::array<std::string_view, N>& names,
@@ -26,7 +22,7 @@ void readNamed(const YamlMap& parent, std::string_view key, const std::array<std
   const auto m = parent.optionalMap(key);
   if (!m) return;
   m->allowOnly(std::vector<std::string_view>(names.begin(), names.end()));
-  for (std::size_t i = 0; i < N; ++i) readDouble(*m, names[i], out(static_cast<int>(i)));
+  for (std::size_t i = 0; i < N; ++i) m->read(names[i], out(static_cast<int>(i)));
 }
 
 std::vector<std::string> split(const std::string& path) {
@@ -67,32 +63,32 @@ control::MpcSettings readMpcSettings(const YamlMap& m, const control::MpcSetting
   m.allowOnly({"horizon", "step", "tick", "weights", "limits", "use_disturbance", "warm_start",
                "max_iterations", "time_limit", "tolerance", "fallback_max_age"});
   control::MpcSettings s = base;
-  readInt(m, "horizon", s.horizon);
-  readDouble(m, "step", s.step);
-  readDouble(m, "tick", s.tick);
+  m.read("horizon", s.horizon);
+  m.read("step", s.step);
+  m.read("tick", s.tick);
   if (const auto w = m.optionalMap("weights")) {
     w->allowOnly({"q", "r", "terminal_scale"});
     readNamed(*w, "q", kStateNames, s.tuning.weights.q);
     readNamed(*w, "r", kInputNames, s.tuning.weights.r);
-    readDouble(*w, "terminal_scale", s.tuning.weights.terminal_scale);
+    w->read("terminal_scale", s.tuning.weights.terminal_scale);
   }
   if (const auto l = m.optionalMap("limits")) {
     l->allowOnly({"tilt_max", "speed_max", "thrust_min_ratio", "thrust_max_ratio", "soft_quadratic",
                   "soft_linear"});
     control::MpcLimits& lim = s.tuning.limits;
-    readDouble(*l, "tilt_max", lim.tilt_max);
-    readDouble(*l, "speed_max", lim.speed_max);
-    readDouble(*l, "thrust_min_ratio", lim.thrust_min_ratio);
-    readDouble(*l, "thrust_max_ratio", lim.thrust_max_ratio);
-    readDouble(*l, "soft_quadratic", lim.soft_quadratic);
-    readDouble(*l, "soft_linear", lim.soft_linear);
+    l->read("tilt_max", lim.tilt_max);
+    l->read("speed_max", lim.speed_max);
+    l->read("thrust_min_ratio", lim.thrust_min_ratio);
+    l->read("thrust_max_ratio", lim.thrust_max_ratio);
+    l->read("soft_quadratic", lim.soft_quadratic);
+    l->read("soft_linear", lim.soft_linear);
   }
-  readBool(m, "use_disturbance", s.use_disturbance);
-  readBool(m, "warm_start", s.warm_start);
-  readInt(m, "max_iterations", s.max_iterations);
-  readDouble(m, "time_limit", s.time_limit);
-  readDouble(m, "tolerance", s.tolerance);
-  readDouble(m, "fallback_max_age", s.fallback_max_age);
+  m.read("use_disturbance", s.use_disturbance);
+  m.read("warm_start", s.warm_start);
+  m.read("max_iterations", s.max_iterations);
+  m.read("time_limit", s.time_limit);
+  m.read("tolerance", s.tolerance);
+  m.read("fallback_max_age", s.fallback_max_age);
   // checkSettings names the field as its path in this section ("mpc.weights.q.phi_l = ...").
   if (const std::string e = control::checkSettings(s); !e.empty())
     failAt(m, split(fieldAndRest(e, "mpc.").first), e);
@@ -107,28 +103,28 @@ control::TrajectoryGeneratorSettings readGeneratorSettings(const YamlMap& m,
                "retime_settle", "vz_nominal", "yaw_rate_max", "max_waypoints", "max_iterations",
                "discretization", "planner"});
   control::TrajectoryGeneratorSettings s = base;
-  readInt(m, "horizon", s.horizon);
-  readDouble(m, "step", s.step);
-  readDouble(m, "step_min", s.step_min);
-  readDouble(m, "step_max", s.step_max);
+  m.read("horizon", s.horizon);
+  m.read("step", s.step);
+  m.read("step_min", s.step_min);
+  m.read("step_max", s.step_max);
   readNamed(m, "q", kStateNames, s.q_diag);
   readNamed(m, "r", kInputNames, s.r_diag);
-  readDouble(m, "terminal_scale", s.terminal_scale);
-  readDouble(m, "terminal_rate_weight", s.terminal_rate_weight);
-  readDouble(m, "arrival_weight", s.arrival_weight);
-  readDouble(m, "tilt_max", s.tilt_max);
-  readDouble(m, "speed_max", s.speed_max);
-  readDouble(m, "swing_max", s.swing_max);
-  readDouble(m, "thrust_min_ratio", s.thrust_min_ratio);
-  readDouble(m, "thrust_max_ratio", s.thrust_max_ratio);
-  readDouble(m, "slack_linear", s.slack_linear);
-  readDouble(m, "slack_quadratic", s.slack_quadratic);
-  readDouble(m, "retime_accel", s.retime_accel);
-  readDouble(m, "retime_settle", s.retime_settle);
-  readDouble(m, "vz_nominal", s.vz_nominal);
-  readDouble(m, "yaw_rate_max", s.yaw_rate_max);
-  readInt(m, "max_waypoints", s.max_waypoints);
-  readInt(m, "max_iterations", s.solver.max_iterations);
+  m.read("terminal_scale", s.terminal_scale);
+  m.read("terminal_rate_weight", s.terminal_rate_weight);
+  m.read("arrival_weight", s.arrival_weight);
+  m.read("tilt_max", s.tilt_max);
+  m.read("speed_max", s.speed_max);
+  m.read("swing_max", s.swing_max);
+  m.read("thrust_min_ratio", s.thrust_min_ratio);
+  m.read("thrust_max_ratio", s.thrust_max_ratio);
+  m.read("slack_linear", s.slack_linear);
+  m.read("slack_quadratic", s.slack_quadratic);
+  m.read("retime_accel", s.retime_accel);
+  m.read("retime_settle", s.retime_settle);
+  m.read("vz_nominal", s.vz_nominal);
+  m.read("yaw_rate_max", s.yaw_rate_max);
+  m.read("max_waypoints", s.max_waypoints);
+  m.read("max_iterations", s.solver.max_iterations);
   if (m.has("discretization")) {
     const auto d = m.get<std::string>("discretization");
     if (d == "zoh") s.discretization = model::Discretization::ZeroOrderHold;
@@ -162,8 +158,8 @@ control::PlannerSettings readPlannerSettings(const YamlMap& m, const control::Pl
     else if (mode == "synchronous") s.mode = control::PlannerMode::Synchronous;
     else m.fail("mode", "expected 'threaded' or 'synchronous', got '" + mode + "'");
   }
-  readDouble(m, "replan_period", s.replan_period);
-  readDouble(m, "latency", s.latency);
+  m.read("replan_period", s.replan_period);
+  m.read("latency", s.latency);
   if (const std::string e = control::validationError(s); !e.empty()) {
     auto [field, rest] = fieldAndRest(e, "PlannerSettings.");
     m.fail(field, "generator.planner." + field + " = " + rest);

@@ -62,6 +62,11 @@ class YamlMap {
   /// Optional value: `fallback` when the key is absent (present but wrong type is still an error).
   template <class T>
   T get(std::string_view key, const T& fallback) const;
+  /// Optional value into `out`, which keeps its value (the default) when the key is absent.
+  template <class T>
+  void read(std::string_view key, T& out) const {
+    out = get<T>(key, out);
+  }
 
   /// Required nested mapping.
   YamlMap map(std::string_view key) const;
