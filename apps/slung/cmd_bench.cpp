@@ -1,10 +1,10 @@
-// `slung bench qp [FILE.json] [--runs R] [--receding STEPS] [--horizon N] [--no-decompose]`:
-// times the OCP-QP
-// solver on a problem in the reference JSON format (default: the shipped N = 100 UAV + payload
+// `slung bench qp [FILE.json] [--runs R] [--receding STEPS] [--horizon N] [--no-decompose]
+// [--mu0 M] [--tol T] [--tol-stat T] [--warm-start-min M]`: times the OCP-QP solver on a problem in the reference JSON format (default: the shipped N = 100 UAV + payload
 // MPC problem) and prints one JSON line. Cold solves: median/min/max over R runs. --receding:
 // a closed loop on the nominal model (apply u_0, shift, warm start) with per-step median/max.
 // --horizon N rebuilds the problem for horizon N with T = 2.5·2π·sqrt(l/g)/N (exact ZOH).
-// --no-decompose solves the coupled problem (OcpQpSettings::decompose = false).
+// --no-decompose solves the coupled problem (OcpQpSettings::decompose = false). The other
+// options override the OcpQpSettings field of the same name (--tol: all four tolerances).
 #include "command.hpp"
 
 #include "../../bench/qp_problem_json.hpp"
@@ -27,6 +27,9 @@ struct Options {
   int receding = 0;
   int horizon = 0;
   double mu0 = slung::qp::OcpQpSettings{}.mu0;
+  double tol = 0.0;       // 0: the defaults
+  double tol_stat = 0.0;  // 0: the default (or --tol)
+  double warm_start_min = slung::qp::OcpQpSettings{}.warm_start_min;
   bool no_decompose = false;
 };
 
@@ -59,6 +62,10 @@ int runQp(const Options& o) {
   OcpQpSettings set;
   set.mu0 = o.mu0;
   set.decompose = !o.no_decompose;
+  set.warm_start_min = o.warm_start_min;
+  if (o.tol > 0) set.tol_stat = set.tol_eq = set.tol_ineq = set.tol_comp = o.tol;
+  if (o.tol_stat > 0) set.tol_stat = o.tol_stat;
+  if (const InputCheck c = checkSettings(set); !c.ok()) throw std::runtime_error(c.message);
   OcpQpSolver solver(qp0.dims, set);
   OcpQpSolution sol(qp0.dims);
   solver.prepare(qp0);  // setup: find the independent sub-problems, size their workspaces
@@ -80,6 +87,8 @@ int runQp(const Options& o) {
                         {"nu", qp0.dims.nu},
                         {"runs", o.runs},
                         {"mu0", o.mu0},
+                        {"tol_stat", set.tol_stat},
+                        {"tol_eq", set.tol_eq},
                         {"median_us", cold.median},
                         {"min_us", cold.min},
                         {"max_us", cold.max},
@@ -127,6 +136,13 @@ const bool registered = slung::app::registerCommand(
                       "rebuild for this horizon, T = 2.5*2*pi*sqrt(l/g)/N (0: the file's N)")
            ->check(CLI::Range(0, 100000));
        qp->add_option("--mu0", o->mu0, "initial barrier of the cold start")->check(CLI::PositiveNumber);
+       qp->add_option("--tol", o->tol, "all four termination tolerances")
+           ->check(CLI::PositiveNumber);
+       qp->add_option("--tol-stat", o->tol_stat, "stationarity tolerance")
+           ->check(CLI::PositiveNumber);
+       qp->add_option("--warm-start-min", o->warm_start_min,
+                      "floor of the warm-started slacks and multipliers")
+           ->check(CLI::PositiveNumber);
        qp->add_flag("--no-decompose", o->no_decompose,
                     "solve the coupled problem, not its independent sub-problems");
        return [o, qp] { return qp->parsed() ? runQp(*o) : 1; };

@@ -605,6 +605,24 @@ double Core<NX, NU>::maxStep() const {
   return a;
 }
 
+template <int NX, int NU>
+void Core<NX, NU>::move(double a) {
+  for (int k = 0; k < N_; ++k) {
+    u_[k] += a * du_[k];
+    x_[k + 1] += a * dx_[k + 1];
+    pi_[k] += a * dpi_[k];
+  }
+  const Eigen::Index nr = nrows_, ns = nsoft_;
+  lam_l_.head(nr) += a * dlam_l_.head(nr);
+  lam_u_.head(nr) += a * dlam_u_.head(nr);
+  t_l_.head(nr) += a * dt_l_.head(nr);
+  t_u_.head(nr) += a * dt_u_.head(nr);
+  s_l_.head(ns) += a * ds_l_.head(ns);
+  s_u_.head(ns) += a * ds_u_.head(ns);
+  lam_sl_.head(ns) += a * dlam_sl_.head(ns);
+  lam_su_.head(ns) += a * dlam_su_.head(ns);
+}
+
 // ---- infeasibility --------------------------------------------------------------------------
 
 template <int NX, int NU>
@@ -709,6 +727,8 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
 
   SolveStatus status = SolveStatus::max_iterations;
   bool factorized = false;
+  bool adaptive_tau = true;
+  double overshoot = 0.0;  // step length the last step took beyond τ_min's
   for (int it = 0;; ++it) {
     residuals(qp);
     // Complementarity is tested on its mean (the barrier parameter mu, as HPIPM's res_mu): one
@@ -734,6 +754,15 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
     // Near convergence W = lam/t spans many decades and round-off can make a reduced input
     // Hessian lose definiteness: retry once with a stronger regularisation before giving up.
     if (!factorize(qp, set.reg) && !factorize(qp, std::max(1e-8, 1e3 * set.reg))) {
+      if (overshoot > 0.0) {
+        // The last step went past the fixed fraction to the boundary (τ > τ_min): its W = lam/t
+        // may be what broke the factorisation. Step back to τ_min along the same direction
+        // (still in dx_, du_, ...) and keep τ_min from here on.
+        move(-overshoot);
+        overshoot = 0.0;
+        adaptive_tau = false;
+        continue;
+      }
       status = SolveStatus::step_failure;
       break;
     }
@@ -746,6 +775,7 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
     rcsu_.head(ns) = lam_su_.head(ns).cwiseProduct(s_u_.head(ns));
     step(qp);
     double alpha = std::min(1.0, maxStep());
+    double alpha_min_tau = alpha;  // the step length τ_min would give
     if (npairs_ > 0) {
       // Mehrotra's centring σ = (mu_aff / mu)³ and second-order correction Δlam_aff∘Δt_aff.
       double muaff = 0.0;
@@ -757,7 +787,11 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
                  (lam_su_[i] + alpha * dlam_su_[i]) * (s_u_[i] + alpha * ds_u_[i]);
       muaff /= npairs_;
       const double ratio = mu_avg_ > 0 ? std::clamp(muaff / mu_avg_, 0.0, 1.0) : 0.0;
-      const double smu = ratio * ratio * ratio * mu_avg_;
+      // Centre no lower than tol_comp / 10: driving mu further buys nothing, and the W = lam/t
+      // of 1e16 and more that it brings amplify round-off into the stationarity residual until
+      // it stalls above tol_stat or the factorisation fails (at tol_comp = 1e-13, 6 of 300
+      // random problems ended in step_failure without this floor, none with it).
+      const double smu = std::max(ratio * ratio * ratio * mu_avg_, 0.1 * set.tol_comp);
       for (int i = 0; i < nrows_; ++i) {
         rcl_[i] = ml_[i] * (rcl_[i] + dlam_l_[i] * dt_l_[i] - smu);
         rcu_[i] = mu_[i] * (rcu_[i] + dlam_u_[i] * dt_u_[i] - smu);
@@ -767,7 +801,16 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
         rcsu_[i] += dlam_su_[i] * ds_u_[i] - smu;
       }
       step(qp);
-      alpha = std::min(1.0, set.fraction_to_boundary * maxStep());
+      // Fraction to the boundary τ = max(τ_min, 1 − mu), as IPOPT's (Wächter & Biegler 2006,
+      // eq. 8): a fixed 0.995 caps every residual's reduction at 200× per iteration once the
+      // full step reaches the boundary of the active rows (t → 0), which it does near the
+      // optimum. Capped below 1 so the blocking slack stays positive.
+      const double amax = maxStep();
+      const double tau = adaptive_tau
+                             ? std::clamp(1.0 - mu_avg_, set.fraction_to_boundary, 1.0 - 1e-10)
+                             : set.fraction_to_boundary;
+      alpha = std::min(1.0, tau * amax);
+      alpha_min_tau = std::min(1.0, set.fraction_to_boundary * amax);
     }
     if (!(alpha >= set.min_step)) {
       status = SolveStatus::step_failure;
@@ -784,19 +827,8 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
       status = SolveStatus::step_failure;
       break;
     }
-    for (int k = 0; k < N_; ++k) {
-      u_[k] += alpha * du_[k];
-      x_[k + 1] += alpha * dx_[k + 1];
-      pi_[k] += alpha * dpi_[k];
-    }
-    lam_l_.head(nr) += alpha * dlam_l_.head(nr);
-    lam_u_.head(nr) += alpha * dlam_u_.head(nr);
-    t_l_.head(nr) += alpha * dt_l_.head(nr);
-    t_u_.head(nr) += alpha * dt_u_.head(nr);
-    s_l_.head(ns) += alpha * ds_l_.head(ns);
-    s_u_.head(ns) += alpha * ds_u_.head(ns);
-    lam_sl_.head(ns) += alpha * dlam_sl_.head(ns);
-    lam_su_.head(ns) += alpha * dlam_su_.head(ns);
+    move(alpha);
+    overshoot = alpha - alpha_min_tau;
     ++info.iterations;
   }
   if (!factorized) {

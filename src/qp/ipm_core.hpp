@@ -64,6 +64,8 @@ class Core final : public CoreBase {
   /// Newton step for the complementarity right-hand sides rcl_, rcu_, rcsl_, rcsu_.
   void step(const OcpQp& qp);
   double maxStep() const;
+  /// Moves the iterate by a times the step in dx_, du_, dpi_, dlam_*, dt_*, ds_*.
+  void move(double a);
   bool infeasibilityCertificate(const OcpQp& qp);
   void writeSolution(OcpQpSolution& sol) const;
   double objectiveValue(const OcpQp& qp) const;

@@ -49,7 +49,12 @@ struct OcpQpSettings {
   /// Warm start: multipliers and slacks closer than this to 0 are pushed to it; > 0. On the
   /// reference receding-horizon loop 1e-5 takes 3.5 iterations per step, 1e-4 4.2.
   double warm_start_min = 1e-5;
-  double fraction_to_boundary = 0.995;  ///< step stays this fraction inside t, lam > 0; (0, 1)
+  /// Smallest fraction of the way to the boundary of t, lam > 0 a step takes; (0, 1). The
+  /// fraction used is max(this, 1 − mu) (IPOPT's rule), so the last iterations are not held to
+  /// a 200× reduction each: on the reference problem cold 12 → 11 iterations, the receding
+  /// loop 3.48 → 2.24 per step. Should the larger fraction break the next factorisation, the
+  /// solve steps back to this one and keeps it.
+  double fraction_to_boundary = 0.995;
   double min_step = 1e-10;     ///< step length below this → step_failure; (0, 1)
   double reg = 1e-12;          ///< added to the reduced input Hessians' diagonal; ≥ 0
   /// Wall-time limit per solve [s]; the solve stops after the iteration that crosses it.
