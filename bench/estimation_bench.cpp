@@ -1,6 +1,7 @@
 // Swing estimator timings: one predict + attitude update (the 100 Hz tick), the same with a
 // position fix (the 10 Hz tick), and predict alone with a new step every call (no reuse of the
-// discretisation: jittered ticks) vs a repeated step. Google Benchmark prints per-call time;
+// discretisation: jittered ticks) vs a repeated step; the 100 Hz ticks with and without the kick
+// detector (kicks:1 / kicks:0). Google Benchmark prints per-call time;
 // --benchmark_repetitions=N gives median/min/max over N runs.
 #include "slung/estimation/swing_estimator.hpp"
 #include "slung/model/helpers.hpp"
@@ -11,15 +12,17 @@ namespace {
 
 using namespace slung;
 
-estimation::SwingEstimator readyFilter() {
-  estimation::SwingEstimator kf{model::VehicleParams{}};
+estimation::SwingEstimator readyFilter(bool detect_kicks = true) {
+  estimation::EstimatorSettings settings;
+  settings.detect_kicks = detect_kicks;
+  estimation::SwingEstimator kf{model::VehicleParams{}, settings};
   kf.updatePosition(0.0, Eigen::Vector3d(0, 0, 1));
   kf.updateAttitude(0.0, 0.0, 0.0, 0.0);
   return kf;
 }
 
 void BM_PredictAttitudeUpdate(benchmark::State& state) {
-  auto kf = readyFilter();
+  auto kf = readyFilter(state.range(0) != 0);
   const model::Input u = model::hoverInput(kf.params());
   double t = 0.0;
   for (auto _ : state) {
@@ -29,7 +32,7 @@ void BM_PredictAttitudeUpdate(benchmark::State& state) {
     benchmark::DoNotOptimize(kf.augmentedState().data());
   }
 }
-BENCHMARK(BM_PredictAttitudeUpdate);
+BENCHMARK(BM_PredictAttitudeUpdate)->ArgName("kicks")->Arg(1)->Arg(0);
 
 void BM_PredictAttitudePositionUpdate(benchmark::State& state) {
   auto kf = readyFilter();
@@ -47,7 +50,7 @@ BENCHMARK(BM_PredictAttitudePositionUpdate);
 
 // The tick of a vehicle with an accelerometer: attitude and specific force every tick.
 void BM_PredictAttitudeSpecificForceUpdate(benchmark::State& state) {
-  auto kf = readyFilter();
+  auto kf = readyFilter(state.range(0) != 0);
   const model::Input u = model::hoverInput(kf.params());
   double t = 0.0;
   for (auto _ : state) {
@@ -58,7 +61,7 @@ void BM_PredictAttitudeSpecificForceUpdate(benchmark::State& state) {
     benchmark::DoNotOptimize(kf.augmentedState().data());
   }
 }
-BENCHMARK(BM_PredictAttitudeSpecificForceUpdate);
+BENCHMARK(BM_PredictAttitudeSpecificForceUpdate)->ArgName("kicks")->Arg(1)->Arg(0);
 
 void BM_PredictNewStepEveryCall(benchmark::State& state) {
   auto kf = readyFilter();

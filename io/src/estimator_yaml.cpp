@@ -27,7 +27,8 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
   e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "specific_force_start_delay", "specific_force_max_tilt", "position_latency", "estimate_force",
                "force_std", "estimate_attitude_bias", "attitude_bias_std", "initial_std", "max_gap",
                "dt_reuse_tolerance", "discretization", "detect_kicks", "kick_threshold", "kick_window",
-               "kick_swing_rate_std", "kick_holdoff", "kick_max_tilt", "kick_max_speed"});
+               "kick_confirm", "kick_holdoff", "kick_max_tilt", "kick_max_speed", "hover_speed",
+               "hover_velocity_scale", "hover_force_scale", "hover_position_scale"});
   estimation::EstimatorSettings s = base;
   readVector(e, "process_std", s.process_std);
   readVector(e, "position_std", s.position_std);
@@ -54,7 +55,11 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
   s.detect_kicks = e.get<bool>("detect_kicks", s.detect_kicks);
   e.read("kick_threshold", s.kick_threshold);
   e.read("kick_window", s.kick_window);
-  e.read("kick_swing_rate_std", s.kick_swing_rate_std);
+  e.read("hover_speed", s.hover_speed);
+  e.read("hover_velocity_scale", s.hover_velocity_scale);
+  e.read("hover_force_scale", s.hover_force_scale);
+  e.read("hover_position_scale", s.hover_position_scale);
+  e.read("kick_confirm", s.kick_confirm);
   e.read("kick_holdoff", s.kick_holdoff);
   e.read("kick_max_tilt", s.kick_max_tilt);
   e.read("kick_max_speed", s.kick_max_speed);

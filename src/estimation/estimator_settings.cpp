@@ -47,10 +47,16 @@ std::vector<SettingsError> validate(const EstimatorSettings& s) {
   check(e, "initial_force_std", s.initial_force_std, s.initial_force_std > 0, "> 0", "N");
   check(e, "initial_attitude_bias_std", s.initial_attitude_bias_std,
         s.initial_attitude_bias_std > 0, "> 0", "rad");
+  check(e, "hover_speed", s.hover_speed, s.hover_speed > 0, "> 0", "m/s");
+  check(e, "hover_velocity_scale", s.hover_velocity_scale,
+        s.hover_velocity_scale > 0 && s.hover_velocity_scale <= 1, "> 0 and <= 1", "");
+  check(e, "hover_force_scale", s.hover_force_scale, s.hover_force_scale > 0 && s.hover_force_scale <= 1,
+        "> 0 and <= 1", "");
+  check(e, "hover_position_scale", s.hover_position_scale, s.hover_position_scale >= 1, ">= 1", "");
   check(e, "max_gap", s.max_gap, s.max_gap > 0, "> 0", "s");
-  check(e, "kick_threshold", s.kick_threshold, s.kick_threshold > 1, "> 1", "");
+  check(e, "kick_threshold", s.kick_threshold, s.kick_threshold > 0, "> 0", "");
   check(e, "kick_window", s.kick_window, s.kick_window > 0, "> 0", "s");
-  check(e, "kick_swing_rate_std", s.kick_swing_rate_std, s.kick_swing_rate_std > 0, "> 0", "rad/s");
+  check(e, "kick_confirm", s.kick_confirm, s.kick_confirm >= 0, ">= 0", "s");
   check(e, "kick_holdoff", s.kick_holdoff, s.kick_holdoff >= 0, ">= 0", "s");
   check(e, "kick_max_tilt", s.kick_max_tilt, s.kick_max_tilt > 0, "> 0", "rad");
   check(e, "kick_max_speed", s.kick_max_speed, s.kick_max_speed > 0, "> 0", "m/s");

@@ -8,6 +8,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -62,6 +63,14 @@ SwingEstimator::SwingEstimator(const model::VehicleParams& params, const Estimat
   if (settings.estimate_attitude_bias)
     Qc_.diagonal().segment<2>(iz::B_THETA) = settings.attitude_bias_std.cwiseAbs2();
 
+  Qc_hover_ = Qc_;
+  const double v2 = settings.hover_velocity_scale * settings.hover_velocity_scale;
+  const double f2 = settings.hover_force_scale * settings.hover_force_scale;
+  Qc_hover_(ix::VX, ix::VX) *= v2;
+  Qc_hover_(ix::VY, ix::VY) *= v2;
+  Qc_hover_(iz::FX, iz::FX) *= f2;
+  Qc_hover_(iz::FY, iz::FY) *= f2;
+
   Eigen::Matrix<double, kNumStates, 1> p0 = Eigen::Matrix<double, kNumStates, 1>::Zero();
   p0.segment<3>(ix::X).setConstant(settings.initial_position_std);
   p0.segment<2>(ix::PHI_L).setConstant(settings.initial_swing_std);
@@ -94,7 +103,16 @@ SwingEstimator::SwingEstimator(const model::VehicleParams& params, const Estimat
   r_specific_force_ = settings.specific_force_std.cwiseAbs2() +
                       (params.gravity * settings.attitude_std).cwiseAbs2();
   r_position_ = settings.position_std.cwiseAbs2();
+  r_position_hover_ = r_position_;
+  r_position_hover_.head<2>() *= settings.hover_position_scale * settings.hover_position_scale;
   r_attitude_ = settings.attitude_std.cwiseAbs2();
+  // A knock on the payload changes its velocity across the cable, i.e. the swing rates; the UAV's
+  // velocity is untouched at the instant (the cable passes no impulse across itself).
+  JumpDetector<kNumStates, 2, kKickHypotheses>::Directions E =
+      JumpDetector<kNumStates, 2, kKickHypotheses>::Directions::Zero();
+  E(ix::DPHI_L, 0) = 1.0;
+  E(ix::DTHETA_L, 1) = 1.0;
+  kicks_ = JumpDetector<kNumStates, 2, kKickHypotheses>(E);
   reset();
 }
 
@@ -104,38 +122,48 @@ void SwingEstimator::reset() noexcept {
   u_ = model::hoverInput(params_);
   t_ = std::numeric_limits<double>::quiet_NaN();
   t_position_ = t_attitude_ = t_specific_force_ = t_;
+  t_specific_force_fused_ = -1e300;
   yaw_ = 0.0;
   has_time_ = has_step_ = false;
   position_init_ = attitude_init_ = false;
   position_seen_ = attitude_seen_ = specific_force_seen_ = false;
   ready_seen_ = false;
   counters_ = {};
-  kick_specific_force_ = KickWatch{};
+  kicks_.clear();
+  kick_seen_ = -1.0;
   kick_last_ = -1e300;
 }
 
-void SwingEstimator::watchForKick(KickWatch& w, double t, const Eigen::Vector2d& e) noexcept {
-  if (!settings_.detect_kicks || !e.allFinite()) return;
-  // Weight of this sample for an average over kick_window of time (any sample rate).
-  const double a = w.started ? 1.0 - std::exp(-std::max(0.0, t - w.t) / settings_.kick_window) : 1.0;
-  // The start is like a kick: the covariance is still large, so wait kick_holdoff before the
-  // first one (the start-up innovations are one-signed while the estimate settles).
-  if (!w.started) kick_last_ = t;
-  w.started = true;
-  w.t = t;
-  w.mean += a * (e - w.mean);
-  w.var = (1.0 - a) * (1.0 - a) * w.var + a * a;  // variance of the average under no kick
-  const double limit = settings_.kick_threshold * std::sqrt(w.var);
-  if (w.mean.cwiseAbs().maxCoeff() <= limit || t - kick_last_ < settings_.kick_holdoff) return;
+void SwingEstimator::markReady() noexcept {
+  if (ready_seen_ || !ready()) return;
+  ready_seen_ = true;
+  t_ready_ = t_;
+  kick_last_ = t_;
+}
+
+void SwingEstimator::checkForKick() noexcept {
+  if (!settings_.detect_kicks || !ready_seen_) return;
   const bool near_hover =
       std::max(std::abs(z_(ix::THETA)), std::abs(z_(ix::PHI))) < settings_.kick_max_tilt &&
       std::hypot(z_(ix::VX), z_(ix::VY)) < settings_.kick_max_speed;
-  if (!near_hover) return;
-  const double v = settings_.kick_swing_rate_std * settings_.kick_swing_rate_std;
-  P_(ix::DPHI_L, ix::DPHI_L) += v;
-  P_(ix::DTHETA_L, ix::DTHETA_L) += v;
-  kick_last_ = t;
-  w.mean.setZero();
+  if (!near_hover) {
+    kicks_.clear();  // the hover model's own error in a manoeuvre would read as a jump
+    return;
+  }
+  if (t_ - kick_last_ < settings_.kick_holdoff) return;
+  int i = -1;
+  const double l = kicks_.best(&i);
+  if (i < 0 || l < settings_.kick_threshold) {
+    kick_seen_ = -1.0;
+    return;
+  }
+  // Give the fit kick_confirm to settle: at the first crossing the onset is still uncertain, and
+  // a jump fitted from the wrong onset is too small (measured: half the true one).
+  if (kick_seen_ < 0.0) kick_seen_ = t_;
+  if (t_ - kick_seen_ < settings_.kick_confirm) return;
+  kick_seen_ = -1.0;
+  kicks_.apply(i, z_, P_);
+  kick_last_ = t_;
   ++counters_.kicks_detected;
 }
 
@@ -157,11 +185,23 @@ void SwingEstimator::discretiseFor(double dt) noexcept {
   discretizer_.discretize(dt, step_);
   // Q_d = ∫₀ᵀ (I + Aτ) Q_c (I + Aτ)ᵀ dτ = Q_c T + (A Q_c + Q_c Aᵀ) T²/2 + A Q_c Aᵀ T³/3:
   // an integral of PSD terms, so PSD for any T; its error is O(T⁴‖A‖²).
-  tmp_.noalias() = A_ * Qc_;
-  Qd_ = Qc_ * dt;
-  Qd_ += (tmp_ + tmp_.transpose()) * (0.5 * dt * dt);
-  Qd_.noalias() += (tmp_ * A_.transpose()) * (dt * dt * dt / 3.0);
+  const auto integrate = [&](const Covariance& Qc, Covariance& Qd) {
+    tmp_.noalias() = A_ * Qc;
+    Qd = Qc * dt;
+    Qd += (tmp_ + tmp_.transpose()) * (0.5 * dt * dt);
+    Qd.noalias() += (tmp_ * A_.transpose()) * (dt * dt * dt / 3.0);
+  };
+  integrate(Qc_, Qd_);
+  integrate(Qc_hover_, Qd_hover_);
   has_step_ = true;
+}
+
+double SwingEstimator::flightBlend() const noexcept {
+  // Without the accelerometer the position fixes carry the swing alone: trusting them less there
+  // slowed the convergence after a knock from about 2 to over 5 T_l (measured).
+  if (!(t_ - t_specific_force_fused_ <= 0.1)) return 1.0;
+  const double v = std::hypot(z_(ix::VX), z_(ix::VY)), v0 = settings_.hover_speed;
+  return std::clamp((v - v0) / v0, 0.0, 1.0);
 }
 
 void SwingEstimator::resetSwingAndVelocity() noexcept {
@@ -184,6 +224,7 @@ EstimatorStatus SwingEstimator::advance(double t) noexcept {
   t_ = t;
   if (dt > settings_.max_gap) {
     resetSwingAndVelocity();
+    kicks_.clear();
     return EstimatorStatus::GapReset;
   }
   discretiseFor(dt);
@@ -191,14 +232,26 @@ EstimatorStatus SwingEstimator::advance(double t) noexcept {
   z_.noalias() = step_.A * tmp_.col(0);
   z_.noalias() += step_.B * u_;
   z_ += step_.c;
+  const double blend = flightBlend();  // at the predicted speed
   tmp_.noalias() = step_.A * P_;
   P_.noalias() = tmp_ * step_.A.transpose();
-  P_ += Qd_;
+  // Q_d is linear in Q_c, so blending the two discretised noises blends the tunings exactly.
+  if (blend >= 1.0) {
+    P_ += Qd_;
+  } else {
+    P_ += Qd_hover_;
+    if (blend > 0.0) P_ += blend * (Qd_ - Qd_hover_);
+  }
   P_ = 0.5 * (P_ + P_.transpose()).eval();
   if (!covarianceHealthy()) {
     P_ = P0_;
     if (!z_.allFinite()) z_.setZero();
+    kicks_.clear();
     return EstimatorStatus::CovarianceReset;
+  }
+  if (settings_.detect_kicks && ready_seen_) {
+    kicks_.propagate(step_.A);
+    kicks_.open(t_, settings_.kick_window / kKickHypotheses);
   }
   return EstimatorStatus::Ok;
 }
@@ -213,16 +266,15 @@ bool SwingEstimator::covarianceHealthy() const noexcept {
 template <int M>
 bool SwingEstimator::fuse(const Eigen::Matrix<double, M, 1>& innovation,
                           const Eigen::Matrix<double, M, kNumStates>& H,
-                          const Eigen::Matrix<double, M, 1>& r_diag,
-                          Eigen::Matrix<double, M, 1>* normalised) noexcept {
+                          const Eigen::Matrix<double, M, 1>& r_diag) noexcept {
   const Eigen::Matrix<double, kNumStates, M> PHt = P_ * H.transpose();
   Eigen::Matrix<double, M, M> S = H * PHt;
   S.diagonal() += r_diag;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   if (llt.info() != Eigen::Success) return false;
-  if (normalised != nullptr) *normalised = innovation.cwiseQuotient(S.diagonal().cwiseSqrt());
   // K = P Hᵀ S⁻¹ (S symmetric): solve S Kᵀ = H P.
   const Eigen::Matrix<double, kNumStates, M> K = llt.solve(PHt.transpose()).transpose();
+  if (settings_.detect_kicks && ready_seen_) kicks_.observe<M>(innovation, H, K, llt);
   z_.noalias() += K * innovation;
   // Joseph form P = (I − K H) P (I − K H)ᵀ + K R Kᵀ: stays PSD even with rounding in K.
   ikh_.setIdentity();
@@ -231,6 +283,7 @@ bool SwingEstimator::fuse(const Eigen::Matrix<double, M, 1>& innovation,
   P_.noalias() = tmp_ * ikh_.transpose();
   P_.noalias() += K * r_diag.asDiagonal() * K.transpose();
   P_ = 0.5 * (P_ + P_.transpose()).eval();
+  checkForKick();
   return true;
 }
 
@@ -262,12 +315,17 @@ EstimatorStatus SwingEstimator::updatePosition(double t, const Eigen::Vector3d& 
     P_.middleCols<3>(ix::X).setZero();
     P_.diagonal().segment<3>(ix::X) = r_position_;
     position_init_ = true;
+    markReady();
     return count(s == EstimatorStatus::Ok ? EstimatorStatus::Initialised : s);
   }
   const Eigen::Vector3d innovation = p - Hp_ * z_;
-  if (!fuse<3>(innovation, Hp_, r_position_) || !covarianceHealthy()) {
+  const double blend = flightBlend();
+  const Eigen::Vector3d r =
+      blend >= 1.0 ? r_position_ : Eigen::Vector3d(r_position_hover_ + blend * (r_position_ - r_position_hover_));
+  if (!fuse<3>(innovation, Hp_, r) || !covarianceHealthy()) {
     P_ = P0_;
     if (!z_.allFinite()) z_.setZero();
+    kicks_.clear();
     return count(EstimatorStatus::CovarianceReset);
   }
   return count(s);
@@ -293,12 +351,14 @@ EstimatorStatus SwingEstimator::updateAttitude(double t, double roll, double pit
     P_(ix::THETA, ix::THETA) = r_attitude_(0);
     P_(ix::PHI, ix::PHI) = r_attitude_(1);
     attitude_init_ = true;
+    markReady();
     return count(s == EstimatorStatus::Ok ? EstimatorStatus::Initialised : s);
   }
   const Eigen::Vector2d innovation = y - Ha_ * z_;
   if (!fuse<2>(innovation, Ha_, r_attitude_) || !covarianceHealthy()) {
     P_ = P0_;
     if (!z_.allFinite()) z_.setZero();
+    kicks_.clear();
     return count(EstimatorStatus::CovarianceReset);
   }
   return count(s);
@@ -315,10 +375,6 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   specific_force_seen_ = true;
   t_specific_force_ = t;
   if (!ready()) return count(s);
-  if (!ready_seen_) {
-    ready_seen_ = true;
-    t_ready_ = t;
-  }
   if (t - t_ready_ < settings_.specific_force_start_delay ||
       std::max(std::abs(z_(ix::THETA)), std::abs(z_(ix::PHI))) > settings_.specific_force_max_tilt)
     return count(s);
@@ -336,13 +392,13 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   predicted(0) += thrust_ratio * Hf_(0, ix::THETA) * z_(ix::THETA);
   predicted(1) += thrust_ratio * Hf_(1, ix::PHI) * z_(ix::PHI);
   const Eigen::Vector2d innovation = y - predicted;
-  Eigen::Vector2d normalised;
-  if (!fuse<2>(innovation, Hf_, r_specific_force_, &normalised) || !covarianceHealthy()) {
+  if (!fuse<2>(innovation, Hf_, r_specific_force_) || !covarianceHealthy()) {
     P_ = P0_;
     if (!z_.allFinite()) z_.setZero();
+    kicks_.clear();
     return count(EstimatorStatus::CovarianceReset);
   }
-  watchForKick(kick_specific_force_, t, normalised);
+  t_specific_force_fused_ = t;
   return count(s);
 }
 

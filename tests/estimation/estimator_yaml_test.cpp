@@ -42,7 +42,11 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
       "  detect_kicks: false\n"
       "  kick_threshold: 5\n"
       "  kick_window: 0.3\n"
-      "  kick_swing_rate_std: 2\n"
+      "  kick_confirm: 0.2\n"
+      "  hover_speed: 0.7\n"
+      "  hover_velocity_scale: 0.5\n"
+      "  hover_force_scale: 0.6\n"
+      "  hover_position_scale: 2\n"
       "  kick_holdoff: 1\n"));
   EXPECT_DOUBLE_EQ(s.process_std(11), 12.0);
   EXPECT_DOUBLE_EQ(s.position_std(2), 0.3);
@@ -60,7 +64,11 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
   EXPECT_FALSE(s.detect_kicks);
   EXPECT_DOUBLE_EQ(s.kick_threshold, 5.0);
   EXPECT_DOUBLE_EQ(s.kick_window, 0.3);
-  EXPECT_DOUBLE_EQ(s.kick_swing_rate_std, 2.0);
+  EXPECT_DOUBLE_EQ(s.kick_confirm, 0.2);
+  EXPECT_DOUBLE_EQ(s.hover_speed, 0.7);
+  EXPECT_DOUBLE_EQ(s.hover_velocity_scale, 0.5);
+  EXPECT_DOUBLE_EQ(s.hover_force_scale, 0.6);
+  EXPECT_DOUBLE_EQ(s.hover_position_scale, 2.0);
   EXPECT_DOUBLE_EQ(s.kick_holdoff, 1.0);
 }
 
@@ -93,10 +101,10 @@ TEST(EstimatorYaml, ErrorsNameFileLineAndKey) {
     EXPECT_THAT(e.what(), HasSubstr("estimator.initial_std.swing: initial_swing_std = 0 is out of range"));
   }
   try {
-    io::readEstimatorSettings(section("estimator:\n  kick_threshold: 0.5\n"));
+    io::readEstimatorSettings(section("estimator:\n  kick_threshold: -0.5\n"));
     FAIL();
   } catch (const io::YamlError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("test.yaml:2: estimator.kick_threshold: kick_threshold = 0.5 is out of range: must be > 1"));
+    EXPECT_THAT(e.what(), HasSubstr("test.yaml:2: estimator.kick_threshold: kick_threshold = -0.5 is out of range: must be > 0"));
   }
   EXPECT_THROW(io::readEstimatorSettings(section("estimator:\n  gain: 1\n")), io::YamlError);
   EXPECT_THROW(io::readEstimatorSettings(section("estimator:\n  discretization: rk4\n")), io::YamlError);

@@ -31,6 +31,16 @@ TEST(Settings, EachBadFieldIsNamedWithValueAndRange) {
   EXPECT_EQ(errors[3].field, "max_gap");
 }
 
+TEST(Settings, HoverScalesAreRangeChecked) {
+  EstimatorSettings s;
+  s.hover_velocity_scale = 1.5;
+  s.hover_position_scale = 0.5;
+  const auto errors = validate(s);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_THAT(errors[0].message, HasSubstr("hover_velocity_scale = 1.5 is out of range: must be > 0 and <= 1"));
+  EXPECT_THAT(errors[1].message, HasSubstr("hover_position_scale = 0.5 is out of range: must be >= 1"));
+}
+
 TEST(Settings, DisabledDisturbanceNoiseIsNotChecked) {
   EstimatorSettings s;
   s.estimate_force = false;

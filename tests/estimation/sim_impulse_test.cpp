@@ -1,7 +1,8 @@
 // The filter beside the SE(3) baseline on the MuJoCo plant (thesis 6.2): after an impulse on the
 // payload at hover (scenarios/hover_impulse.yaml, 6.2.2) the estimate converges — with the
-// accelerometer within 1.5·T_l (the thesis's figure), without it slower; in steady wind the
-// force estimate recovers the drag, and an attitude offset is recovered as its equivalent force.
+// accelerometer within 1·T_l (the aim; the thesis took 1.5·T_l), without it slower; in
+// steady wind the force estimate recovers the drag, and an attitude offset is recovered as its
+// equivalent force.
 #include "slung/control/observed_controller.hpp"
 #include "slung/sim/controller_factory.hpp"
 #include "slung/sim/runner.hpp"
@@ -23,7 +24,7 @@ sim::ScenarioFile impulseScenario() {
   return f;
 }
 
-TEST(SimImpulse, WithTheAccelerometerTheEstimateConvergesWithinThesisTime) {
+TEST(SimImpulse, WithTheAccelerometerTheEstimateConvergesWithinOnePeriod) {
   const sim::ScenarioFile f = impulseScenario();
   auto c = sim::makeController(f.scenario.controller, sim::contextFor(f));
   const sim::Result r = sim::runScenario(f.scenario, *c);
@@ -31,13 +32,19 @@ TEST(SimImpulse, WithTheAccelerometerTheEstimateConvergesWithinThesisTime) {
   std::printf("hover_impulse + se3 + filter: est_err mean %.4f max %.4f rad, converged in %.2f T_l\n",
               *r.metrics.est_err_mean, *r.metrics.est_err_max, *r.metrics.est_converge_time);
   EXPECT_GT(r.metrics.swing_max, 0.2);  // the kick did swing the payload
-  EXPECT_LT(*r.metrics.est_converge_time, 1.5);
+  EXPECT_LT(*r.metrics.est_converge_time, 1.0);
   EXPECT_LT(*r.metrics.est_err_mean, 0.03);
-  double max_after_kick = 0.0;  // the run's max is the start-up transient, before the accelerometer
-  for (const auto& row : r.log)
-    if (row.t >= 3.0)
-      max_after_kick = std::max(max_after_kick, std::hypot(row.est_phi_l - row.phi_l, row.est_theta_l - row.theta_l));
-  EXPECT_LT(max_after_kick, 0.6 * r.metrics.swing_max);
+  // The kick at 3 s is found within about 0.2 s (the error peaks then: the swing grew unseen);
+  // from half a second after it the fitted jump holds the error low, with no overshoot.
+  double peak_after_kick = 0.0, max_from_half_second = 0.0;
+  for (const auto& row : r.log) {
+    const double e = std::hypot(row.est_phi_l - row.phi_l, row.est_theta_l - row.theta_l);
+    if (row.t >= 3.0) peak_after_kick = std::max(peak_after_kick, e);
+    if (row.t >= 3.5) max_from_half_second = std::max(max_from_half_second, e);
+  }
+  std::printf("error after the kick: peak %.3f rad, from 0.5 s on %.3f rad\n", peak_after_kick, max_from_half_second);
+  EXPECT_LT(peak_after_kick, 0.8 * r.metrics.swing_max);
+  EXPECT_LT(max_from_half_second, 0.25 * r.metrics.swing_max);
 }
 
 TEST(SimImpulse, WithoutTheAccelerometerItIsSlower) {

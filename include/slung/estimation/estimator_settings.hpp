@@ -24,6 +24,7 @@ struct EstimatorSettings {
   /// Velocities: unmodelled accelerations; swing rates: unmodelled load dynamics (the largest,
   /// as in the thesis); attitude: inner-loop mismatch.
   /// The swing rates' 0.05 is for smooth flight; knocks are left to the kick detector below.
+  /// Near hover the horizontal velocity noise is scaled down (hover_* below).
   model::State process_std = (model::State() << 1e-3, 1e-3, 1e-3, 1e-3, 1e-3,  //
                               0.03, 0.03, 0.1, 0.05, 0.05, 0.05, 0.05).finished();
 
@@ -59,6 +60,21 @@ struct EstimatorSettings {
   /// Random-walk intensity of that bias [rad/√s], > 0 when enabled.
   Eigen::Vector2d attitude_bias_std = Eigen::Vector2d::Constant(0.002);
 
+  /// Hover tuning (noise scheduling on the estimated horizontal speed v): the hover model's own
+  /// error grows with the departure from hover, so the noise above is for flight, and near hover
+  /// the horizontal velocity and force random walks are scaled by hover_velocity_scale and
+  /// hover_force_scale and the horizontal position noise by hover_position_scale: the velocity
+  /// the MPC feeds back is then smooth and the 10 Hz fixes' noise no longer keeps the payload
+  /// swinging. Fully at v ≤ hover_speed, not at all from 2·hover_speed, linear in between; only
+  /// while the accelerometer is fused (without it the fixes carry the swing alone).
+  /// Measured (README "MPC"): the swing left 2·T_l after a knock under the MPC went from 10 % to
+  /// 8 % of its peak (median of 10 seeds); with these values in flight instead, the figure-8
+  /// tracked its plan 2.5× worse. All scales 1: one tuning everywhere.
+  double hover_speed = 0.5;              ///< [m/s], > 0
+  double hover_velocity_scale = 1.0 / 3.0;  ///< (0, 1]
+  double hover_force_scale = 0.4;        ///< (0, 1]
+  double hover_position_scale = 3.0;     ///< ≥ 1
+
   /// Initial standard deviations (also used after a gap or a covariance reset), each > 0.
   double initial_position_std = 1.0;    ///< [m] (replaced by position_std at the first fix)
   double initial_swing_std = 0.3;       ///< φ_l, θ_l [rad]
@@ -70,16 +86,21 @@ struct EstimatorSettings {
 
   /// Kick detection (a knock on the payload, a gust on it): the swing's process noise is tuned
   /// for smooth flight, so a sudden change of the swing rate would take seconds to show in the
-  /// estimate. The accelerometer's normalised innovations ν_i/√S_ii are averaged per axis
-  /// (exponentially, time constant kick_window); when an average
-  /// leaves ±kick_threshold of its own no-kick standard deviation, the innovations have turned
-  /// one-signed: the swing-rate variance is raised by kick_swing_rate_std² so the next samples
-  /// re-fit the swing at once. Without an accelerometer it does nothing: 10 Hz position fixes
-  /// tell a kick from noise too late, and raising the variance on them overshoots (measured).
+  /// estimate. A GLR detector (jump_detector.hpp) fits "the swing rates jumped by ν at θ" to
+  /// every measurement's innovations (position, attitude, accelerometer) for onsets θ in the
+  /// last kick_window; once the best fit's log-likelihood ratio passes kick_threshold the
+  /// estimate is corrected by the fitted jump, with its uncertainty added to the covariance.
   bool detect_kicks = true;
-  double kick_threshold = 4.0;         ///< standard deviations of the average, > 1
-  double kick_window = 0.2;            ///< [s], > 0
-  double kick_swing_rate_std = 1.0;    ///< [rad/s], > 0
+  /// On l = bᵀC⁻¹b, χ²(2)-distributed without a kick, > 0 (25: false-alarm probability 4e-6 per
+  /// test; set on 60 s of sensor-noise hover without a false kick, see the tests).
+  double kick_threshold = 25.0;
+  /// Onsets considered [s] (12 hypotheses spread over it), > 0. With an accelerometer a kick
+  /// is found within about 0.2 s; from 10 Hz position fixes alone it takes about 1 s, and there
+  /// 1.2 converges faster (measured: README "State estimation").
+  double kick_window = 0.9;
+  /// After the fit first passes kick_threshold it is applied this much later [s], ≥ 0, if
+  /// still above: the onset is then better resolved (measured: 0.1 halved the worst case).
+  double kick_confirm = 0.1;
   double kick_holdoff = 0.5;           ///< [s] between two kicks, ≥ 0
   /// The detector watches only near hover (estimated tilt and horizontal speed below these),
   /// where the hover model predicts the acceleration well; in a manoeuvre its own linearisation

@@ -37,6 +37,7 @@
 // filter is not ready(); those first samples initialise their states directly.
 #include "slung/estimation/estimator_settings.hpp"
 #include "slung/estimation/estimator_status.hpp"
+#include "slung/estimation/jump_detector.hpp"
 #include "slung/model/discretization.hpp"
 #include "slung/model/state.hpp"
 #include "slung/model/vehicle_params.hpp"
@@ -69,7 +70,7 @@ class InvalidEstimatorSettings : public std::invalid_argument {
 struct EstimatorCounters {
   long ok = 0, initialised = 0, rejected_non_finite = 0, rejected_time_backwards = 0,
        repeated_timestamp = 0, gap_reset = 0, covariance_reset = 0;
-  long kicks_detected = 0;  ///< swing-rate variance raised by the kick detector
+  long kicks_detected = 0;  ///< swing-rate jumps detected and corrected (jump_detector.hpp)
 };
 
 class SwingEstimator {
@@ -148,29 +149,27 @@ class SwingEstimator {
     u_ = u;
     t_ = t;
     has_time_ = position_init_ = attitude_init_ = true;
+    markReady();
   }
 
  private:
   EstimatorStatus count(EstimatorStatus s) noexcept;
   EstimatorStatus advance(double t) noexcept;  // time update to t (t ≥ t_ checked by caller)
   void discretiseFor(double dt) noexcept;
+  /// 0 near hover, 1 in flight, linear in between (EstimatorSettings::hover_speed); 1 while no
+  /// accelerometer sample has been fused in the last 0.1 s (the hover tuning needs one).
+  double flightBlend() const noexcept;
   void resetSwingAndVelocity() noexcept;
-  /// Returns false when S is not positive definite; *normalised = ν_i/√S_ii when given.
+  /// Returns false when S is not positive definite.
   template <int M>
   bool fuse(const Eigen::Matrix<double, M, 1>& innovation,
             const Eigen::Matrix<double, M, kNumStates>& H,
-            const Eigen::Matrix<double, M, 1>& r_diag,
-            Eigen::Matrix<double, M, 1>* normalised = nullptr) noexcept;
-  /// Kick detector on the accelerometer (EstimatorSettings::detect_kicks): the exponential
-  /// average of its normalised innovations per axis. Without a kick each is zero-mean with variance
-  /// a/(2 − a) for a per-sample weight a; a kick makes them one-signed.
-  struct KickWatch {
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    double var = 0.0;  // variance of `mean` under no kick
-    double t = 0.0;
-    bool started = false;
-  };
-  void watchForKick(KickWatch& w, double t, const Eigen::Vector2d& normalised) noexcept;
+            const Eigen::Matrix<double, M, 1>& r_diag) noexcept;
+  /// First time ready(): the start is like a kick (large covariance, one-signed innovations).
+  void markReady() noexcept;
+  /// Kick detector (EstimatorSettings::detect_kicks): applies the most likely swing-rate jump
+  /// once its likelihood ratio passes kick_threshold, near hover and outside the hold-off.
+  void checkForKick() noexcept;
   bool covarianceHealthy() const noexcept;
 
   model::VehicleParams params_;
@@ -181,6 +180,8 @@ class SwingEstimator {
   Covariance A_ = Covariance::Zero();   // continuous augmented A
   Covariance Qc_ = Covariance::Zero();  // continuous process noise intensity
   Covariance Qd_ = Covariance::Zero();  // discrete process noise for step_.dt
+  Covariance Qc_hover_ = Covariance::Zero();  // the same near hover (hover_* scales)
+  Covariance Qd_hover_ = Covariance::Zero();
   Covariance P0_ = Covariance::Zero();  // initial covariance
   Covariance tmp_ = Covariance::Zero();
   Covariance ikh_ = Covariance::Zero();
@@ -192,6 +193,7 @@ class SwingEstimator {
   Eigen::Vector2d cf_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d r_specific_force_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d r_position_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d r_position_hover_ = Eigen::Vector3d::Zero();
   Eigen::Vector2d r_attitude_ = Eigen::Vector2d::Zero();
 
   AugState z_ = AugState::Zero();
@@ -201,10 +203,14 @@ class SwingEstimator {
   double t_position_ = 0.0;
   double t_attitude_ = 0.0;
   double t_specific_force_ = 0.0;
+  double t_specific_force_fused_ = -1e300;  // last accelerometer sample fused [s]
   double t_ready_ = 0.0;  // first time ready() held [s]
   bool ready_seen_ = false;
-  KickWatch kick_specific_force_;
-  double kick_last_ = -1e300;  // time of the last detected kick [s]
+  // A kick on the payload is a jump of the swing rates (φ̇_l, θ̇_l); 12 onsets in kick_window.
+  static constexpr int kKickHypotheses = 12;
+  JumpDetector<kNumStates, 2, kKickHypotheses> kicks_;
+  double kick_seen_ = -1.0;     // when the best fit first passed kick_threshold (−1: not now) [s]
+  double kick_last_ = -1e300;  // time of the last detected kick (or of the start) [s]
   double yaw_ = 0.0;
   bool has_time_ = false;
   bool has_step_ = false;
