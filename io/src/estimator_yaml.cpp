@@ -28,7 +28,7 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
                "force_std", "estimate_attitude_bias", "attitude_bias_std", "initial_std", "max_gap",
                "dt_reuse_tolerance", "discretization", "detect_kicks", "kick_threshold", "kick_window",
                "kick_confirm", "kick_holdoff", "kick_max_tilt", "kick_max_speed", "hover_speed",
-               "hover_velocity_scale", "hover_force_scale", "hover_position_scale"});
+               "hover_velocity_scale", "hover_position_scale"});
   estimation::EstimatorSettings s = base;
   readVector(e, "process_std", s.process_std);
   readVector(e, "position_std", s.position_std);
@@ -57,7 +57,6 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
   e.read("kick_window", s.kick_window);
   e.read("hover_speed", s.hover_speed);
   e.read("hover_velocity_scale", s.hover_velocity_scale);
-  e.read("hover_force_scale", s.hover_force_scale);
   e.read("hover_position_scale", s.hover_position_scale);
   e.read("kick_confirm", s.kick_confirm);
   e.read("kick_holdoff", s.kick_holdoff);

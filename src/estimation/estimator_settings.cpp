@@ -50,8 +50,6 @@ std::vector<SettingsError> validate(const EstimatorSettings& s) {
   check(e, "hover_speed", s.hover_speed, s.hover_speed > 0, "> 0", "m/s");
   check(e, "hover_velocity_scale", s.hover_velocity_scale,
         s.hover_velocity_scale > 0 && s.hover_velocity_scale <= 1, "> 0 and <= 1", "");
-  check(e, "hover_force_scale", s.hover_force_scale, s.hover_force_scale > 0 && s.hover_force_scale <= 1,
-        "> 0 and <= 1", "");
   check(e, "hover_position_scale", s.hover_position_scale, s.hover_position_scale >= 1, ">= 1", "");
   check(e, "max_gap", s.max_gap, s.max_gap > 0, "> 0", "s");
   check(e, "kick_threshold", s.kick_threshold, s.kick_threshold > 0, "> 0", "");

@@ -65,11 +65,8 @@ SwingEstimator::SwingEstimator(const model::VehicleParams& params, const Estimat
 
   Qc_hover_ = Qc_;
   const double v2 = settings.hover_velocity_scale * settings.hover_velocity_scale;
-  const double f2 = settings.hover_force_scale * settings.hover_force_scale;
   Qc_hover_(ix::VX, ix::VX) *= v2;
   Qc_hover_(ix::VY, ix::VY) *= v2;
-  Qc_hover_(iz::FX, iz::FX) *= f2;
-  Qc_hover_(iz::FY, iz::FY) *= f2;
 
   Eigen::Matrix<double, kNumStates, 1> p0 = Eigen::Matrix<double, kNumStates, 1>::Zero();
   p0.segment<3>(ix::X).setConstant(settings.initial_position_std);

@@ -45,7 +45,6 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
       "  kick_confirm: 0.2\n"
       "  hover_speed: 0.7\n"
       "  hover_velocity_scale: 0.5\n"
-      "  hover_force_scale: 0.6\n"
       "  hover_position_scale: 2\n"
       "  kick_holdoff: 1\n"));
   EXPECT_DOUBLE_EQ(s.process_std(11), 12.0);
@@ -67,7 +66,6 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
   EXPECT_DOUBLE_EQ(s.kick_confirm, 0.2);
   EXPECT_DOUBLE_EQ(s.hover_speed, 0.7);
   EXPECT_DOUBLE_EQ(s.hover_velocity_scale, 0.5);
-  EXPECT_DOUBLE_EQ(s.hover_force_scale, 0.6);
   EXPECT_DOUBLE_EQ(s.hover_position_scale, 2.0);
   EXPECT_DOUBLE_EQ(s.kick_holdoff, 1.0);
 }

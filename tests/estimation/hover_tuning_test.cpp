@@ -14,7 +14,7 @@ namespace ix = model::ix;
 estimation::EstimatorSettings tuning(bool hover_scales) {
   estimation::EstimatorSettings s;
   s.specific_force_start_delay = 0.0;
-  if (!hover_scales) s.hover_velocity_scale = s.hover_force_scale = s.hover_position_scale = 1.0;
+  if (!hover_scales) s.hover_velocity_scale = s.hover_position_scale = 1.0;
   return s;
 }
 

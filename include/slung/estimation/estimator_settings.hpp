@@ -61,19 +61,19 @@ struct EstimatorSettings {
   Eigen::Vector2d attitude_bias_std = Eigen::Vector2d::Constant(0.002);
 
   /// Hover tuning (noise scheduling on the estimated horizontal speed v): the hover model's own
-  /// error grows with the departure from hover, so the noise above is for flight, and near hover
-  /// the horizontal velocity and force random walks are scaled by hover_velocity_scale and
-  /// hover_force_scale and the horizontal position noise by hover_position_scale: the velocity
-  /// the MPC feeds back is then smooth and the 10 Hz fixes' noise no longer keeps the payload
-  /// swinging. Fully at v ≤ hover_speed, not at all from 2·hover_speed, linear in between; only
-  /// while the accelerometer is fused (without it the fixes carry the swing alone).
+  /// error grows with the departure from hover, so the noise above is for flight; near hover the
+  /// horizontal velocity random walk is scaled by hover_velocity_scale and the horizontal
+  /// position noise by hover_position_scale, so that the velocity the MPC feeds back is smooth
+  /// and the 10 Hz fixes' noise no longer keeps the payload swinging. Fully at v ≤ hover_speed,
+  /// not at all from 2·hover_speed, linear in between; only while the accelerometer is fused
+  /// (without it the fixes carry the swing alone). Both scales 1: one tuning everywhere.
   /// Measured (README "MPC"): the swing left 2·T_l after a knock under the MPC went from 10 % to
-  /// 8 % of its peak (median of 10 seeds); with these values in flight instead, the figure-8
-  /// tracked its plan 2.5× worse. All scales 1: one tuning everywhere.
-  double hover_speed = 0.5;              ///< [m/s], > 0
-  double hover_velocity_scale = 1.0 / 3.0;  ///< (0, 1]
-  double hover_force_scale = 0.4;        ///< (0, 1]
-  double hover_position_scale = 3.0;     ///< ≥ 1
+  /// 8 % of its peak (median of 10 seeds); the steady error in gusty wind from 2.7 to 3.7 cm
+  /// (scaling the force noise too cost 5.6 cm); in flight the same values doubled the figure-8's
+  /// error against its plan.
+  double hover_speed = 0.5;            ///< [m/s], > 0
+  double hover_velocity_scale = 0.5;   ///< (0, 1]
+  double hover_position_scale = 3.0;   ///< ≥ 1
 
   /// Initial standard deviations (also used after a gap or a covariance reset), each > 0.
   double initial_position_std = 1.0;    ///< [m] (replaced by position_std at the first fix)
