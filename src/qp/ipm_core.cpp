@@ -24,9 +24,10 @@ void sizeAll(std::vector<M>& v, std::size_t n, Eigen::Index rows, Eigen::Index c
 }
 
 // Largest α ∈ (0, amax] with v + α·dv ≥ 0 on the first n elements (∞ when no component decreases).
+// v + amax·dv < 0 (dv < 0) is the test, so only a component that tightens the bound divides.
 double boundaryStep(const Eigen::VectorXd& v, const Eigen::VectorXd& dv, int n, double amax) {
   for (int i = 0; i < n; ++i)
-    if (dv[i] < 0.0) amax = std::min(amax, -v[i] / dv[i]);
+    if (dv[i] < 0.0 && v[i] + amax * dv[i] < 0.0) amax = -v[i] / dv[i];
   return amax;
 }
 
@@ -184,10 +185,10 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
   sizeAll(x_, n1, nx_);
   sizeAll(pi_, n, nx_);
   sizeAll(u_, n, nu_);
-  for (auto* v : {&lam_l_, &lam_u_, &t_l_, &t_u_, &rpl_, &rpu_, &rcl_, &rcu_, &Wl_, &Wu_, &hrow_,
+  for (auto* v : {&lam_l_, &lam_u_, &t_l_, &t_u_, &rpl_, &rpu_, &rcl_, &rcu_, &Wl_, &Wu_, &itl_, &itu_, &hrow_,
                   &grow_, &dlam_l_, &dlam_u_, &dt_l_, &dt_u_})
     *v = Eigen::VectorXd::Zero(cap);
-  for (auto* v : {&s_l_, &s_u_, &lam_sl_, &lam_su_, &rsl_, &rsu_, &rcsl_, &rcsu_, &cl_, &cu_,
+  for (auto* v : {&s_l_, &s_u_, &lam_sl_, &lam_su_, &rsl_, &rsu_, &rcsl_, &rcsu_, &cl_, &cu_, &isl_, &isu_, &icl_, &icu_,
                   &gsl_, &gsu_, &ds_l_, &ds_u_, &dlam_sl_, &dlam_su_})
     *v = Eigen::VectorXd::Zero(scap);
   sizeAll(rx_, n1, nx_);
@@ -201,6 +202,7 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
   sizeAll(kff_, n, nu_);
   sizeAll(P_, n1, nx_, nx_);
   sizeAll(K_, n, nu_, nx_);
+  sizeAll(Acl_, n, nx_, nx_);
   sizeAll(L_, n, nu_, nu_);
   PA_ = MXX::Zero(nx_, nx_);
   PB_ = MXU::Zero(nx_, nu_);
@@ -461,7 +463,11 @@ bool Core<NX, NU>::factorize(const OcpQp& qp, double reg) {
     dQ_[k].setZero();
     if (k < N_) dR_[k].setConstant(reg);
     for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      const double wl = ml_[i] * lam_l_[i] / t_l_[i], wu = mu_[i] * lam_u_[i] / t_u_[i];
+      // Reciprocals once per factorisation: step() (twice per iteration) only multiplies.
+      const double itl = ml_[i] / t_l_[i], itu = mu_[i] / t_u_[i];
+      itl_[i] = itl;
+      itu_[i] = itu;
+      const double wl = lam_l_[i] * itl, wu = lam_u_[i] * itu;
       Wl_[i] = wl;
       Wu_[i] = wu;
       double h = wl + wu;
@@ -469,10 +475,14 @@ bool Core<NX, NU>::factorize(const OcpQp& qp, double reg) {
       if (si >= 0) {
         // Eliminate the slacks: [W, ±W; ±W, Z + W + lam_s/s] → W − W²/c = W·(Z + lam_s/s)/c,
         // c = Z + W + lam_s/s; the product form avoids cancellation when W ≫ Z (active row).
-        const double el = Zl_[si] + lam_sl_[si] / s_l_[si], eu = Zu_[si] + lam_su_[si] / s_u_[si];
+        isl_[si] = 1.0 / s_l_[si];
+        isu_[si] = 1.0 / s_u_[si];
+        const double el = Zl_[si] + lam_sl_[si] * isl_[si], eu = Zu_[si] + lam_su_[si] * isu_[si];
         cl_[si] = el + wl;
         cu_[si] = eu + wu;
-        h = wl * el / cl_[si] + wu * eu / cu_[si];
+        icl_[si] = 1.0 / cl_[si];
+        icu_[si] = 1.0 / cu_[si];
+        h = wl * el * icl_[si] + wu * eu * icu_[si];
       }
       hrow_[i] = h;
       (is_u_[i] ? dR_[k][comp_[i]] : dQ_[k][comp_[i]]) += h;
@@ -496,6 +506,10 @@ bool Core<NX, NU>::factorize(const OcpQp& qp, double reg) {
     lowerSolve(L_[k], Sb_, nu_);
     K_[k] = -Sb_;
     upperSolve(L_[k], K_[k], nu_);
+    // Closed-loop A + BK: step()'s recursions then carry one matrix-vector product per stage
+    // on their critical path instead of two dependent ones.
+    Acl_[k] = Ak;
+    Acl_[k].noalias() += Bk * K_[k];
     if (k > 0) {
       P_[k] = Q(qp, k);
       P_[k].diagonal() += dQ_[k];
@@ -513,17 +527,17 @@ void Core<NX, NU>::step(const OcpQp& qp) {
     if (k < N_) gu_[k] = ru_[k];
     if (k > 0) gx_[k] = rx_[k];
     for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      const double rl = ml_[i] * (rcl_[i] + lam_l_[i] * rpl_[i]) / t_l_[i];
-      const double rr = mu_[i] * (rcu_[i] + lam_u_[i] * rpu_[i]) / t_u_[i];
+      const double rl = (rcl_[i] + lam_l_[i] * rpl_[i]) * itl_[i];
+      const double rr = (rcu_[i] + lam_u_[i] * rpu_[i]) * itu_[i];
       double g = rl - rr;
       const int si = sidx_[i];
       if (si >= 0) {
-        const double al = rsl_[si] + rcsl_[si] / s_l_[si], au = rsu_[si] + rcsu_[si] / s_u_[si];
+        const double al = rsl_[si] + rcsl_[si] * isl_[si], au = rsu_[si] + rcsu_[si] * isu_[si];
         gsl_[si] = al + rl;
         gsu_[si] = au + rr;
         // rl − W·(al + rl)/c = (rl·(c − W) − W·al)/c, again without cancellation.
-        g = ((cl_[si] - Wl_[i]) * rl - Wl_[i] * al) / cl_[si] -
-            ((cu_[si] - Wu_[i]) * rr - Wu_[i] * au) / cu_[si];
+        g = ((cl_[si] - Wl_[i]) * rl - Wl_[i] * al) * icl_[si] -
+            ((cu_[si] - Wu_[i]) * rr - Wu_[i] * au) * icu_[si];
       }
       grow_[i] = g;
       (is_u_[i] ? gu_[k][comp_[i]] : gx_[k][comp_[i]]) += g;
@@ -540,19 +554,20 @@ void Core<NX, NU>::step(const OcpQp& qp) {
     lowerSolve(L_[k], kff_[k], nu_);
     upperSolve(L_[k], kff_[k], nu_);
     if (k > 0) {
+      // gx + Aᵀw + Kᵀ(gu + Bᵀw) = gx + Kᵀgu + (A + BK)ᵀw.
       p_[k] = gx_[k];
-      p_[k].noalias() += A(qp, k).transpose() * w_;
-      p_[k].noalias() += K_[k].transpose() * rb_;
+      p_[k].noalias() += K_[k].transpose() * gu_[k];
+      p_[k].noalias() += Acl_[k].transpose() * w_;
     }
   }
-  // Forward pass.
+  // Forward pass: dx' = rdyn + A dx + B(kff + K dx) = rdyn + B kff + (A + BK) dx.
   dx_[0].setZero();
   for (int k = 0; k < N_; ++k) {
     du_[k] = kff_[k];
     du_[k].noalias() += K_[k] * dx_[k];
     dx_[k + 1] = rdyn_[k];
-    dx_[k + 1].noalias() += A(qp, k) * dx_[k];
-    dx_[k + 1].noalias() += B(qp, k) * du_[k];
+    dx_[k + 1].noalias() += B(qp, k) * kff_[k];
+    dx_[k + 1].noalias() += Acl_[k] * dx_[k];
     dpi_[k] = p_[k + 1];
     dpi_[k].noalias() += P_[k + 1] * dx_[k + 1];
   }
@@ -563,8 +578,8 @@ void Core<NX, NU>::step(const OcpQp& qp) {
       const int si = sidx_[i];
       double dsl = 0.0, dsu = 0.0;
       if (si >= 0) {
-        dsl = ds_l_[si] = -(gsl_[si] + Wl_[i] * dv) / cl_[si];
-        dsu = ds_u_[si] = -(gsu_[si] - Wu_[i] * dv) / cu_[si];
+        dsl = ds_l_[si] = -(gsl_[si] + Wl_[i] * dv) * icl_[si];
+        dsu = ds_u_[si] = -(gsu_[si] - Wu_[i] * dv) * icu_[si];
       }
       dt_l_[i] = ml_[i] * (dv + dsl + rpl_[i]);
       dt_u_[i] = mu_[i] * (-dv + dsu + rpu_[i]);
@@ -574,10 +589,10 @@ void Core<NX, NU>::step(const OcpQp& qp) {
       // the stationarity residual and stall the last iterations.
       const double net = -(hrow_[i] * dv + grow_[i]);
       if (Wu_[i] >= Wl_[i]) {
-        dlam_l_[i] = -ml_[i] * (rcl_[i] + lam_l_[i] * dt_l_[i]) / t_l_[i];
+        dlam_l_[i] = -(rcl_[i] + lam_l_[i] * dt_l_[i]) * itl_[i];
         dlam_u_[i] = mu_[i] * (dlam_l_[i] - net);
       } else {
-        dlam_u_[i] = -mu_[i] * (rcu_[i] + lam_u_[i] * dt_u_[i]) / t_u_[i];
+        dlam_u_[i] = -(rcu_[i] + lam_u_[i] * dt_u_[i]) * itu_[i];
         dlam_l_[i] = ml_[i] * (dlam_u_[i] + net);
       }
       if (si >= 0) {

@@ -132,11 +132,14 @@ class Core final : public CoreBase {
   Eigen::VectorXd rcl_, rcu_, rcsl_, rcsu_;  // complementarity right-hand sides of the step
   // Reduction and Riccati.
   Eigen::VectorXd Wl_, Wu_, cl_, cu_, gsl_, gsu_;
+  Eigen::VectorXd itl_, itu_;              // [nrows] ml/t_l, mu/t_u (0 where the side is open)
+  Eigen::VectorXd isl_, isu_, icl_, icu_;  // [nsoft] 1/s_l, 1/s_u, 1/cl, 1/cu
   Eigen::VectorXd hrow_, grow_;  // per row: d(lam_l − lam_u) = hrow·dv + grow in the reduction
   std::vector<VX> dQ_, gx_, p_;
   std::vector<VU> dR_, gu_, kff_;
   std::vector<MXX> P_;
   std::vector<MUX> K_;
+  std::vector<MXX> Acl_;  // A + BK per stage
   std::vector<MUU> L_;  // Cholesky factor (lower) of the reduced input Hessian, 1/L(i,i) on the diagonal
   MXX PA_;
   MXU PB_;
