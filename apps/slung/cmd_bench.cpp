@@ -102,7 +102,7 @@ int runQp(const Options& o) {
     OcpQp qp = qp0;
     solver.solve(qp, sol);
     std::vector<double> step_us, iters;
-    int failures = 0;
+    int failures = 0, restarts = 0;
     for (int step = 0; step < o.receding; ++step) {
       qp.x0 = qp.stage[0].A * qp.x0 + qp.stage[0].B * sol.u[0] + qp.stage[0].b;
       shiftSolution(sol);
@@ -111,12 +111,13 @@ int runQp(const Options& o) {
       step_us.push_back(microseconds(Clock::now() - t0));
       iters.push_back(w.iterations);
       failures += w.status != SolveStatus::solved;
+      restarts += w.cold_restart;
     }
     const Stats s = stats(step_us), it = stats(iters);
     out["receding"] = {{"steps", o.receding},       {"median_us", s.median},
                        {"max_us", s.max},           {"min_us", s.min},
                        {"mean_iterations", it.mean}, {"max_iterations", it.max},
-                       {"not_solved", failures}};
+                       {"not_solved", failures},     {"cold_restarts", restarts}};
   }
   std::cout << out.dump() << "\n";
   return info.status == SolveStatus::solved ? 0 : 2;

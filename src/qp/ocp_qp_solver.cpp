@@ -96,6 +96,28 @@ int severity(SolveStatus s) {
   return 6;
 }
 
+// What a warm start may have caused, and a cold start may cure.
+bool restartable(SolveStatus s) {
+  return s == SolveStatus::step_failure || s == SolveStatus::max_iterations;
+}
+
+// Runs core (loaded) from the warm start in sol, or cold; a failed warm start is repeated cold
+// once when the settings allow it and time is left. elapsed: seconds since the solve began.
+template <class Elapsed>
+SolveInfo runCore(CoreBase& core, const OcpQp& qp, OcpQpSolution& sol, bool warm,
+                  OcpQpSettings set, const Elapsed& elapsed) {
+  const double limit = set.time_limit;
+  set.time_limit = std::max(limit - elapsed(), 1e-12);
+  SolveInfo info = core.iterate(qp, sol, warm, set);
+  if (!warm || !set.cold_restart || !restartable(info.status) || elapsed() >= limit) return info;
+  set.time_limit = std::max(limit - elapsed(), 1e-12);
+  const int warm_iterations = info.iterations;
+  info = core.iterate(qp, sol, false, set);
+  info.iterations += warm_iterations;
+  info.cold_restart = true;
+  return info;
+}
+
 }  // namespace
 
 struct OcpQpSolver::Impl {
@@ -224,7 +246,7 @@ SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool war
   if (settings.decompose && !analysed) analyse(qp);
   if (!settings.decompose || parts.empty() || !stillSeparable(qp)) {
     if (const Load l = coupled->load(qp); l != Load::ok) return fail(toStatus(l));
-    info = coupled->iterate(qp, sol, warm, settings);
+    info = runCore(*coupled, qp, sol, warm, settings, elapsed);
     info.solve_time = elapsed();
     return info;
   }
@@ -235,11 +257,10 @@ SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool war
   sol.K0.setZero();  // the blocks coupling two sub-problems
   info.status = SolveStatus::solved;
   info.objective = qp.constant;
-  OcpQpSettings set = settings;
   for (auto& p : parts) {
-    set.time_limit = std::max(settings.time_limit - elapsed(), 1e-12);
-    const SolveInfo pi = p->iterate(qp, sol, warm, set);
+    const SolveInfo pi = runCore(*p, qp, sol, warm, settings, elapsed);
     if (severity(pi.status) > severity(info.status)) info.status = pi.status;
+    info.cold_restart = info.cold_restart || pi.cold_restart;
     info.iterations = std::max(info.iterations, pi.iterations);
     info.residuals.stat = std::max(info.residuals.stat, pi.residuals.stat);
     info.residuals.eq = std::max(info.residuals.eq, pi.residuals.eq);

@@ -70,5 +70,70 @@ TEST(WarmStart, FromTheSolutionItselfConvergesAtOnce) {
   EXPECT_LE(w.iterations, 3);
 }
 
+// A primal-dual point far from the reference problem's optimum: the states mirrored and
+// stretched, the multipliers scaled, every slack and multiplier set to (lam, t).
+void spoil(OcpQpSolution& sol, double lam, double t) {
+  for (std::size_t k = 0; k < sol.x.size(); ++k) {
+    sol.x[k] *= -3.0;
+    if (k < sol.u.size()) {
+      sol.u[k] *= -1.0;
+      sol.pi[k] *= 100.0;
+    }
+    for (auto* v : {&sol.lam_lb[k], &sol.lam_ub[k], &sol.lam_ls[k], &sol.lam_us[k]})
+      v->setConstant(lam);
+    for (auto* v : {&sol.t_lb[k], &sol.t_ub[k], &sol.sl[k], &sol.su[k]}) v->setConstant(t);
+  }
+}
+
+TEST(WarmStart, FailedWarmStartRestartsColdWithoutAllocating) {
+  // Two bad warm starts: tiny slacks and multipliers (the step collapses at once) and huge
+  // multipliers on tiny slacks (not converged within 20 iterations, where cold needs 11-12).
+  // Without the restart solveWarm reports the failure; with it (the default) the solve is
+  // repeated cold and reaches the cold optimum, allocating nothing.
+  const OcpQp qp = json::loadProblem(kProblem);
+  struct Bad {
+    double lam, t;
+    SolveStatus warm_status;
+  };
+  for (const bool decompose : {true, false}) {
+    for (const Bad& bad : {Bad{1e-9, 1e-9, SolveStatus::step_failure},
+                           Bad{1e8, 1e8, SolveStatus::max_iterations}}) {
+      OcpQpSettings set;
+      set.decompose = decompose;
+      set.max_iterations = 20;
+      OcpQpSolver solver(qp.dims, set);
+      if (decompose) solver.prepare(qp);
+      OcpQpSolution cold(qp.dims), sol(qp.dims);
+      const SolveInfo c = solver.solve(qp, cold);
+      ASSERT_EQ(c.status, SolveStatus::solved);
+      EXPECT_FALSE(c.cold_restart);
+
+      set.cold_restart = false;
+      ASSERT_TRUE(solver.setSettings(set).ok());
+      sol = cold;
+      spoil(sol, bad.lam, bad.t);
+      const SolveInfo failed = solver.solveWarm(qp, sol);
+      EXPECT_EQ(failed.status, bad.warm_status) << decompose << " " << bad.lam;
+      EXPECT_FALSE(failed.cold_restart);
+
+      set.cold_restart = true;
+      ASSERT_TRUE(solver.setSettings(set).ok());
+      sol = cold;
+      spoil(sol, bad.lam, bad.t);
+      SolveInfo w;
+      {
+        slung::test::AllocationScope scope;
+        w = solver.solveWarm(qp, sol);
+        EXPECT_EQ(scope.count(), 0u) << decompose;
+      }
+      EXPECT_EQ(w.status, SolveStatus::solved) << decompose << " " << bad.lam;
+      EXPECT_TRUE(w.cold_restart);
+      EXPECT_EQ(w.iterations, failed.iterations + c.iterations) << decompose << " " << bad.lam;
+      EXPECT_NEAR(w.objective, c.objective, 1e-9 * std::abs(c.objective));
+      EXPECT_LT((sol.u[0] - cold.u[0]).lpNorm<Eigen::Infinity>(), 1e-9);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace slung::qp

@@ -64,6 +64,12 @@ struct OcpQpSettings {
   /// solve checks that the data still have no coupling entry across the split and otherwise
   /// solves the coupled problem. false: always the coupled problem (one IPM on all variables).
   bool decompose = true;
+  /// A warm-started solve (solveWarm) whose warm start ends in step_failure or max_iterations
+  /// is repeated once from a cold start (mu0), in the same workspace (no allocation), within
+  /// what is left of time_limit; SolveInfo::cold_restart reports it. With decompose, only the
+  /// sub-problems that failed restart. The worst case is then 2·max_iterations iterations.
+  /// false: solveWarm returns the warm attempt as it ended.
+  bool cold_restart = true;
 };
 
 /// Checks the settings' ranges; the message names the field, its value and the allowed range.
@@ -79,6 +85,9 @@ struct SolveInfo {
   /// Independent sub-problems solved (1: the coupled problem). With several, status is the
   /// worst of theirs, iterations the largest count and residuals the largest of each kind.
   int components = 1;
+  /// The warm start failed and the solve was repeated from a cold start (see
+  /// OcpQpSettings::cold_restart); iterations then counts both attempts, status is the cold one's.
+  bool cold_restart = false;
 };
 
 class OcpQpSolver {
