@@ -511,10 +511,20 @@ bool Core<NX, NU>::factorize(const OcpQp& qp, double reg) {
     Acl_[k] = Ak;
     Acl_[k].noalias() += Bk * K_[k];
     if (k > 0) {
-      P_[k] = Q(qp, k);
-      P_[k].diagonal() += dQ_[k];
-      P_[k].noalias() += Ak.transpose() * PA_;
-      P_[k].noalias() -= Sb_.transpose() * Sb_;
+      // P = Q̄ + Aᵀ(PA) − LsᵀLs on the lower triangle, mirrored: P is symmetric, so the upper
+      // half would repeat the same dot products.
+      const auto Qk = Q(qp, k);
+      const int n = nx_, m = nu_;
+      for (int j = 0; j < n; ++j) {
+        for (int i = j; i < n; ++i) {
+          double v = Qk(i, j);
+          for (int r = 0; r < n; ++r) v += Ak(r, i) * PA_(r, j);
+          for (int r = 0; r < m; ++r) v -= Sb_(r, i) * Sb_(r, j);
+          P_[k](i, j) = v;
+          P_[k](j, i) = v;
+        }
+        P_[k](j, j) += dQ_[k][j];
+      }
     }
   }
   return true;
