@@ -27,7 +27,7 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
   e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "specific_force_start_delay", "specific_force_max_tilt", "position_latency", "estimate_force",
                "force_std", "estimate_attitude_bias", "attitude_bias_std", "initial_std", "max_gap",
                "dt_reuse_tolerance", "discretization", "detect_kicks", "kick_threshold", "kick_window",
-               "kick_confirm", "kick_holdoff", "kick_max_tilt", "kick_max_speed", "hover_speed",
+               "kick_confirm", "kick_holdoff", "kick_max_jump", "kick_max_tilt", "kick_max_speed", "hover_speed",
                "hover_velocity_scale", "hover_position_scale"});
   estimation::EstimatorSettings s = base;
   readVector(e, "process_std", s.process_std);
@@ -55,6 +55,7 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
   s.detect_kicks = e.get<bool>("detect_kicks", s.detect_kicks);
   e.read("kick_threshold", s.kick_threshold);
   e.read("kick_window", s.kick_window);
+  e.read("kick_max_jump", s.kick_max_jump);
   e.read("hover_speed", s.hover_speed);
   e.read("hover_velocity_scale", s.hover_velocity_scale);
   e.read("hover_position_scale", s.hover_position_scale);

@@ -56,6 +56,7 @@ std::vector<SettingsError> validate(const EstimatorSettings& s) {
   check(e, "kick_window", s.kick_window, s.kick_window > 0, "> 0", "s");
   check(e, "kick_confirm", s.kick_confirm, s.kick_confirm >= 0, ">= 0", "s");
   check(e, "kick_holdoff", s.kick_holdoff, s.kick_holdoff >= 0, ">= 0", "s");
+  check(e, "kick_max_jump", s.kick_max_jump, s.kick_max_jump > 0, "> 0", "rad/s");
   check(e, "kick_max_tilt", s.kick_max_tilt, s.kick_max_tilt > 0, "> 0", "rad");
   check(e, "kick_max_speed", s.kick_max_speed, s.kick_max_speed > 0, "> 0", "m/s");
   check(e, "dt_reuse_tolerance", s.dt_reuse_tolerance, s.dt_reuse_tolerance >= 0, ">= 0", "s");

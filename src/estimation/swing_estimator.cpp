@@ -138,8 +138,15 @@ void SwingEstimator::markReady() noexcept {
   kick_last_ = t_;
 }
 
+bool SwingEstimator::watchingForKicks() const noexcept {
+  return settings_.detect_kicks && ready_seen_ && accelerometerInUse();
+}
+
 void SwingEstimator::checkForKick() noexcept {
-  if (!settings_.detect_kicks || !ready_seen_) return;
+  if (!watchingForKicks()) {
+    kicks_.clear();
+    return;
+  }
   const bool near_hover =
       std::max(std::abs(z_(ix::THETA)), std::abs(z_(ix::PHI))) < settings_.kick_max_tilt &&
       std::hypot(z_(ix::VX), z_(ix::VY)) < settings_.kick_max_speed;
@@ -159,8 +166,16 @@ void SwingEstimator::checkForKick() noexcept {
   if (kick_seen_ < 0.0) kick_seen_ = t_;
   if (t_ - kick_seen_ < settings_.kick_confirm) return;
   kick_seen_ = -1.0;
-  kicks_.apply(i, z_, P_);
   kick_last_ = t_;
+  // A fit beyond any plausible knock is the model's own error (an unmodelled force, a wrong
+  // parameter) read as a jump: applying it threw the estimate to 180 rad (measured, position
+  // fixes only, disturbance states off). Dropped, and the hold-off restarts.
+  if (!(kicks_.estimate(i).norm() <= settings_.kick_max_jump)) {
+    kicks_.clear();
+    ++counters_.kicks_rejected;
+    return;
+  }
+  kicks_.apply(i, z_, P_);
   ++counters_.kicks_detected;
 }
 
@@ -196,7 +211,7 @@ void SwingEstimator::discretiseFor(double dt) noexcept {
 double SwingEstimator::flightBlend() const noexcept {
   // Without the accelerometer the position fixes carry the swing alone: trusting them less there
   // slowed the convergence after a knock from about 2 to over 5 T_l (measured).
-  if (!(t_ - t_specific_force_fused_ <= 0.1)) return 1.0;
+  if (!accelerometerInUse()) return 1.0;
   const double v = std::hypot(z_(ix::VX), z_(ix::VY)), v0 = settings_.hover_speed;
   return std::clamp((v - v0) / v0, 0.0, 1.0);
 }
@@ -246,7 +261,7 @@ EstimatorStatus SwingEstimator::advance(double t) noexcept {
     kicks_.clear();
     return EstimatorStatus::CovarianceReset;
   }
-  if (settings_.detect_kicks && ready_seen_) {
+  if (watchingForKicks()) {
     kicks_.propagate(step_.A);
     kicks_.open(t_, settings_.kick_window / kKickHypotheses);
   }
@@ -271,7 +286,7 @@ bool SwingEstimator::fuse(const Eigen::Matrix<double, M, 1>& innovation,
   if (llt.info() != Eigen::Success) return false;
   // K = P Hᵀ S⁻¹ (S symmetric): solve S Kᵀ = H P.
   const Eigen::Matrix<double, kNumStates, M> K = llt.solve(PHt.transpose()).transpose();
-  if (settings_.detect_kicks && ready_seen_) kicks_.observe<M>(innovation, H, K, llt);
+  if (watchingForKicks()) kicks_.observe<M>(innovation, H, K, llt);
   z_.noalias() += K * innovation;
   // Joseph form P = (I − K H) P (I − K H)ᵀ + K R Kᵀ: stays PSD even with rounding in K.
   ikh_.setIdentity();

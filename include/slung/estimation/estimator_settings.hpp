@@ -90,18 +90,23 @@ struct EstimatorSettings {
   /// every measurement's innovations (position, attitude, accelerometer) for onsets θ in the
   /// last kick_window; once the best fit's log-likelihood ratio passes kick_threshold the
   /// estimate is corrected by the fitted jump, with its uncertainty added to the covariance.
+  /// Only while the accelerometer is fused: from 10 Hz fixes alone a kick shows after about
+  /// 1 s, too late to tell it from the model's own error (measured: wrong fits).
   bool detect_kicks = true;
   /// On l = bᵀC⁻¹b, χ²(2)-distributed without a kick, > 0 (25: false-alarm probability 4e-6 per
   /// test; set on 60 s of sensor-noise hover without a false kick, see the tests).
   double kick_threshold = 25.0;
-  /// Onsets considered [s] (12 hypotheses spread over it), > 0. With an accelerometer a kick
-  /// is found within about 0.2 s; from 10 Hz position fixes alone it takes about 1 s, and there
-  /// 1.2 converges faster (measured: README "State estimation").
+  /// Onsets considered [s] (18 hypotheses spread over it), > 0; a kick is found within about
+  /// 0.2 s, so 0.9 s leaves room for weaker ones (0.4: the same median, a worse worst case).
   double kick_window = 0.9;
   /// After the fit first passes kick_threshold it is applied this much later [s], ≥ 0, if
   /// still above: the onset is then better resolved (measured: 0.1 halved the worst case).
   double kick_confirm = 0.1;
   double kick_holdoff = 0.5;           ///< [s] between two kicks, ≥ 0
+  /// A fitted jump larger than this [rad/s] (> 0) is not a knock but the model's own error
+  /// (an unmodelled force, a wrong parameter): it is dropped. 3 rad/s is a 1.5 N·s blow on the
+  /// shipped 0.5 kg payload on 1 m, five times the scenarios' kick.
+  double kick_max_jump = 3.0;
   /// The detector watches only near hover (estimated tilt and horizontal speed below these),
   /// where the hover model predicts the acceleration well; in a manoeuvre its own linearisation
   /// error (thrust × tilt) makes the innovations one-signed too.

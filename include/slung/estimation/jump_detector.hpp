@@ -97,6 +97,12 @@ class JumpDetector {
     return l_max;
   }
 
+  /// Hypothesis i's jump estimate ν̂ = C⁻¹b (i from best()).
+  JumpVec estimate(int i) const noexcept {
+    const Eigen::LLT<Eigen::Matrix<double, J, J>> llt(hyp_[i].C);
+    return llt.solve(hyp_[i].b);
+  }
+
   /// Applies hypothesis i's jump estimate ν̂ = C⁻¹b: z += F ν̂, P += F C⁻¹ Fᵀ; returns ν̂ and
   /// clears every hypothesis (their innovations were the uncorrected filter's).
   JumpVec apply(int i, StateVec& z, StateCov& P) noexcept {

@@ -71,6 +71,7 @@ struct EstimatorCounters {
   long ok = 0, initialised = 0, rejected_non_finite = 0, rejected_time_backwards = 0,
        repeated_timestamp = 0, gap_reset = 0, covariance_reset = 0;
   long kicks_detected = 0;  ///< swing-rate jumps detected and corrected (jump_detector.hpp)
+  long kicks_rejected = 0;  ///< fits larger than kick_max_jump, not applied
 };
 
 class SwingEstimator {
@@ -156,9 +157,13 @@ class SwingEstimator {
   EstimatorStatus count(EstimatorStatus s) noexcept;
   EstimatorStatus advance(double t) noexcept;  // time update to t (t ≥ t_ checked by caller)
   void discretiseFor(double dt) noexcept;
-  /// 0 near hover, 1 in flight, linear in between (EstimatorSettings::hover_speed); 1 while no
-  /// accelerometer sample has been fused in the last 0.1 s (the hover tuning needs one).
+  /// 0 near hover, 1 in flight, linear in between (EstimatorSettings::hover_speed); 1 while the
+  /// accelerometer is not in use (the hover tuning needs it).
   double flightBlend() const noexcept;
+  /// An accelerometer sample was fused in the last 0.1 s (10 samples at 100 Hz).
+  bool accelerometerInUse() const noexcept { return t_ - t_specific_force_fused_ <= 0.1; }
+  /// The kick detector runs: detect_kicks, ready, and the accelerometer in use.
+  bool watchingForKicks() const noexcept;
   void resetSwingAndVelocity() noexcept;
   /// Returns false when S is not positive definite.
   template <int M>
@@ -169,6 +174,9 @@ class SwingEstimator {
   void markReady() noexcept;
   /// Kick detector (EstimatorSettings::detect_kicks): applies the most likely swing-rate jump
   /// once its likelihood ratio passes kick_threshold, near hover and outside the hold-off.
+  /// It fits every sensor's innovations but runs only while the accelerometer is in use: on
+  /// position fixes alone a model error (an unmodelled force) fitted as wrong jumps (measured:
+  /// 0.55 rad of error with the disturbance states off, 0.32 without the detector).
   void checkForKick() noexcept;
   bool covarianceHealthy() const noexcept;
 
@@ -206,8 +214,9 @@ class SwingEstimator {
   double t_specific_force_fused_ = -1e300;  // last accelerometer sample fused [s]
   double t_ready_ = 0.0;  // first time ready() held [s]
   bool ready_seen_ = false;
-  // A kick on the payload is a jump of the swing rates (φ̇_l, θ̇_l); 12 onsets in kick_window.
-  static constexpr int kKickHypotheses = 12;
+  // A kick on the payload is a jump of the swing rates (φ̇_l, θ̇_l); 18 onsets in kick_window
+  // (50 ms apart by default: with 75 ms the fitted jump depended on where the grid fell).
+  static constexpr int kKickHypotheses = 18;
   JumpDetector<kNumStates, 2, kKickHypotheses> kicks_;
   double kick_seen_ = -1.0;     // when the best fit first passed kick_threshold (−1: not now) [s]
   double kick_last_ = -1e300;  // time of the last detected kick (or of the start) [s]
