@@ -139,7 +139,7 @@ void SwingEstimator::markReady() noexcept {
 }
 
 bool SwingEstimator::watchingForKicks() const noexcept {
-  return settings_.detect_kicks && ready_seen_ && accelerometerInUse();
+  return settings_.detect_kicks && ready_seen_ && (accelerometerInUse() || settings_.estimate_force);
 }
 
 void SwingEstimator::checkForKick() noexcept {
@@ -168,8 +168,7 @@ void SwingEstimator::checkForKick() noexcept {
   kick_seen_ = -1.0;
   kick_last_ = t_;
   // A fit beyond any plausible knock is the model's own error (an unmodelled force, a wrong
-  // parameter) read as a jump: applying it threw the estimate to 180 rad (measured, position
-  // fixes only, disturbance states off). Dropped, and the hold-off restarts.
+  // parameter) read as a jump. Dropped, and the hold-off restarts.
   if (!(kicks_.estimate(i).norm() <= settings_.kick_max_jump)) {
     kicks_.clear();
     ++counters_.kicks_rejected;

@@ -113,11 +113,13 @@ TEST(SpecificForce, BadSamplesGetTheirStatusAndChangeNothing) {
 }
 
 /// A knock on the payload at t_kick: the swing rate jumps by 1 rad/s. Returns the mean error
-/// over one pendulum period after it and the number of detected kicks.
-std::pair<double, long> knock(bool detect, double duration = 8.0) {
+/// over one pendulum period starting from_periods after it and the number of detected kicks.
+std::pair<double, long> knock(bool detect, double duration = 8.0, bool accelerometer = true,
+                              bool estimate_force = true, double from_periods = 0.0) {
   const model::VehicleParams p;
   estimation::EstimatorSettings s;
   s.detect_kicks = detect;
+  s.estimate_force = estimate_force;
   s.specific_force_start_delay = 0.0;
   test::LinearTruth truth(p, s, 5);
   truth.z(ix::Z) = 2.0;
@@ -134,11 +136,12 @@ std::pair<double, long> knock(bool detect, double duration = 8.0) {
   estimation::SwingEstimator kf(p, s);
   test::LoopOptions o;
   o.duration = duration;
-  o.accel_noise = 0.2;
+  o.accel_noise = accelerometer ? 0.2 : -1.0;
   double sum = 0.0;
   int n = 0;
   test::runLoop(kf, plant, o, [&](double t) {
-    if (t > t_kick && t <= t_kick + T_l) { sum += swingError(kf, truth.z); ++n; }
+    const double t0 = t_kick + from_periods * T_l;
+    if (t > t0 && t <= t0 + T_l) { sum += swingError(kf, truth.z); ++n; }
   });
   return {sum / n, kf.counters().kicks_detected};
 }
@@ -151,6 +154,16 @@ TEST(KickDetector, RefitsTheSwingAfterAKnock) {
   EXPECT_GE(kicks_on, 1);
   EXPECT_LT(err_on, 0.8 * err_off) << "mean error over one period after the knock: " << err_on
                                    << " rad with the detector, " << err_off << " without";
+}
+
+TEST(KickDetector, FromPositionFixesAloneOnlyWithTheForceStates) {
+  // The fixes show the knock after about 1 s: compare over the second period after it.
+  const auto [err_off, kicks_off] = knock(false, 8.0, false, true, 1.0);
+  const auto [err_on, kicks_on] = knock(true, 8.0, false, true, 1.0);
+  std::printf("no accelerometer, mean error over the second period after the knock: %.4f rad with the detector (%ld kicks), %.4f without\n", err_on, kicks_on, err_off);
+  EXPECT_GE(kicks_on, 1);
+  EXPECT_LT(err_on, 0.95 * err_off);  // a small gain here (the fixes hold little of a swing)
+  EXPECT_EQ(knock(true, 8.0, false, false).second, 0);  // no force states: the detector is idle
 }
 
 TEST(KickDetector, NoFalseKickInQuietHover) {

@@ -90,14 +90,14 @@ struct EstimatorSettings {
   /// every measurement's innovations (position, attitude, accelerometer) for onsets θ in the
   /// last kick_window; once the best fit's log-likelihood ratio passes kick_threshold the
   /// estimate is corrected by the fitted jump, with its uncertainty added to the covariance.
-  /// Only while the accelerometer is fused: from 10 Hz fixes alone a kick shows after about
-  /// 1 s, too late to tell it from the model's own error (measured: wrong fits).
+  /// Without the accelerometer only with estimate_force on: a steady force the model cannot
+  /// explain is otherwise fitted as jumps (measured: the estimate thrown to 180 rad).
   bool detect_kicks = true;
   /// On l = bᵀC⁻¹b, χ²(2)-distributed without a kick, > 0 (25: false-alarm probability 4e-6 per
   /// test; set on 60 s of sensor-noise hover without a false kick, see the tests).
   double kick_threshold = 25.0;
-  /// Onsets considered [s] (18 hypotheses spread over it), > 0; a kick is found within about
-  /// 0.2 s, so 0.9 s leaves room for weaker ones (0.4: the same median, a worse worst case).
+  /// Onsets considered [s] (18 hypotheses spread over it), > 0. With the accelerometer a kick
+  /// is found within about 0.2 s, from 10 Hz fixes alone after about 1 s: 0.9 s covers both.
   double kick_window = 0.9;
   /// After the fit first passes kick_threshold it is applied this much later [s], ≥ 0, if
   /// still above: the onset is then better resolved (measured: 0.1 halved the worst case).

@@ -162,7 +162,8 @@ class SwingEstimator {
   double flightBlend() const noexcept;
   /// An accelerometer sample was fused in the last 0.1 s (10 samples at 100 Hz).
   bool accelerometerInUse() const noexcept { return t_ - t_specific_force_fused_ <= 0.1; }
-  /// The kick detector runs: detect_kicks, ready, and the accelerometer in use.
+  /// The kick detector runs: detect_kicks, ready, and the accelerometer in use or the force
+  /// states on.
   bool watchingForKicks() const noexcept;
   void resetSwingAndVelocity() noexcept;
   /// Returns false when S is not positive definite.
@@ -174,9 +175,9 @@ class SwingEstimator {
   void markReady() noexcept;
   /// Kick detector (EstimatorSettings::detect_kicks): applies the most likely swing-rate jump
   /// once its likelihood ratio passes kick_threshold, near hover and outside the hold-off.
-  /// It fits every sensor's innovations but runs only while the accelerometer is in use: on
-  /// position fixes alone a model error (an unmodelled force) fitted as wrong jumps (measured:
-  /// 0.55 rad of error with the disturbance states off, 0.32 without the detector).
+  /// It fits every sensor's innovations. On position fixes alone it needs the force states: a
+  /// steady force the model cannot explain was fitted as wrong jumps (measured: 0.55 rad of
+  /// error with estimate_force off, 0.32 without the detector).
   void checkForKick() noexcept;
   bool covarianceHealthy() const noexcept;
 
