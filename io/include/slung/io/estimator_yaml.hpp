@@ -4,7 +4,7 @@
 // and out-of-range values are errors naming the file, line and key:
 //
 //   estimator:
-//     process_std: [0.001, 0.001, 0.001, 0.001, 0.001, 0.1, 0.1, 0.1, 0.1, 0.1, 0.05, 0.05]
+//     process_std: [0.001, 0.001, 0.001, 0.001, 0.001, 0.03, 0.03, 0.1, 0.05, 0.05, 0.05, 0.05]
 //                               # 12, state.hpp order, [unit/sqrt(s)]
 //     position_std: [0.01, 0.01, 0.01]   # [m]
 //     attitude_std: [0.005, 0.005]       # (pitch, roll) [rad]
@@ -18,6 +18,20 @@
 //     max_gap: 0.5                       # [s]
 //     dt_reuse_tolerance: 1.0e-6         # [s]
 //     discretization: zoh                # or euler
+//     specific_force_std: [0.2, 0.2]     # accelerometer (x, y) [m/s^2]
+//     specific_force_start_delay: 1.0    # [s]
+//     specific_force_max_tilt: 0.6       # [rad]
+//     hover_speed: 0.5                   # [m/s]; hover tuning (estimator_settings.hpp)
+//     hover_velocity_scale: 0.5
+//     hover_position_scale: 3.0
+//     detect_kicks: true                 # GLR kick detector (jump_detector.hpp)
+//     kick_threshold: 25                 # on a chi-square(2) statistic
+//     kick_window: 0.9                   # [s]
+//     kick_confirm: 0.1                  # [s]
+//     kick_holdoff: 0.5                  # [s]
+//     kick_max_jump: 3.0                 # [rad/s]
+//     kick_max_tilt: 0.1                 # [rad]
+//     kick_max_speed: 1.0                # [m/s]
 #include "slung/estimation/estimator_settings.hpp"
 #include "slung/io/yaml_reader.hpp"
 
