@@ -93,6 +93,9 @@ MpcController::MpcController(const model::VehicleParams& vehicle, const MpcSetti
   applyTuning();
   const qp::InputCheck check = qp::checkData(qp_);
   if (!check.ok()) throw std::invalid_argument("MPC problem data: " + check.message);
+  // Size the solver's sub-problem workspaces now (the coupling pattern of A, B, Q, R is fixed in
+  // the heading frame): without this the first tick would find it and allocate.
+  solver_.prepare(qp_);
 }
 
 bool MpcController::setTuning(const MpcTuning& tuning, std::string* why) noexcept {

@@ -133,6 +133,10 @@ TrajectoryGenerator::TrajectoryGenerator(const model::VehicleParams& vehicle,
     if (k > 0) st.sx.idx << ix::VX, ix::VY, ix::THETA, ix::PHI, ix::PHI_L, ix::THETA_L;
   }
   applyLimits();
+  // Size the solver's sub-problem workspaces now: the coupling pattern of A, B, Q, R does not
+  // depend on the step, and without this the first plan would find it and allocate.
+  discretiseModel(s_.step > 0.0 ? s_.step : s_.step_min);
+  solver_.prepare(qp_);
   traj_.reserve(n + 1);
   waypoints_.reserve(static_cast<std::size_t>(s_.max_waypoints));
   arrival_.reserve(static_cast<std::size_t>(s_.max_waypoints));
@@ -281,18 +285,20 @@ double TrajectoryGenerator::chooseStep(double t) const noexcept {
   return std::clamp(span / s_.horizon, s_.step_min, s_.step_max);
 }
 
+void TrajectoryGenerator::discretiseModel(double dt) noexcept {
+  discretizer_.discretize(dt, model_d_);
+  for (int k = 0; k < s_.horizon; ++k) {
+    auto& st = qp_.stage[static_cast<std::size_t>(k)];
+    st.A = model_d_.A;
+    st.B = model_d_.B;
+    st.b = model_d_.c;
+  }
+  current_dt_ = dt;
+}
+
 void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d& p0) noexcept {
   const int n = s_.horizon;
-  if (dt != current_dt_) {
-    discretizer_.discretize(dt, model_d_);
-    for (int k = 0; k < n; ++k) {
-      auto& st = qp_.stage[static_cast<std::size_t>(k)];
-      st.A = model_d_.A;
-      st.B = model_d_.B;
-      st.b = model_d_.c;
-    }
-    current_dt_ = dt;
-  }
+  if (dt != current_dt_) discretiseModel(dt);
   const model::Input u_h = model::hoverInput(vehicle_);
   // Stage costs: ½(x − x̄_k)ᵀQ(x − x̄_k) + ½(u − u_h)ᵀR(u − u_h); x̄_k = (target position, 0…).
   // The position the cost tracks is the step target seen through a rate limit (speed_max per

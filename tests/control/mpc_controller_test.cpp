@@ -342,10 +342,10 @@ TEST(MpcAllocation, TickAndTuningAllocateNothing) {
   MpcInput in;
   in.reference = &ref;
   in.disturbance(ix::VX) = 0.1;
-  mpc.update(in);
   MpcTuning t = mpc.tuning();
   t.weights.q(ix::X) = 200.0;
-  test::AllocationScope scope;
+  test::AllocationScope scope;  // from the first tick on: the constructor prepared the solver
+  mpc.update(in);
   for (int i = 1; i < 5; ++i) {
     in.t = 0.01 * i;
     if (i == 2) mpc.setTuning(t);

@@ -194,7 +194,11 @@ TEST(TrajectoryGenerator, UnreachableWaypointsAreRetimedInOrder) {
 TEST(TrajectoryGenerator, WarmReplanAllocatesNothingAndFailureKeepsPlan) {
   TrajectoryGenerator tg(model::VehicleParams{});
   ASSERT_TRUE(tg.setWaypoints(std::vector<Waypoint>{{0.0, {5, 0, 2}, 0.0}}, 0.0));
-  ASSERT_TRUE(tg.plan(0.0, hoverAt(kStart)).ok());
+  {
+    test::AllocationScope scope;  // the first plan too: the constructor prepared the solver
+    ASSERT_TRUE(tg.plan(0.0, hoverAt(kStart)).ok());
+    EXPECT_EQ(scope.count(), 0u);
+  }
   model::State x;
   model::Input u;
   double yaw;
