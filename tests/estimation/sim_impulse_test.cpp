@@ -63,6 +63,19 @@ TEST(SimImpulse, WithoutTheAccelerometerItIsSlower) {
   EXPECT_GT(*r.metrics.est_converge_time, 1.5);
 }
 
+TEST(SimImpulse, FromMotionCaptureAloneItConvergesWithinOnePeriod) {
+  // Position at 100 Hz / 1 mm, attitude, no accelerometer: the kick shows in the fixes in time.
+  sim::ScenarioFile f = sim::loadScenario(std::string(SLUNG_SOURCE_DIR) + "/scenarios/estimator_impulse_mocap.yaml");
+  f.scenario.duration = 10.0;
+  auto c = sim::makeController(f.scenario.controller, sim::contextFor(f));
+  const sim::Result r = sim::runScenario(f.scenario, *c);
+  ASSERT_TRUE(r.metrics.est_converge_time.has_value());
+  std::printf("estimator_impulse_mocap: est_err mean %.4f rad, converged in %.2f T_l\n",
+              *r.metrics.est_err_mean, *r.metrics.est_converge_time);
+  EXPECT_GT(r.metrics.swing_max, 0.2);
+  EXPECT_LT(*r.metrics.est_converge_time, 1.0);
+}
+
 /// Hovers `duration` s with the filter beside se3 and returns the filter's force estimate [N].
 Eigen::Vector3d hoverForceEstimate(const sim::Scenario& base, double duration,
                                    Eigen::Vector2d* offset_reading = nullptr) {
