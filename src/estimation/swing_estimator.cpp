@@ -255,16 +255,20 @@ EstimatorStatus SwingEstimator::advance(double t) noexcept {
   }
   P_ = 0.5 * (P_ + P_.transpose()).eval();
   if (!covarianceHealthy()) {
-    P_ = P0_;
-    if (!z_.allFinite()) z_.setZero();
-    kicks_.clear();
-    return EstimatorStatus::CovarianceReset;
+    return resetCovariance();
   }
   if (watchingForKicks()) {
     kicks_.propagate(step_.A);
     kicks_.open(t_, settings_.kick_window / kKickHypotheses);
   }
   return EstimatorStatus::Ok;
+}
+
+EstimatorStatus SwingEstimator::resetCovariance() noexcept {
+  P_ = P0_;
+  if (!z_.allFinite()) z_.setZero();
+  kicks_.clear();  // the hypotheses followed the covariance just dropped
+  return EstimatorStatus::CovarianceReset;
 }
 
 bool SwingEstimator::covarianceHealthy() const noexcept {
@@ -334,10 +338,7 @@ EstimatorStatus SwingEstimator::updatePosition(double t, const Eigen::Vector3d& 
   const Eigen::Vector3d r =
       blend >= 1.0 ? r_position_ : Eigen::Vector3d(r_position_hover_ + blend * (r_position_ - r_position_hover_));
   if (!fuse<3>(innovation, Hp_, r) || !covarianceHealthy()) {
-    P_ = P0_;
-    if (!z_.allFinite()) z_.setZero();
-    kicks_.clear();
-    return count(EstimatorStatus::CovarianceReset);
+    return count(resetCovariance());
   }
   return count(s);
 }
@@ -367,10 +368,7 @@ EstimatorStatus SwingEstimator::updateAttitude(double t, double roll, double pit
   }
   const Eigen::Vector2d innovation = y - Ha_ * z_;
   if (!fuse<2>(innovation, Ha_, r_attitude_) || !covarianceHealthy()) {
-    P_ = P0_;
-    if (!z_.allFinite()) z_.setZero();
-    kicks_.clear();
-    return count(EstimatorStatus::CovarianceReset);
+    return count(resetCovariance());
   }
   return count(s);
 }
@@ -404,10 +402,7 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   predicted(1) += thrust_ratio * Hf_(1, ix::PHI) * z_(ix::PHI);
   const Eigen::Vector2d innovation = y - predicted;
   if (!fuse<2>(innovation, Hf_, r_specific_force_) || !covarianceHealthy()) {
-    P_ = P0_;
-    if (!z_.allFinite()) z_.setZero();
-    kicks_.clear();
-    return count(EstimatorStatus::CovarianceReset);
+    return count(resetCovariance());
   }
   t_specific_force_fused_ = t;
   return count(s);

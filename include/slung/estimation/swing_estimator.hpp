@@ -180,6 +180,9 @@ class SwingEstimator {
   /// error with estimate_force off, 0.32 without the detector).
   void checkForKick() noexcept;
   bool covarianceHealthy() const noexcept;
+  /// After a non-finite or non-PSD covariance: P back to P0 (z zeroed if not finite), kick
+  /// hypotheses dropped; returns CovarianceReset.
+  EstimatorStatus resetCovariance() noexcept;
 
   model::VehicleParams params_;
   EstimatorSettings settings_;
