@@ -1,7 +1,7 @@
 // Swing estimator timings: one predict + attitude update (the 100 Hz tick), the same with a
 // position fix (the 10 Hz tick), and predict alone with a new step every call (no reuse of the
-// discretisation: jittered ticks) vs a repeated step; the 100 Hz ticks with and without the kick
-// detector (kicks:1 / kicks:0). Google Benchmark prints per-call time;
+// discretisation: jittered ticks) vs a repeated step; the 100 Hz tick with and without the
+// accelerometer and the kick detector (accel:0/1, kicks:0/1). Google Benchmark prints per-call time;
 // --benchmark_repetitions=N gives median/min/max over N runs.
 #include "slung/estimation/swing_estimator.hpp"
 #include "slung/model/helpers.hpp"
@@ -21,18 +21,21 @@ estimation::SwingEstimator readyFilter(bool detect_kicks = true) {
   return kf;
 }
 
+// The 100 Hz tick: attitude (and, with accel:1, the accelerometer's specific force) every tick.
 void BM_PredictAttitudeUpdate(benchmark::State& state) {
   auto kf = readyFilter(state.range(0) != 0);
+  const bool accel = state.range(1) != 0;
   const model::Input u = model::hoverInput(kf.params());
   double t = 0.0;
   for (auto _ : state) {
     t += 0.01;
     kf.updateAttitude(t, 0.001, -0.001, 0.0);
+    if (accel) kf.updateSpecificForce(t, Eigen::Vector3d(0.01, -0.01, 9.81), 0.001, -0.001, 0.0);
     kf.predict(t, u);
     benchmark::DoNotOptimize(kf.augmentedState().data());
   }
 }
-BENCHMARK(BM_PredictAttitudeUpdate)->ArgName("kicks")->Arg(1)->Arg(0);
+BENCHMARK(BM_PredictAttitudeUpdate)->ArgNames({"kicks", "accel"})->ArgsProduct({{1, 0}, {0, 1}});
 
 void BM_PredictAttitudePositionUpdate(benchmark::State& state) {
   auto kf = readyFilter();
@@ -47,21 +50,6 @@ void BM_PredictAttitudePositionUpdate(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PredictAttitudePositionUpdate);
-
-// The tick of a vehicle with an accelerometer: attitude and specific force every tick.
-void BM_PredictAttitudeSpecificForceUpdate(benchmark::State& state) {
-  auto kf = readyFilter(state.range(0) != 0);
-  const model::Input u = model::hoverInput(kf.params());
-  double t = 0.0;
-  for (auto _ : state) {
-    t += 0.01;
-    kf.updateAttitude(t, 0.001, -0.001, 0.0);
-    kf.updateSpecificForce(t, Eigen::Vector3d(0.01, -0.01, 9.81), 0.001, -0.001, 0.0);
-    kf.predict(t, u);
-    benchmark::DoNotOptimize(kf.augmentedState().data());
-  }
-}
-BENCHMARK(BM_PredictAttitudeSpecificForceUpdate)->ArgName("kicks")->Arg(1)->Arg(0);
 
 void BM_PredictNewStepEveryCall(benchmark::State& state) {
   auto kf = readyFilter();
