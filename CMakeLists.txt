@@ -57,7 +57,9 @@ target_include_directories(slung_core INTERFACE
 target_link_libraries(slung_core INTERFACE Eigen3::Eigen ${SLUNG_CORE_TARGETS})
 
 # ---- thin layers on top ---------------------------------------------------------------------
+add_subdirectory(mavlink)     # MAVLink v2 codec (standard library only), slung::mavlink
 add_subdirectory(io)          # YAML loading (yaml-cpp), exported as slung::io
+add_subdirectory(bridge)      # MAVLink bridge to PX4 / ArduPilot (slung fly), slung::bridge
 if(SLUNG_BUILD_SIM)
   add_subdirectory(sim)       # MuJoCo plant, scenarios, metrics (not installed)
 endif()
