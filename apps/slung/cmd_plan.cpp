@@ -1,5 +1,5 @@
 // `slung plan`: runs the sway-free trajectory generator alone (thesis 6.3) on waypoints from a
-// planner-input YAML file (scenarios/generator_*.yaml) or the command line, writes the plan to
+// plan file (plans/*.yaml) or the command line, writes the plan to
 // CSV + PNG and prints a table (peak swing, tilt, speed, arrival errors). --bench N times it.
 #include "command.hpp"
 
@@ -225,7 +225,7 @@ int run(const Options& o) {
   if (o.swing_weight >= 0.0)
     in.settings.q_diag(ix::PHI_L) = in.settings.q_diag(ix::THETA_L) = o.swing_weight;
   if (in.waypoints.empty())
-    throw std::invalid_argument("no waypoints: give a planner-input file or --waypoint t,x,y,z");
+    throw std::invalid_argument("no waypoints: give a plan file (plans/*.yaml) or --waypoint t,x,y,z");
 
   TrajectoryGenerator tg(in.vehicle, in.settings);
   if (!tg.setWaypoints(in.waypoints, in.start_time)) {
@@ -305,7 +305,7 @@ const bool registered = slung::app::registerCommand(
     {"plan", "Run the sway-free trajectory generator on waypoints; CSV + PNG + table",
      [](CLI::App& sub) -> slung::app::RunFn {
        auto o = std::make_shared<Options>();
-       sub.add_option("input", o->input, "planner-input YAML (scenarios/generator_*.yaml)");
+       sub.add_option("input", o->input, "plan file (plans/*.yaml)");
        sub.add_option("--waypoint,-w", o->waypoints, "waypoint t,x,y,z[,yaw] (repeatable)");
        sub.add_option("--start", o->start, "start position x y z [m] (default 0 0 2)")->expected(3);
        sub.add_option("--out,-o", o->out_dir, "output directory for <name>.csv/.png")

@@ -1,5 +1,5 @@
 # Thesis 6.4.1: a 30 m step that activates the generator's speed limit (|vx| <= 4 m/s).
-# Run: slung plan scenarios/generator_step_30m.yaml
+# Run: slung plan plans/generator_step_30m.yaml
 plan:
   name: generator_step_30m
   start: [0, 0, 2]

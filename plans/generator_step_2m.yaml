@@ -1,5 +1,5 @@
 # Thesis 6.3, case 1: the generator meets a short 2 m step at once (no preview).
-# Run: slung plan scenarios/generator_step_2m.yaml
+# Run: slung plan plans/generator_step_2m.yaml
 plan:
   name: generator_step_2m
   start: [0, 0, 2]

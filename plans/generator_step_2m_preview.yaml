@@ -1,6 +1,6 @@
 # Thesis 6.3, case 2: the same 2 m step, announced 7.5 s ahead (preview, thesis 5.3.8):
 # hold the start until 7.5 s, be at the target at 7.5 s.
-# Run: slung plan scenarios/generator_step_2m_preview.yaml
+# Run: slung plan plans/generator_step_2m_preview.yaml
 plan:
   name: generator_step_2m_preview
   start: [0, 0, 2]
