@@ -1,6 +1,6 @@
 # The thesis's vehicle (Jiroušek 2023, ch. 2 and 6): a 2 kg F450-class quadrotor carrying a
-# 0.5 kg payload on a 1 m cable. SI units. Format: io/include/slung/io/vehicle_yaml.hpp and the
-# README's "Model" section. Every key of `vehicle:` is required.
+# 0.5 kg payload on a 1 m cable. SI units. Format: docs/file-formats.md and
+# io/include/slung/io/vehicle_yaml.hpp. Every key of `vehicle:` is required.
 vehicle:
   uav_mass: 2.0          # m_uav [kg]
   payload_mass: 0.5      # m_l [kg]
@@ -13,8 +13,8 @@ vehicle:
   pitch: {gain: 1.021, time_constant: 0.163}
   roll: {gain: 1.013, time_constant: 0.154}
   yaw: {gain: 1.0, time_constant: 0.15}
-# Swing estimator (Kalman filter) tuning: io/include/slung/io/estimator_yaml.hpp and the README's
-# "State estimation" section. Every key is optional; these are the defaults except the latency.
+# Swing estimator (Kalman filter) tuning: io/include/slung/io/estimator_yaml.hpp and
+# docs/estimation.md. Every key is optional; these are the defaults except the latency.
 estimator:
   process_std: [0.001, 0.001, 0.001, 0.001, 0.001, 0.03, 0.03, 0.1, 0.05, 0.05, 0.05, 0.05]
   position_std: [0.01, 0.01, 0.01]   # RTK GPS [m]
@@ -25,7 +25,7 @@ estimator:
   estimate_attitude_bias: false
   max_gap: 0.5                       # [s]
 # Tracking MPC (thesis ch. 4, 5.3; Table 5.3 weights, Table 5.4 limits): io/include/slung/io/mpc_yaml.hpp
-# and the README's "MPC" section. Every key is optional; these are the defaults. Weights are on
+# and docs/mpc.md. Every key is optional; these are the defaults. Weights are on
 # the state [x y z phi_l theta_l vx vy vz dphi_l dtheta_l theta phi] (entries left out: default,
 # here 0) and the input (theta_d, phi_d, thrust).
 mpc:
@@ -51,7 +51,7 @@ mpc:
   tolerance: 1.0e-6         # QP KKT tolerances
   fallback_max_age: 0.5     # shifted previous plan used for at most this long, then hover [s]
 # Sway-free trajectory generator (thesis 5.3.2, 5.3.5, 5.3.7, 5.3.8; Table 5.3 weights):
-# io/include/slung/io/mpc_yaml.hpp and the README's "Trajectory generator" section. Every key is
+# io/include/slung/io/mpc_yaml.hpp and docs/mpc.md. Every key is
 # optional; these are the defaults.
 generator:
   horizon: 250              # N [-]

@@ -1,6 +1,6 @@
 # The MPC stack on the figure-8 of the thesis (6.5.1, Table 6.1): x = 10*sin(2*pi*t/20), y = 5*sin(4*pi*t/20) m at
 # constant height, two laps, 0.5 kg on a 1 m cable. The MPC is judged on this one; `slung` with
-# no arguments runs it. Format: README, section "Simulator".
+# no arguments runs it. Format: docs/file-formats.md.
 name: mpc_figure8
 vehicle: ../config/f450.yaml
 payload_mass: 0.5        # [kg]

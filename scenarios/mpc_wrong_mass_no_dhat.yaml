@@ -1,4 +1,4 @@
-# Robustness of the MPC stack (README "MPC", Robustness): the true payload is 0.75 kg (+50 %), and the
+# Robustness of the MPC stack (docs/mpc.md): the true payload is 0.75 kg (+50 %), and the
 # MPC ignores the filter's disturbance estimate (mpc_no_dhat): the extra weight is then uncompensated.
 # The controller (filter, generator, MPC) is told the vehicle file's 0.5 kg payload on a 1 m cable;
 # the `plant:` section sets what MuJoCo really flies. Same 5 m step, sensors and seed in the four

@@ -1,4 +1,4 @@
-# Robustness of the MPC stack (README "MPC", Robustness): the nominal case (plant as told), the reference for the other three.
+# Robustness of the MPC stack (docs/mpc.md): the nominal case (plant as told), the reference for the other three.
 # The controller (filter, generator, MPC) is told the vehicle file's 0.5 kg payload on a 1 m cable;
 # the `plant:` section sets what MuJoCo really flies. Same 5 m step, sensors and seed in the four
 # mpc_wrong_*.yaml files: compare their metrics.json.

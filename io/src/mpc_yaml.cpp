@@ -10,7 +10,7 @@
 namespace slung::io {
 namespace {
 
-// Key names of the state and input entries (DESIGN.md order, as in mpc_settings.cpp's messages).
+// Key names of the state and input entries (docs/conventions.md order, as in mpc_settings.cpp's messages).
 constexpr std::array<std::string_view, model::ix::N> kStateNames = {
     "x", "y", "z", "phi_l", "theta_l", "vx", "vy", "vz", "dphi_l", "dtheta_l", "theta", "phi"};
 constexpr std::array<std::string_view, model::iu::N> kInputNames = {"theta_d", "phi_d", "thrust"};

@@ -29,7 +29,7 @@ TEST(Se3Attitude, RotationMatchesAnIndependentConstructionAndRoundTrips) {
 }
 
 TEST(Se3Attitude, SignConventionsOfDesign) {
-  // DESIGN.md: at ψ = 0 positive pitch pushes +x, positive roll pushes −y.
+  // docs/conventions.md: at ψ = 0 positive pitch pushes +x, positive roll pushes −y.
   EXPECT_GT(bodyZFromRollPitchYaw({0.0, 0.2, 0.0}).x(), 0.0);
   EXPECT_LT(bodyZFromRollPitchYaw({0.2, 0.0, 0.0}).y(), 0.0);
   const Eigen::Vector3d fwd = attitudeFromThrustVector({1.0, 0.0, 9.81}, 0.0);

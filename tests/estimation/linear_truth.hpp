@@ -21,7 +21,7 @@ constexpr int NZ = est::kNumStates;
 using Vz = Eigen::Matrix<double, NZ, 1>;
 using Mz = Eigen::Matrix<double, NZ, NZ>;
 
-/// Continuous augmented model: hover linearisation + the force on the UAV (DESIGN.md equations).
+/// Continuous augmented model: hover linearisation + the force on the UAV (docs/conventions.md equations).
 inline model::ContinuousLinear<NZ, model::iu::N> augmentedModel(const model::VehicleParams& p,
                                                                  bool force) {
   namespace ix = model::ix;

@@ -111,7 +111,7 @@ TEST(Discretization, ZohIsExactForTheLinearModel) {
   EXPECT_FALSE(disc.discretize(std::nan(""), out));
 }
 
-// The measurement that picks the default (README "Model"): 1 m cable, T = 50 ms, a swinging
+// The measurement that picks the default (docs/model.md): 1 m cable, T = 50 ms, a swinging
 // state, prediction with the hover model against RK4 of the nonlinear model.
 TEST(Discretization, ZohPredictsBetterThanEulerAtFiftyMilliseconds) {
   const VehicleParams p;  // 2 kg, 0.5 kg, 1 m

@@ -13,7 +13,7 @@ TEST(Helpers, PendulumPeriodAndStepRule) {
   EXPECT_NEAR(mpcStep(p, 100), 2.5 * 2.0060 / 100.0, 1e-4);  // 50.2 ms, inside the clamp
   EXPECT_DOUBLE_EQ(mpcStep(p, 10), 0.150);                    // clamped high
   EXPECT_DOUBLE_EQ(mpcStep(p, 1000), 0.020);                  // clamped low
-  EXPECT_NEAR(swingFrequency(p), 3.50, 0.005);                // DESIGN.md: ω ≈ 3.50 rad/s
+  EXPECT_NEAR(swingFrequency(p), 3.50, 0.005);                // docs/conventions.md: ω ≈ 3.50 rad/s
 }
 
 TEST(Helpers, PayloadPositionFollowsDesignConvention) {
@@ -45,7 +45,7 @@ TEST(Helpers, PayloadVelocityIsTheDerivativeOfPosition) {
 
 TEST(Helpers, SwingThrustDirectionHover) {
   EXPECT_DOUBLE_EQ(swing(0.3, 0.4), 0.5);
-  // At ψ = 0 positive θ pushes +x, positive φ pushes −y (DESIGN.md).
+  // At ψ = 0 positive θ pushes +x, positive φ pushes −y (docs/conventions.md).
   EXPECT_GT(thrustDirection(0.0, 0.1, 0.0).x(), 0.0);
   EXPECT_LT(thrustDirection(0.1, 0.0, 0.0).y(), 0.0);
   // At ψ = 90° positive θ pushes +y.

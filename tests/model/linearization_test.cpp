@@ -1,4 +1,4 @@
-// Hover linearisation against DESIGN.md's reference equations entry by entry, and the exact
+// Hover linearisation against the reference equations of docs/conventions.md entry by entry, and the exact
 // (automatic-differentiation) Jacobians against central finite differences of the model.
 #include "slung/model/helpers.hpp"
 #include "slung/model/linearization.hpp"
@@ -16,7 +16,7 @@ VehicleParams withDrag() {
   return p;
 }
 
-// Every entry written out from DESIGN.md with the numbers of the vehicle (2 kg, 0.5 kg, 1 m,
+// Every entry written out from docs/conventions.md with the numbers of the vehicle (2 kg, 0.5 kg, 1 m,
 // d = 0.3); all other entries must be zero.
 TEST(HoverLinearization, EqualsDesignReferenceEntryByEntry) {
   const VehicleParams p = withDrag();

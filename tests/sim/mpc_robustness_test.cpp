@@ -1,5 +1,5 @@
-// Robustness of the MPC stack to a plant that differs from what it is told (README "MPC",
-// Robustness): the shipped scenarios/mpc_wrong_*.yaml fly a 5 m step with a true cable of 1.3 m
+// Robustness of the MPC stack to a plant that differs from what it is told (docs/mpc.md): the
+// shipped scenarios/mpc_wrong_*.yaml fly a 5 m step with a true cable of 1.3 m
 // and 0.7 m (±30 %) or a 0.75 kg payload (+50 %) while filter, generator and MPC assume 0.5 kg on
 // 1 m. The closed loop must stay stable (close to the plan), reach the target and damp the swing.
 #include "slung/sim/controller_factory.hpp"
@@ -45,7 +45,7 @@ TEST_P(MpcRobustness, StableReachesTheTargetAndDampsTheSwing) {
   EXPECT_LT(late_swing, 0.08) << "swing over the last 2 s";
   EXPECT_LT(late_swing, 0.5 * step_peak) << "swing over the last 2 s vs its peak after the step";
   // Bounded after the step (the first second holds a start-up transient of the filter's first
-  // estimates, in the nominal case too: README "Robustness").
+  // estimates, in the nominal case too).
   EXPECT_LT(step_peak, 0.35) << "bounded swing after the step (nominal 0.11 rad)";
   EXPECT_LT(r.metrics.overshoot_uav, 0.3);
   EXPECT_GT(r.metrics.min_altitude, 1.7);

@@ -78,7 +78,7 @@ double freeSwingPeriod(double attach_offset) {
 
 TEST(Plant, FreeSwingHasTheModelsPeriod) {
   // Level attitude and hover thrust leave the UAV free horizontally: the swing frequency is
-  // ω² = M_t·g/(m_uav·l) (DESIGN.md), not the plain pendulum's.
+  // ω² = M_t·g/(m_uav·l) (docs/conventions.md), not the plain pendulum's.
   const model::VehicleParams v;
   const double expected = 2.0 * M_PI / model::swingFrequency(v);  // 1.794 s
   // Hook at the centre of mass: the model's assumption, so the periods agree closely.

@@ -15,7 +15,7 @@ namespace slung::control {
 
 /// Diagonal stage weights of the tracking cost ½‖x − x_ref‖²_Q + ½‖u − u_ff‖²_R per MPC step.
 struct MpcWeights {
-  /// Q diagonal, state order of DESIGN.md [x y z φ_l θ_l ẋ ẏ ż φ̇_l θ̇_l θ φ]; ≥ 0, finite.
+  /// Q diagonal, state order of docs/conventions.md [x y z φ_l θ_l ẋ ẏ ż φ̇_l θ̇_l θ φ]; ≥ 0, finite.
   /// Default: thesis Table 5.3, diag(100, 100, 1000, 100, 100, 0…0).
   model::State q = (model::State() << 100, 100, 1000, 100, 100, 0, 0, 0, 0, 0, 0, 0).finished();
   /// R diagonal on (θ_d, φ_d, F); > 0, finite. Default: thesis Table 5.3, diag(50, 50, 0.01).

@@ -14,7 +14,7 @@ struct ReferenceTrajectory {
   double t0 = 0.0;  ///< time of knot 0 [s]
   double dt = 0.0;  ///< knot spacing [s], > 0 when count > 0
   int count = 0;    ///< knots in use (≤ capacity())
-  std::vector<model::State> x;  ///< [capacity] reference states (DESIGN.md order, world frame)
+  std::vector<model::State> x;  ///< [capacity] reference states (docs/conventions.md order, world frame)
   std::vector<model::Input> u;  ///< [capacity] feed-forward inputs [θ_d, φ_d, F] (absolute F)
   std::vector<double> yaw;      ///< [capacity] reference heading ψ [rad]
 

@@ -1,5 +1,5 @@
 #pragma once
-// Attitude helpers of the SE(3) baseline: Tait-Bryan angles (DESIGN.md: R_WB = Rz(ψ)·Ry(θ)·Rx(φ))
+// Attitude helpers of the SE(3) baseline: Tait-Bryan angles (docs/conventions.md: R_WB = Rz(ψ)·Ry(θ)·Rx(φ))
 // and the conversion of a desired thrust vector + heading into the attitude set-point that the
 // flight controller's inner loop tracks.
 #include <Eigen/Core>

@@ -1,7 +1,7 @@
 #pragma once
 // Sway-free trajectory generator (thesis 5.3.2, 5.3.5, 5.3.7, 5.3.8; experiment 6.3): a QP optimal
 // control problem over a long horizon that turns timestamped waypoints into a feasible reference
-// x_ref (12 states, DESIGN.md order) and feed-forward inputs u_ff = [θ_d, φ_d, F] (absolute
+// x_ref (12 states, docs/conventions.md order) and feed-forward inputs u_ff = [θ_d, φ_d, F] (absolute
 // thrust [N]) on a uniform grid, written into a ReferenceTrajectory.
 //
 // Usage (the MPC, the simulator and `slung plan` do this):

@@ -2,7 +2,7 @@
 // Tuning of the swing estimator (swing_estimator.hpp). Every field has its unit and default;
 // validate() lists what is out of range. Defaults are tuned for the shipped vehicle
 // (config/f450.yaml) with the simulator's default sensors (RTK GPS 10 Hz / 1 cm / 50 ms,
-// attitude 100 Hz / 0.005 rad); README "State estimation" gives the figures.
+// attitude 100 Hz / 0.005 rad); docs/estimation.md describes them.
 //
 // Noise is given as standard deviations: the measurement noise R = diag(std²) and the process
 // noise as continuous-time white-noise intensities Q_c = diag(std²) on each state's derivative
@@ -55,7 +55,7 @@ struct EstimatorSettings {
   /// Random-walk intensity of that force (x, y, z) [N/√s], > 0 when enabled.
   Eigen::Vector3d force_std = Eigen::Vector3d(0.05, 0.05, 0.05);
   /// Estimate a constant bias of the reported attitude (θ, φ) relative to the attitude the
-  /// inner loop achieves (reported = true + bias) [rad]. Off by default: see the README.
+  /// inner loop achieves (reported = true + bias) [rad]. Off by default.
   bool estimate_attitude_bias = false;
   /// Random-walk intensity of that bias [rad/√s], > 0 when enabled.
   Eigen::Vector2d attitude_bias_std = Eigen::Vector2d::Constant(0.002);
@@ -67,10 +67,9 @@ struct EstimatorSettings {
   /// and the 10 Hz fixes' noise no longer keeps the payload swinging. Fully at v ≤ hover_speed,
   /// not at all from 2·hover_speed, linear in between; only while the accelerometer is fused
   /// (without it the fixes carry the swing alone). Both scales 1: one tuning everywhere.
-  /// Measured (README "MPC"): the swing left 2·T_l after a knock under the MPC went from 10 % to
-  /// 8 % of its peak (median of 10 seeds); the steady error in gusty wind from 2.7 to 3.7 cm
-  /// (scaling the force noise too cost 5.6 cm); in flight the same values doubled the figure-8's
-  /// error against its plan.
+  /// The price is a little more steady error in gusty wind (the force noise is left unscaled: scaling
+  /// it too cost more); in flight the same values would double the figure-8's error against its
+  /// plan, hence the schedule.
   double hover_speed = 0.5;            ///< [m/s], > 0
   double hover_velocity_scale = 0.5;   ///< (0, 1]
   double hover_position_scale = 3.0;   ///< ≥ 1

@@ -1,6 +1,6 @@
 #pragma once
 // Asynchronous linear Kalman filter for the payload swing and the disturbances (thesis ch. 3 and
-// 5.2, DESIGN.md; disturbance estimation is what the thesis's 5.2.3 could not finish).
+// 5.2, docs/conventions.md; disturbance estimation is what the thesis's 5.2.3 could not finish).
 //
 // State (kNumStates = 17): the 12 model states of state.hpp, then the disturbances
 //   z = [x y z φ_l θ_l ẋ ẏ ż φ̇_l θ̇_l θ φ | f_x f_y f_z | b_θ b_φ]

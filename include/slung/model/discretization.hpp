@@ -5,7 +5,7 @@
 //  - Euler (thesis 2.35, its on-line method): A_d = I + T·A, B_d = T·B, c_d = T·c.
 //  - Exact zero-order hold: exp(T·[A B c; 0 0 0; 0 0 0]) = [A_d B_d c_d; 0 I 0; 0 0 1]
 //    (matrix_exponential.hpp: Padé scaling and squaring evaluated on the blocks).
-// Measured on the 1 m cable at T = 50 ms against RK4 of the nonlinear model (README, "Model"):
+// Measured on the 1 m cable at T = 50 ms against RK4 of the nonlinear model (docs/model.md):
 // ZOH is the more accurate and the default. Euler makes the undamped swing grow (|1 + iωT| > 1).
 #include "slung/model/linearization.hpp"
 #include "slung/model/matrix_exponential.hpp"
@@ -22,7 +22,7 @@ enum class Discretization {
   Euler,          ///< forward Euler, first order in T
   ZeroOrderHold,  ///< exact for piecewise-constant u
 };
-/// The better of the two on the measured prediction errors (README "Model").
+/// The better of the two on the measured prediction errors (docs/model.md).
 inline constexpr Discretization kDefaultDiscretization = Discretization::ZeroOrderHold;
 
 /// "euler" / "zoh".

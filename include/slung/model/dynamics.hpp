@@ -1,6 +1,6 @@
 #pragma once
 // Nonlinear model of a multirotor with a payload on a rigid cable (thesis ch. 2, eq. 2.19–2.26,
-// with the corrections of DESIGN.md):
+// drag as in docs/model.md; frames and signs: docs/conventions.md):
 //
 //   M(q)·q̈ + (C(q,q̇) + D(q))·q̇ + g(q) = f_ext,   q = [x, y, z, φ_l, θ_l]
 //   θ̇ = (K_θ·θ_d − θ)/T_θ,  φ̇ = (K_φ·φ_d − φ)/T_φ  (first-order inner loop, thesis 2.21)

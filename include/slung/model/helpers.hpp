@@ -10,7 +10,7 @@
 namespace slung::model {
 
 /// Unit cable direction from UAV to payload, n = Rx(φ_l)·Ry(θ_l)·(0,0,−1)
-/// = (−sin θ_l, sin φ_l·cos θ_l, −cos φ_l·cos θ_l) (DESIGN.md).
+/// = (−sin θ_l, sin φ_l·cos θ_l, −cos φ_l·cos θ_l) (docs/conventions.md).
 Eigen::Vector3d cableDirection(double phi_l, double theta_l) noexcept;
 
 /// Payload position s_l = s_uav + l·n [m]. Works for State and StateYaw (first 12 entries).

@@ -4,7 +4,7 @@
 // The input is the ABSOLUTE input (u = [θ_d, φ_d, F] with F the collective thrust [N]), never a
 // deviation: linearising f at (x₀, u₀) gives ẋ ≈ f(x₀,u₀) + A(x−x₀) + B(u−u₀), stored as
 // c = f(x₀,u₀) − A·x₀ − B·u₀. At hover c carries gravity: c[VZ] = −g, so that F = M_t·g
-// gives ż̈ = 0 (thesis 2.28–2.29 drop it; DESIGN.md requires it).
+// gives ż̈ = 0 (thesis 2.28–2.29 drop it; docs/conventions.md requires it).
 #include "slung/model/dynamics.hpp"
 #include "slung/model/state.hpp"
 
@@ -30,7 +30,7 @@ ModelStatus linearize(const Dynamics& model, const StateYaw& x0, const InputYaw&
                       LinearModelYaw& out) noexcept;
 
 /// Analytic hover linearisation (φ_l = θ_l = 0, velocities 0, θ = φ = ψ = 0, F = M_t·g), the
-/// reference equations of DESIGN.md:
+/// reference equations of docs/conventions.md:
 ///   ẍ = (M_t·g·θ − m_l·g·θ_l)/m_uav,   ÿ = (−M_t·g·φ + m_l·g·φ_l)/m_uav,
 ///   z̈ = (F − M_t·g − d·ż)/M_t,
 ///   θ̈_l = M_t·g·(θ − θ_l)/(m_uav·l) + d·ẋ/(m_l·l) − d·θ̇_l/m_l,

@@ -1,7 +1,7 @@
 #pragma once
 // How well a discrete linear model predicts the nonlinear model: open-loop prediction from x₀
 // with a constant input, compared with RK4 of the nonlinear model (substeps of dt/10).
-// Used by the tests and `slung info` to pick the default discretisation (README "Model").
+// Used by the tests and `slung info` to pick the default discretisation (docs/model.md).
 #include "slung/model/discretization.hpp"
 #include "slung/model/dynamics.hpp"
 

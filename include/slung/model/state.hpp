@@ -1,5 +1,5 @@
 #pragma once
-// State and input layout shared by every module (DESIGN.md, "Conventions"). SI units.
+// State and input layout shared by every module (docs/conventions.md). SI units.
 #include <Eigen/Core>
 
 namespace slung::model {

@@ -11,7 +11,7 @@
 //   config/f450.yaml:31: mpc.weights.q.phi_l: mpc.weights.q.phi_l = -1 is out of range (allowed: finite, >= 0)
 //
 // Vectors over the state or the input are mappings by name (any subset), state names
-// x y z phi_l theta_l vx vy vz dphi_l dtheta_l theta phi (DESIGN.md order), input names
+// x y z phi_l theta_l vx vy vz dphi_l dtheta_l theta phi (docs/conventions.md order), input names
 // theta_d phi_d thrust:
 //
 //   mpc:

@@ -24,7 +24,7 @@ struct TruthState {
   Eigen::Vector3d uav_body_rates = Eigen::Vector3d::Zero();  ///< (p, q, r) in the body frame [rad/s]
   Eigen::Vector3d payload_position = Eigen::Vector3d::Zero();  ///< [m] (NaN-free zeros if none)
   Eigen::Vector3d payload_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
-  /// Cable angles (φ_l, θ_l) [rad] of the attachment→payload direction, DESIGN.md convention:
+  /// Cable angles (φ_l, θ_l) [rad] of the attachment→payload direction, docs/conventions.md convention:
   /// s_l − s_a = d·(−sin θ_l, sin φ_l·cos θ_l, −cos φ_l·cos θ_l).
   Eigen::Vector2d payload_angles = Eigen::Vector2d::Zero();
   Eigen::Vector2d payload_angle_rates = Eigen::Vector2d::Zero();  ///< (φ̇_l, θ̇_l) [rad/s]

@@ -2,7 +2,7 @@
 // Scenario files (scenarios/*.yaml), read strictly: an unknown key, a wrong type or a value out
 // of range is an error naming the file, line, key, value and what is allowed, e.g.
 //   scenarios/bad.yaml:4: duration: -5 is out of range: must be in (0, 3600] s
-// The format is documented in the README ("Simulator") and by the shipped scenarios.
+// The format is documented in docs/file-formats.md and by the shipped scenarios.
 #include "slung/sim/scenario.hpp"
 
 #include <string>
