@@ -82,3 +82,27 @@ generator:
     #                       # its synchronous planner (deterministic)
     replan_period: 1.0      # receding re-plan from the current estimate [s] (0: only on new waypoints)
     latency: 0.0            # synchronous mode: simulated planning delay [s]
+# slung fly: the autopilot it talks to and how that reads thrust (docs/mavlink.md). Keys left
+# out take the defaults shown here.
+autopilot:
+  type: px4                 # px4 | ardupilot
+  mode: offboard            # px4: offboard; ardupilot: guided_nogps (default) | guided
+  takeover: request         # request: slung asks for the mode; wait: the pilot selects it
+  system_id: 1              # the autopilot's MAVLink ids (frames from others are ignored)
+  component_id: 1
+  position_rate_hz: 50      # requested with MAV_CMD_SET_MESSAGE_INTERVAL (0: leave as is)
+  attitude_rate_hz: 100
+  imu_rate_hz: 100          # HIGHRES_IMU (0: none)
+  position_timeout: 0.5     # position older than this -> hover fallback [s]
+  attitude_timeout: 0.1     # attitude older than this -> hover fallback [s]
+  fallback_time: 0.5        # hover fallback this long, then streaming stops [s]
+  setpoint_warmup: 1.0      # set-points streamed before asking for the mode [s] (PX4: >= 1)
+thrust_model:
+  hover_throttle: 0.645     # normalised thrust at hover of uav + payload: here M_t*g / (4 x 9.5 N)
+  curve: 0.0                # k of F ~ (1-k)u + k u^2 left after the autopilot's linearisation
+  min: 0.05                 # clamp of the thrust sent [-]
+  max: 0.95
+  estimate_hover: true      # refine hover_throttle from the vertical acceleration
+  hover_min: 0.15
+  hover_max: 0.85
+  hover_time_constant: 2.0  # [s]

@@ -25,12 +25,14 @@
 namespace slung::io {
 
 /// Allowed top-level sections of a vehicle file ("vehicle" is required, the others optional).
-inline constexpr std::array<std::string_view, 5> kVehicleFileSections = {
+inline constexpr std::array<std::string_view, 7> kVehicleFileSections = {
     "vehicle",    // physical parameters + inner loop (this file)
     "estimator",  // Kalman filter tuning
     "mpc",        // MPC weights, horizon, limits
     "generator",  // trajectory generator settings
     "se3",        // SE(3) baseline controller gains
+    "autopilot",     // slung fly: PX4 / ArduPilot profile (bridge/src/fly_yaml.cpp)
+    "thrust_model",  // slung fly: newtons -> normalised thrust (bridge/src/fly_yaml.cpp)
 };
 
 /// Parses a vehicle file and checks its top-level sections against kVehicleFileSections.

@@ -1,0 +1,72 @@
+#pragma once
+// Newtons → the normalised collective thrust an autopilot reads (SET_ATTITUDE_TARGET.thrust),
+// and an online estimate of the hover throttle.
+//
+// Model: the autopilot turns a normalised thrust u ∈ [0, 1] into a force F(u) ∝ g(u) with
+// g(u) = (1 − k)·u + k·u², k the curvature left after the autopilot's own thrust linearisation
+// (PX4 THR_MDL_FAC, ArduPilot MOT_THST_EXPO: k = 0 when they match the propulsion). Scaled so
+// that the hover throttle h holds the whole suspended mass: F(u) = M_t·g₀·g(u)/g(h). h is
+// PX4's MPC_THR_HOVER / ArduPilot's MOT_THST_HOVER as a seed; HoverThrottleEstimator refines it
+// from the measured vertical acceleration. Everything here is allocation-free and noexcept.
+#include <string>
+
+namespace slung::bridge {
+
+struct ThrustModelSettings {
+  double hover_throttle = 0.5;  ///< h: normalised thrust at hover of M_t [-], in (0, 1)
+  double curve = 0.0;           ///< k [-], in [0, 1]
+  double min = 0.05;            ///< lowest normalised thrust sent [-]
+  double max = 0.95;            ///< highest normalised thrust sent [-]
+  bool estimate_hover = true;   ///< refine h online from the vertical acceleration
+  double hover_min = 0.15;      ///< the estimate's clamp [-]
+  double hover_max = 0.85;
+  double hover_time_constant = 2.0;  ///< [s] of the estimate's low-pass
+};
+
+/// "" when valid, else a message naming the field, its value and the allowed range.
+std::string validationError(const ThrustModelSettings& s);
+
+class ThrustModel {
+ public:
+  /// `hover_force` = M_t·g₀ [N]. Throws std::invalid_argument on bad settings.
+  ThrustModel(const ThrustModelSettings& settings, double hover_force);
+
+  /// Normalised thrust for `force` [N], clamped to [min, max]; a non-finite force gives the
+  /// hover throttle.
+  double normalised(double force) const noexcept;
+  /// Force [N] the autopilot makes of `u` (the model's inverse, unclamped).
+  double force(double u) const noexcept;
+
+  double hoverThrottle() const noexcept { return hover_; }
+  /// Replaces h (clamped to [hover_min, hover_max]).
+  void setHoverThrottle(double h) noexcept;
+  const ThrustModelSettings& settings() const noexcept { return settings_; }
+
+ private:
+  double curve(double u) const noexcept { return (1.0 - settings_.curve) * u + settings_.curve * u * u; }
+  ThrustModelSettings settings_;
+  double hover_force_;
+  double hover_;
+};
+
+/// Hover throttle from the vertical acceleration, after the autopilot's own estimators: at a
+/// steady climb rate a_z = 0 the thrust's vertical part holds the weight, so
+/// g(h) = g(u)·cos φ·cos θ / (1 + a_z/g₀), low-passed over hover_time_constant. With a slung
+/// payload the UAV's acceleration stands for the whole system's only on average, which the
+/// low-pass and the gates (|a_z| < 3 m/s², tilt < 0.5 rad) take care of.
+class HoverThrottleEstimator {
+ public:
+  explicit HoverThrottleEstimator(ThrustModel& model) noexcept : model_(model) {}
+
+  /// One sample: the normalised thrust u applied over it, the attitude's tilt cosine
+  /// cos φ·cos θ, the vertical acceleration a_z [m/s²] (world up), g₀ [m/s²], dt [s]. Returns
+  /// true when the sample was used.
+  bool update(double u, double cos_tilt, double a_z, double gravity, double dt) noexcept;
+  int samplesUsed() const noexcept { return used_; }
+
+ private:
+  ThrustModel& model_;
+  int used_ = 0;
+};
+
+}  // namespace slung::bridge

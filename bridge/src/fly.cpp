@@ -1,0 +1,732 @@
+#include "slung/bridge/fly.hpp"
+
+#include "slung/bridge/fly_settings.hpp"
+#include "slung/bridge/frames.hpp"
+#include "slung/bridge/link.hpp"
+#include "slung/bridge/thrust_model.hpp"
+#include "slung/bridge/time_sync.hpp"
+#include "slung/control/slung_controller.hpp"
+#include "slung/io/estimator_yaml.hpp"
+#include "slung/io/mpc_yaml.hpp"
+#include "slung/io/vehicle_yaml.hpp"
+#include "slung/io/yaml_reader.hpp"
+#include "slung/mavlink/frame.hpp"
+#include "slung/mavlink/parser.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <ostream>
+#include <thread>
+
+namespace slung::bridge {
+namespace mav = slung::mavlink;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The fly log: sim's log.csv columns first (same names, same order), then the link's.
+const char* const kSimColumns[] = {
+    "t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "p", "q", "r", "payload_x", "payload_y",
+    "payload_z", "payload_vx", "payload_vy", "payload_vz", "phi_l", "theta_l", "dphi_l", "dtheta_l",
+    "cable_tension", "cable_taut", "meas_x", "meas_y", "meas_z", "meas_roll", "meas_pitch", "meas_yaw",
+    "meas_position_valid", "meas_attitude_valid", "est_phi_l", "est_theta_l", "target_x", "target_y",
+    "target_z", "ref_x", "ref_y", "ref_z", "cmd_roll", "cmd_pitch", "cmd_yaw", "cmd_thrust", "status",
+    "status_name", "solve_time_us", "plan_solve_time_ms", "wind_x", "wind_y", "wind_z", "rotor0", "rotor1",
+    "rotor2", "rotor3"};
+const char* const kLinkColumns[] = {
+    "phase", "in_control", "custom_mode", "armed", "thrust_norm", "hover_throttle", "position_age",
+    "attitude_age", "imu_age", "loop_latency_ms", "rx_frames", "rx_malformed", "rx_foreign",
+    "rx_out_of_order", "tx_frames", "time_offset"};
+
+enum class Phase { Waiting, Streaming, InControl, Fallback, Done };
+const char* phaseName(Phase p) {
+  switch (p) {
+    case Phase::Waiting: return "waiting";
+    case Phase::Streaming: return "streaming";
+    case Phase::InControl: return "in_control";
+    case Phase::Fallback: return "fallback";
+    case Phase::Done: return "done";
+  }
+  return "?";
+}
+
+struct Sample {
+  double local = -1.0;    // [s] on slung's clock: the stamp mapped, else the receive time
+  double received = -1.0; // [s]
+  double stamp = -1.0;    // [s] autopilot clock
+  bool fresh = false;
+};
+
+/// The autopilot's side of the conversation: what it told us last.
+struct Telemetry {
+  Sample pos, att, imu;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // q_ENU←FLU
+  Eigen::Vector3d rates = Eigen::Vector3d::Zero();                // FLU [rad/s]
+  Eigen::Vector3d specific_force = Eigen::Vector3d::Zero();       // FLU [m/s²]
+  double heartbeat = -1.0;  // local time of the last HEARTBEAT
+  std::uint32_t custom_mode = 0;
+  bool armed = false;
+  bool have_heartbeat = false;
+  unsigned long foreign = 0, out_of_order = 0;
+};
+
+void write(std::ostream& f, double v) {
+  if (std::isnan(v)) { f << "nan"; return; }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  f << buf;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+class Session {
+ public:
+  Session(const FlyOptions& o)
+      : opt_(o),
+        vehicle_(io::loadVehicleParams(o.vehicle_file)),
+        bridge_(loadBridgeSettings(o.vehicle_file)),
+        ap_(bridge_.autopilot),
+        thrust_(bridge_.thrust, vehicle_.hoverThrust()),
+        hover_(thrust_),
+        enc_(ap_.own_system_id, ap_.own_component_id) {
+    control::SlungControllerSettings s;  // threaded planner, 8 ms QP budget: real time
+    s = io::loadMpcStackSettings(o.vehicle_file, s);
+    const io::YamlFile file = io::openVehicleFile(o.vehicle_file);
+    if (const auto e = file.root().optionalMap("estimator")) s.estimator = io::readEstimatorSettings(*e);
+    s.planner.mode = control::PlannerMode::Threaded;
+    controller_ = std::make_unique<control::SlungController>(vehicle_, s);
+    if (!o.mission_file.empty()) mission_ = loadMission(o.mission_file);
+    link_ = openLink(o.connect);
+    log_.open(o.log_path);
+    if (!log_) throw std::runtime_error("cannot write the fly log '" + o.log_path + "'");
+    bool first = true;
+    for (const char* c : kSimColumns) { log_ << (first ? "" : ",") << c; first = false; }
+    for (const char* c : kLinkColumns) log_ << "," << c;
+    log_ << "\n";
+    latencies_.reserve(1 << 20);
+    if (ap_.type == AutopilotType::Px4) guid_ok_ = true;  // only ArduPilot needs GUID_OPTIONS
+  }
+
+  FlySummary run();
+
+ private:
+  double now() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  template <class M>
+  void send(const M& msg) {
+    std::array<std::uint8_t, mav::kMaxFrameLength> buf{};
+    const std::size_t n = enc_.encode(msg, buf);
+    if (link_->send(std::span<const std::uint8_t>(buf.data(), n))) ++tx_;
+  }
+  void command(std::uint16_t cmd, float p1 = 0, float p2 = 0, float p3 = 0, float p7 = 0) {
+    mav::CommandLong c;
+    c.command = cmd;
+    c.param1 = p1; c.param2 = p2; c.param3 = p3; c.param7 = p7;
+    c.target_system = ap_.system_id;
+    c.target_component = ap_.component_id;
+    send(c);
+  }
+  void drain();
+  void onFrame(const mav::Frame& f);
+  void housekeeping(double t);
+  void requestMode(std::uint32_t custom_mode);
+  void sendSetpoint(const control::Command& c, double t);
+  void logRow(double t, const control::Measurement& m, const control::Output& out, const control::Command& sent,
+              double latency_ms);
+  void handBack(FlySummary& s);
+  void say(const std::string& line) {
+    if (opt_.out) *opt_.out << "slung fly: " << line << "\n" << std::flush;
+  }
+  void statustext(std::uint8_t severity, const std::string& text) {
+    mav::Statustext st;
+    st.severity = severity;
+    mav::setText(st.text, "slung: " + text);
+    send(st);
+  }
+
+  FlyOptions opt_;
+  model::VehicleParams vehicle_;
+  VehicleFileBridge bridge_;
+  AutopilotSettings ap_;
+  ThrustModel thrust_;
+  HoverThrottleEstimator hover_;
+  mav::Encoder enc_;
+  mav::Parser parser_;
+  std::unique_ptr<Link> link_;
+  std::unique_ptr<control::SlungController> controller_;
+  std::vector<control::Waypoint> mission_;
+  std::ofstream log_;
+  TimeSync sync_;
+  Telemetry tel_;
+  Clock::time_point t0_ = Clock::now();
+  Phase phase_ = Phase::Waiting;
+  double stream_start_ = -1.0, takeover_t_ = -1.0, fallback_start_ = -1.0;
+  double last_heartbeat_sent_ = -10.0, last_timesync_ = -10.0, last_mode_request_ = -10.0,
+         last_arm_request_ = -10.0, last_param_request_ = -10.0, last_interval_request_ = -10.0;
+  int interval_requests_ = 0;
+  bool intervals_acked_[3] = {false, false, false};
+  bool guid_ok_ = false, guid_reported_ = false;
+  bool had_mode_ = false;
+  std::uint32_t previous_mode_ = 0;
+  bool have_previous_mode_ = false;
+  double thrust_norm_ = 0.0;
+  unsigned long tx_ = 0;
+  std::vector<double> latencies_;
+  std::vector<control::Waypoint> live_;  // reused for live set-points
+  bool live_pending_ = false;
+};
+
+void Session::drain() {
+  std::array<std::uint8_t, 2048> buf{};
+  for (int i = 0; i < 256; ++i) {  // bounded: a flood cannot starve the control tick
+    bool datagram = false;
+    const std::size_t n = link_->receive(buf, datagram);
+    if (n == 0) return;
+    parser_.parse(std::span<const std::uint8_t>(buf.data(), n), [this](const mav::Frame& f) { onFrame(f); },
+                  datagram);
+  }
+}
+
+void Session::onFrame(const mav::Frame& f) {
+  const double t = now();
+  // Live set-points come from anyone (a ground station, another companion process) addressed to us.
+  if (f.msgid == mav::SetPositionTargetLocalNed::kId) {
+    mav::SetPositionTargetLocalNed sp;
+    mav::decode(f, sp);
+    if (sp.target_system != ap_.own_system_id || (sp.target_component != 0 && sp.target_component != ap_.own_component_id)) return;
+    using namespace mav::position_target_mask;
+    if ((sp.type_mask & (kIgnoreX | kIgnoreY | kIgnoreZ)) != 0 || sp.coordinate_frame != mav::mav_frame::kLocalNed) {
+      statustext(mav::mav_severity::kWarning, "position target ignored: needs x, y, z in LOCAL_NED");
+      return;
+    }
+    const Eigen::Vector3d p = enuFromNed(Eigen::Vector3d(sp.x, sp.y, sp.z));
+    if (!p.allFinite()) return;
+    live_.clear();
+    const double yaw = (sp.type_mask & kIgnoreYaw) || !std::isfinite(sp.yaw) ? eulerFromQuaternion(tel_.attitude).z()
+                                                                              : yawEnuFromNed(sp.yaw);
+    live_.push_back({t + 1.0, p, yaw});
+    live_pending_ = true;
+    return;
+  }
+  if (f.sysid != ap_.system_id || f.compid != ap_.component_id) {
+    ++tel_.foreign;
+    return;
+  }
+  switch (f.msgid) {
+    case mav::Heartbeat::kId: {
+      mav::Heartbeat hb;
+      mav::decode(f, hb);
+      tel_.heartbeat = t;
+      tel_.custom_mode = hb.custom_mode;
+      tel_.armed = (hb.base_mode & mav::mav_mode_flag::kSafetyArmed) != 0;
+      tel_.have_heartbeat = true;
+      if (!had_mode_ && !isMode(ap_.type, ap_.mode, hb.custom_mode)) {
+        previous_mode_ = hb.custom_mode;  // the mode to hand back to
+        have_previous_mode_ = true;
+      }
+      break;
+    }
+    case mav::LocalPositionNed::kId: {
+      if (ap_.position_source != PositionSource::LocalPositionNed) break;
+      mav::LocalPositionNed lp;
+      mav::decode(f, lp);
+      const double stamp = lp.time_boot_ms * 1e-3;
+      if (stamp <= tel_.pos.stamp) { ++tel_.out_of_order; break; }
+      const Eigen::Vector3d p = enuFromNed(Eigen::Vector3d(lp.x, lp.y, lp.z));
+      if (!p.allFinite()) break;
+      sync_.addStamp(stamp, t);
+      tel_.position = p;
+      tel_.velocity = enuFromNed(Eigen::Vector3d(lp.vx, lp.vy, lp.vz));
+      tel_.pos = {sync_.toLocal(stamp), t, stamp, true};
+      break;
+    }
+    case mav::Odometry::kId: {
+      if (ap_.position_source != PositionSource::Odometry) break;
+      mav::Odometry od;
+      mav::decode(f, od);
+      if (od.frame_id != mav::mav_frame::kLocalNed && od.frame_id != 18 /* LOCAL_FRD */) break;
+      const double stamp = static_cast<double>(od.time_usec) * 1e-6;
+      if (stamp <= tel_.pos.stamp) { ++tel_.out_of_order; break; }
+      const Eigen::Vector3d p = enuFromNed(Eigen::Vector3d(od.x, od.y, od.z));
+      if (!p.allFinite()) break;
+      sync_.addStamp(stamp, t);
+      tel_.position = p;
+      tel_.pos = {sync_.toLocal(stamp), t, stamp, true};
+      break;
+    }
+    case mav::AttitudeQuaternion::kId: {
+      mav::AttitudeQuaternion aq;
+      mav::decode(f, aq);
+      const double stamp = aq.time_boot_ms * 1e-3;
+      if (stamp <= tel_.att.stamp) { ++tel_.out_of_order; break; }
+      Eigen::Quaterniond q(aq.q1, aq.q2, aq.q3, aq.q4);
+      if (!q.coeffs().allFinite() || std::abs(q.norm() - 1.0) > 0.01) break;
+      sync_.addStamp(stamp, t);
+      tel_.attitude = enuFluFromNedFrd(q.normalized());
+      tel_.rates = fluFromFrd(Eigen::Vector3d(aq.rollspeed, aq.pitchspeed, aq.yawspeed));
+      tel_.att = {sync_.toLocal(stamp), t, stamp, true};
+      break;
+    }
+    case mav::HighresImu::kId: {
+      mav::HighresImu imu;
+      mav::decode(f, imu);
+      const double stamp = static_cast<double>(imu.time_usec) * 1e-6;
+      if (stamp <= tel_.imu.stamp) { ++tel_.out_of_order; break; }
+      const Eigen::Vector3d a = fluFromFrd(Eigen::Vector3d(imu.xacc, imu.yacc, imu.zacc));
+      if (!a.allFinite() || (imu.fields_updated & 7) == 0) break;
+      tel_.specific_force = a;
+      tel_.imu = {sync_.toLocal(stamp), t, stamp, true};
+      break;
+    }
+    case mav::Timesync::kId: {
+      mav::Timesync ts;
+      mav::decode(f, ts);
+      if (ts.tc1 != 0) sync_.addTimesync(ts.tc1, ts.ts1, t);
+      break;
+    }
+    case mav::CommandAck::kId: {
+      mav::CommandAck ack;
+      mav::decode(f, ack);
+      if (ack.command == mav::mav_cmd::kSetMessageInterval && ack.result == mav::mav_result::kAccepted) {
+        for (bool& b : intervals_acked_) {
+          if (!b) { b = true; break; }
+        }
+      }
+      if (ack.command == mav::mav_cmd::kDoSetMode && ack.result != mav::mav_result::kAccepted &&
+          ack.result != mav::mav_result::kInProgress) {
+        say("the autopilot refused the mode change (MAV_RESULT " + std::to_string(ack.result) + ")");
+      }
+      if (ack.command == mav::mav_cmd::kComponentArmDisarm && ack.result != mav::mav_result::kAccepted) {
+        say("the autopilot refused to arm (MAV_RESULT " + std::to_string(ack.result) + ")");
+      }
+      break;
+    }
+    case mav::ParamValue::kId: {
+      mav::ParamValue pv;
+      mav::decode(f, pv);
+      if (mav::getText(pv.param_id) == "GUID_OPTIONS" && !guid_reported_) {
+        guid_reported_ = true;
+        const int v = static_cast<int>(std::lround(pv.param_value));  // ArduPilot sends integers as floats
+        guid_ok_ = (v & 8) != 0;
+        say(guid_ok_ ? "GUID_OPTIONS = " + std::to_string(v) + ": bit 3 set, thrust is read as thrust"
+                     : "GUID_OPTIONS = " + std::to_string(v) +
+                           ": bit 3 (value 8) is not set, so ArduPilot would read slung's thrust as a climb "
+                           "rate; slung will not take over (set GUID_OPTIONS to " + std::to_string(v | 8) + ")");
+      }
+      break;
+    }
+    case mav::Statustext::kId: {
+      mav::Statustext st;
+      mav::decode(f, st);
+      say("autopilot: " + std::string(mav::getText(st.text)));
+      break;
+    }
+    default: break;
+  }
+}
+
+void Session::housekeeping(double t) {
+  if (t - last_heartbeat_sent_ >= 1.0) {
+    last_heartbeat_sent_ = t;
+    mav::Heartbeat hb;
+    hb.type = mav::mav_type::kOnboardController;
+    hb.autopilot = mav::mav_autopilot::kInvalid;
+    hb.system_status = mav::mav_state::kActive;
+    send(hb);
+  }
+  if (t - last_timesync_ >= 1.0) {
+    last_timesync_ = t;
+    mav::Timesync ts;
+    ts.tc1 = 0;
+    ts.ts1 = static_cast<std::int64_t>(t * 1e9);
+    ts.target_system = ap_.system_id;
+    ts.target_component = ap_.component_id;
+    send(ts);
+  }
+  // Ask for the streams (retried every second until acknowledged, five times at most).
+  if (tel_.have_heartbeat && interval_requests_ < 5 && t - last_interval_request_ >= 1.0 &&
+      !(intervals_acked_[0] && intervals_acked_[1] && intervals_acked_[2])) {
+    last_interval_request_ = t;
+    ++interval_requests_;
+    const auto interval = [](double hz) { return hz > 0.0 ? static_cast<float>(1e6 / hz) : -1.0f; };
+    const float pos_id = ap_.position_source == PositionSource::Odometry ? 331.0f : 32.0f;
+    command(mav::mav_cmd::kSetMessageInterval, pos_id, interval(ap_.position_rate_hz));
+    command(mav::mav_cmd::kSetMessageInterval, 31.0f, interval(ap_.attitude_rate_hz));
+    if (ap_.imu_rate_hz > 0.0) {
+      command(mav::mav_cmd::kSetMessageInterval, 105.0f, interval(ap_.imu_rate_hz));
+    } else {
+      intervals_acked_[2] = true;
+    }
+  }
+  if (!guid_reported_ && ap_.type == AutopilotType::ArduPilot && tel_.have_heartbeat && t - last_param_request_ >= 1.0) {
+    last_param_request_ = t;
+    mav::ParamRequestRead r;
+    r.target_system = ap_.system_id;
+    r.target_component = ap_.component_id;
+    r.param_index = -1;
+    mav::setText(r.param_id, "GUID_OPTIONS");
+    send(r);
+  }
+}
+
+void Session::requestMode(std::uint32_t custom_mode) {
+  if (ap_.type == AutopilotType::Px4) {
+    command(mav::mav_cmd::kDoSetMode, 1.0f, static_cast<float>((custom_mode >> 16) & 0xFF),
+            static_cast<float>((custom_mode >> 24) & 0xFF));
+  } else {
+    command(mav::mav_cmd::kDoSetMode, 1.0f, static_cast<float>(custom_mode));
+  }
+}
+
+void Session::sendSetpoint(const control::Command& c, double t) {
+  const Eigen::Quaterniond q_enu = quaternionFromEuler(Eigen::Vector3d(c.roll, c.pitch, c.yaw));
+  const Eigen::Quaterniond q = nedFrdFromEnuFlu(q_enu);
+  double u = thrust_.normalised(c.thrust);
+  if (ap_.type == AutopilotType::ArduPilot && ap_.angle_boost_compensation) {
+    // ArduPilot multiplies by 1/cos(tilt) again; cancel it (within the clamp).
+    u = std::clamp(u * std::cos(c.roll) * std::cos(c.pitch), bridge_.thrust.min, bridge_.thrust.max);
+  }
+  thrust_norm_ = u;
+  mav::SetAttitudeTarget sp;
+  sp.time_boot_ms = static_cast<std::uint32_t>(t * 1e3);
+  sp.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
+  sp.thrust = static_cast<float>(u);
+  sp.target_system = ap_.system_id;
+  sp.target_component = ap_.component_id;
+  using namespace mav::attitude_target_mask;
+  sp.type_mask = kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate;  // attitude + thrust only
+  send(sp);
+}
+
+void Session::logRow(double t, const control::Measurement& m, const control::Output& out,
+                     const control::Command& sent, double latency_ms) {
+  const Eigen::Vector3d rpy = eulerFromQuaternion(tel_.attitude);
+  const Eigen::Vector3d target = mission_.empty() || takeover_t_ < 0.0 ? out.reference_position : [&] {
+    // The requested target: the mission's waypoints interpolated in time (holding the ends).
+    const double tm = t - takeover_t_;
+    if (tm <= mission_.front().t) return mission_.front().position;
+    for (std::size_t i = 1; i < mission_.size(); ++i) {
+      if (tm <= mission_[i].t) {
+        const double a = (tm - mission_[i - 1].t) / (mission_[i].t - mission_[i - 1].t);
+        return Eigen::Vector3d((1 - a) * mission_[i - 1].position + a * mission_[i].position);
+      }
+    }
+    return mission_.back().position;
+  }();
+  const double vals[] = {
+      t, tel_.position.x(), tel_.position.y(), tel_.position.z(), tel_.velocity.x(), tel_.velocity.y(),
+      tel_.velocity.z(), rpy.x(), rpy.y(), rpy.z(), tel_.rates.x(), tel_.rates.y(), tel_.rates.z(), kNaN, kNaN,
+      kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, m.position.x(), m.position.y(), m.position.z(),
+      m.attitude.x(), m.attitude.y(), m.attitude.z(), m.position_valid ? 1.0 : 0.0, m.attitude_valid ? 1.0 : 0.0,
+      out.payload_angles_estimate.x(), out.payload_angles_estimate.y(), target.x(), target.y(), target.z(),
+      out.reference_position.x(), out.reference_position.y(), out.reference_position.z(), sent.roll, sent.pitch,
+      sent.yaw, sent.thrust};
+  bool first = true;
+  for (const double v : vals) {
+    if (!first) log_ << ',';
+    first = false;
+    write(log_, v);
+  }
+  const control::Status status = phase_ == Phase::Fallback ? control::Status::HoverFallback : out.status;
+  log_ << ',' << static_cast<int>(status) << ',' << control::toString(status) << ',';
+  write(log_, out.solve_time_us);
+  log_ << ',';
+  write(log_, out.plan_solve_time_ms);
+  log_ << ",nan,nan,nan,nan,nan,nan,nan," << phaseName(phase_) << ',' << (phase_ == Phase::InControl ? 1 : 0) << ','
+       << tel_.custom_mode << ',' << (tel_.armed ? 1 : 0) << ',';
+  const double tail[] = {thrust_norm_,
+                         thrust_.hoverThrottle(),
+                         tel_.pos.local >= 0 ? t - tel_.pos.local : kNaN,
+                         tel_.att.local >= 0 ? t - tel_.att.local : kNaN,
+                         tel_.imu.local >= 0 ? t - tel_.imu.local : kNaN,
+                         latency_ms,
+                         static_cast<double>(parser_.stats().frames),
+                         static_cast<double>(parser_.stats().malformed()),
+                         static_cast<double>(tel_.foreign),
+                         static_cast<double>(tel_.out_of_order),
+                         static_cast<double>(tx_),
+                         sync_.valid() ? sync_.offset() : kNaN};
+  first = true;
+  for (const double v : tail) {
+    if (!first) log_ << ',';
+    first = false;
+    write(log_, v);
+  }
+  log_ << '\n';
+}
+
+void Session::handBack(FlySummary& s) {
+  if (!s.took_over || !have_previous_mode_) return;
+  // Streaming has stopped; ask for the mode the vehicle flew in before, for up to 1.5 s.
+  const double start = now();
+  double last = -1.0;
+  while (now() - start < 1.5) {
+    const double t = now();
+    if (t - last >= 0.5) {
+      last = t;
+      requestMode(previous_mode_);
+    }
+    link_->waitReadable(0.05);
+    drain();
+    if (tel_.custom_mode == previous_mode_) {
+      say("handed back: the vehicle is in " + modeName(ap_.type, previous_mode_));
+      return;
+    }
+  }
+  say("the vehicle did not confirm " + modeName(ap_.type, previous_mode_) + " within 1.5 s; it is in " +
+      modeName(ap_.type, tel_.custom_mode) + " (its offboard-loss failsafe acts without set-points)");
+}
+
+FlySummary Session::run() {
+  FlySummary s;
+  const double period = 1.0 / opt_.rate_hz;
+  t0_ = Clock::now();
+  auto next = t0_;
+  control::Command sent{};
+  say("connecting to " + link_->describe() + " (" + (ap_.type == AutopilotType::Px4 ? "PX4" : "ArduPilot") +
+      ", system " + std::to_string(ap_.system_id) + ")");
+  while (true) {
+    // Receive until the tick is due (every frame is stamped on arrival).
+    while (Clock::now() < next) {
+      link_->waitReadable(std::chrono::duration<double>(next - Clock::now()).count());
+      drain();
+    }
+    drain();
+    const double t = now();
+    ++s.ticks;
+    if (opt_.stop != nullptr && opt_.stop->load()) {
+      s.end = FlyEnd::Stopped;
+      s.reason = "stopped by a signal";
+      break;
+    }
+    housekeeping(t);
+
+    control::Measurement m;
+    m.t = t;
+    m.position = tel_.position;
+    m.position_valid = tel_.pos.fresh;
+    m.attitude = eulerFromQuaternion(tel_.attitude);
+    m.attitude_valid = tel_.att.fresh;
+    m.specific_force = tel_.specific_force;
+    m.specific_force_valid = tel_.imu.fresh;
+    const bool att_fresh = tel_.att.fresh;
+    const bool imu_fresh = tel_.imu.fresh;
+    tel_.pos.fresh = tel_.att.fresh = tel_.imu.fresh = false;
+    if (live_pending_ && phase_ == Phase::InControl) {
+      live_pending_ = false;
+      if (!controller_->setWaypoints(live_)) say("live position target rejected: " + controller_->lastError());
+    }
+    const control::Output out = controller_->update(m);
+    ++s.status_counts[static_cast<int>(out.status)];
+
+    const double pos_age = tel_.pos.local >= 0 ? t - tel_.pos.local : 1e9;
+    const double att_age = tel_.att.local >= 0 ? t - tel_.att.local : 1e9;
+    const bool stale = pos_age > ap_.position_timeout || att_age > ap_.attitude_timeout;
+    const bool in_mode = tel_.have_heartbeat && isMode(ap_.type, ap_.mode, tel_.custom_mode);
+
+    switch (phase_) {
+      case Phase::Waiting:
+        if (tel_.have_heartbeat && !stale && out.status != control::Status::NotInitialised) {
+          phase_ = Phase::Streaming;
+          stream_start_ = t;
+          say("telemetry up (time from " +
+              std::string(sync_.source() == TimeSync::Source::Timesync ? "TIMESYNC" : "message stamps") +
+              "); streaming set-points, vehicle in " + modeName(ap_.type, tel_.custom_mode) +
+              (tel_.armed ? ", armed" : ", disarmed"));
+        } else if (t > opt_.connect_timeout) {
+          s.end = FlyEnd::NoAutopilot;
+          s.reason = tel_.have_heartbeat ? "no position and attitude from the autopilot within " +
+                                               std::to_string(static_cast<int>(opt_.connect_timeout)) + " s"
+                                         : "no HEARTBEAT from system " + std::to_string(ap_.system_id) +
+                                               " within " + std::to_string(static_cast<int>(opt_.connect_timeout)) + " s";
+        }
+        break;
+      case Phase::Streaming:
+        if (stale) {
+          phase_ = Phase::Fallback;
+          fallback_start_ = t;
+          break;
+        }
+        if (in_mode) {
+          phase_ = Phase::InControl;
+          had_mode_ = true;
+          takeover_t_ = t;
+          s.took_over = true;
+          say("in control (" + modeName(ap_.type, tel_.custom_mode) + ")");
+          statustext(mav::mav_severity::kNotice, "in control");
+          if (!mission_.empty()) {
+            std::vector<control::Waypoint> wps = mission_;
+            for (auto& w : wps) w.t += t + period;  // from the next tick on
+            if (!controller_->setWaypoints(wps)) say("mission rejected: " + controller_->lastError());
+          }
+          break;
+        }
+        if (t - stream_start_ >= ap_.setpoint_warmup && ap_.takeover == Takeover::Request && guid_ok_ &&
+            (tel_.armed || opt_.arm) && t - last_mode_request_ >= 1.0) {
+          last_mode_request_ = t;
+          requestMode(customModeOf(ap_.type, ap_.mode));
+        }
+        if (!tel_.armed && !opt_.arm && t - stream_start_ > 0 && std::fmod(t - stream_start_, 5.0) < period) {
+          say("the vehicle is disarmed: slung waits (arm it, or give --arm)");
+        }
+        break;
+      case Phase::InControl:
+        if (!in_mode) {
+          s.end = FlyEnd::ModeChanged;
+          s.reason = "the vehicle left " + modeName(ap_.type, customModeOf(ap_.type, ap_.mode)) + " for " +
+                     modeName(ap_.type, tel_.custom_mode) + " (pilot or failsafe): slung stopped";
+          have_previous_mode_ = false;  // the pilot chose the mode: leave it
+        } else if (stale) {
+          phase_ = Phase::Fallback;
+          fallback_start_ = t;
+          say(std::string("stale ") + (pos_age > ap_.position_timeout ? "position" : "attitude") +
+              ": hover fallback");
+          statustext(mav::mav_severity::kWarning, "stale measurements: hover fallback");
+        } else if (opt_.arm && !tel_.armed && t - last_arm_request_ >= 1.0) {
+          last_arm_request_ = t;
+          command(mav::mav_cmd::kComponentArmDisarm, 1.0f);
+        } else if (opt_.duration > 0.0 && t - takeover_t_ >= opt_.duration) {
+          s.end = FlyEnd::Duration;
+          s.reason = "flew the requested " + std::to_string(opt_.duration) + " s";
+        }
+        break;
+      case Phase::Fallback:
+        if (t - fallback_start_ >= ap_.fallback_time) {
+          s.end = FlyEnd::StaleMeasurements;
+          s.reason = std::string("the ") + (pos_age > ap_.position_timeout ? "position" : "attitude") +
+                     " went stale: hover fallback, then streaming stopped so the autopilot's failsafe acts";
+        }
+        break;
+      case Phase::Done: break;
+    }
+    if (!s.reason.empty()) break;
+
+    double latency_ms = kNaN;
+    if (phase_ == Phase::Streaming || phase_ == Phase::InControl || phase_ == Phase::Fallback) {
+      if (phase_ == Phase::Fallback) {
+        // Level, at the last heading, holding the weight: the safe command while data is missing.
+        sent = control::Command{0.0, 0.0, m.attitude.z(), vehicle_.hoverThrust()};
+      } else {
+        sent = out.command;
+      }
+      sendSetpoint(sent, t);
+      if (att_fresh) {
+        latency_ms = 1e3 * (now() - tel_.att.received);
+        if (latencies_.size() < latencies_.capacity()) latencies_.push_back(latency_ms);
+      }
+    }
+    if (phase_ == Phase::InControl) {
+      ++s.ticks_in_control;
+      if (imu_fresh) {
+        const Eigen::Vector3d f_world = tel_.attitude * tel_.specific_force;
+        const Eigen::Matrix3d R = tel_.attitude.toRotationMatrix();
+        hover_.update(thrust_norm_, R(2, 2), f_world.z() - vehicle_.gravity, vehicle_.gravity, period);
+      }
+    }
+    logRow(t, m, out, sent, latency_ms);
+
+    next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+    if (Clock::now() > next + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period))) {
+      ++s.overruns;
+      next = Clock::now();
+    }
+  }
+  phase_ = Phase::Done;
+  if (s.took_over) s.flown = now() - takeover_t_;
+  say(s.reason);
+  // Stale measurements: no mode request, the autopilot's offboard-loss failsafe is the hand-back.
+  if (s.end == FlyEnd::Stopped || s.end == FlyEnd::Duration) handBack(s);
+  log_.flush();
+  s.latency_samples = static_cast<long>(latencies_.size());
+  if (!latencies_.empty()) {
+    s.latency_max_ms = *std::max_element(latencies_.begin(), latencies_.end());
+    s.latency_median_ms = median(latencies_);
+  }
+  s.rx_frames = parser_.stats().frames;
+  s.rx_malformed = parser_.stats().malformed();
+  s.rx_foreign = tel_.foreign;
+  s.rx_out_of_order = tel_.out_of_order;
+  s.tx_frames = tx_;
+  s.hover_throttle = thrust_.hoverThrottle();
+  s.time_source = sync_.source() == TimeSync::Source::Timesync ? "timesync"
+                  : sync_.source() == TimeSync::Source::Stamps ? "stamps" : "none";
+  return s;
+}
+
+}  // namespace
+
+const std::vector<std::string>& flyLogColumns() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n(std::begin(kSimColumns), std::end(kSimColumns));
+    n.insert(n.end(), std::begin(kLinkColumns), std::end(kLinkColumns));
+    return n;
+  }();
+  return names;
+}
+
+std::vector<control::Waypoint> loadMission(const std::string& path) {
+  const io::YamlFile file = io::YamlFile::load(path);
+  io::YamlMap root = file.root();
+  if (root.has("reference")) {
+    // A scenario file: its waypoints (the scenario's times become times after the take-over).
+    root = root.map("reference");
+    if (root.get<std::string>("type") != "waypoints") root.fail("type", "a mission needs reference type: waypoints");
+  } else {
+    root.allowOnly({"points"});
+  }
+  std::vector<control::Waypoint> wps;
+  for (const io::YamlMap& w : root.maps("points")) {
+    w.allowOnly({"t", "position", "yaw"});
+    control::Waypoint p;
+    p.t = w.get<double>("t");
+    if (!(std::isfinite(p.t) && p.t >= 0.0 && p.t <= 36000.0)) w.fail("t", "must be in [0, 36000] s after the take-over");
+    const auto pos = w.get<std::vector<double>>("position");
+    if (pos.size() != 3 || !std::isfinite(pos[0]) || !std::isfinite(pos[1]) || !std::isfinite(pos[2])) {
+      w.fail("position", "expected 3 finite numbers [x, y, z] in m (ENU of the autopilot's local origin)");
+    }
+    p.position = Eigen::Vector3d(pos[0], pos[1], pos[2]);
+    p.yaw = w.get<double>("yaw", 0.0);
+    if (!(std::isfinite(p.yaw) && std::abs(p.yaw) <= M_PI)) w.fail("yaw", "must be in [-pi, pi] rad (ENU: 0 = east)");
+    if (!wps.empty() && !(p.t > wps.back().t)) w.fail("t", "times must increase strictly");
+    wps.push_back(p);
+  }
+  if (wps.empty()) root.fail("points", "needs at least one waypoint");
+  return wps;
+}
+
+FlySummary runFly(const FlyOptions& options) {
+  Session session(options);
+  return session.run();
+}
+
+void printFlySummary(std::ostream& out, const FlySummary& s) {
+  char buf[256];
+  out << "summary:\n  end: " << s.reason << "\n";
+  std::snprintf(buf, sizeof buf, "  in control: %s, %.1f s (%ld of %ld ticks), %ld overruns\n",
+                s.took_over ? "yes" : "no", s.flown, s.ticks_in_control, s.ticks, s.overruns);
+  out << buf;
+  out << "  status:";
+  for (int i = 0; i < 5; ++i) {
+    if (s.status_counts[i] > 0) out << " " << control::toString(static_cast<control::Status>(i)) << " " << s.status_counts[i];
+  }
+  out << "\n";
+  std::snprintf(buf, sizeof buf, "  loop latency (attitude received -> set-point sent): median %.2f ms, max %.2f ms over %ld ticks\n",
+                s.latency_median_ms, s.latency_max_ms, s.latency_samples);
+  out << buf;
+  std::snprintf(buf, sizeof buf, "  link: %lu frames in, %lu malformed, %lu from other ids, %lu out of order; %lu frames out; time from %s\n",
+                s.rx_frames, s.rx_malformed, s.rx_foreign, s.rx_out_of_order, s.tx_frames, s.time_source.c_str());
+  out << buf;
+  std::snprintf(buf, sizeof buf, "  hover throttle: %.3f\n", s.hover_throttle);
+  out << buf;
+}
+
+}  // namespace slung::bridge

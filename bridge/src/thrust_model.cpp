@@ -1,0 +1,76 @@
+#include "slung/bridge/thrust_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace slung::bridge {
+namespace {
+std::string outOfRange(const char* field, double v, const char* range) {
+  std::ostringstream s;
+  s << "thrust_model." << field << " = " << v << " is out of range: must be " << range;
+  return s.str();
+}
+bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+}  // namespace
+
+std::string validationError(const ThrustModelSettings& s) {
+  if (!(in(s.hover_throttle, 0.0, 1.0) && s.hover_throttle > 0.0 && s.hover_throttle < 1.0)) {
+    return outOfRange("hover_throttle", s.hover_throttle, "in (0, 1)");
+  }
+  if (!in(s.curve, 0.0, 1.0)) return outOfRange("curve", s.curve, "in [0, 1]");
+  if (!in(s.min, 0.0, 1.0)) return outOfRange("min", s.min, "in [0, 1]");
+  if (!in(s.max, 0.0, 1.0) || s.max <= s.min) return outOfRange("max", s.max, "in (min, 1]");
+  if (!in(s.hover_min, 0.0, 1.0) || s.hover_min <= 0.0) return outOfRange("hover_min", s.hover_min, "in (0, 1)");
+  if (!in(s.hover_max, 0.0, 1.0) || s.hover_max <= s.hover_min || s.hover_max >= 1.0) {
+    return outOfRange("hover_max", s.hover_max, "in (hover_min, 1)");
+  }
+  if (!(std::isfinite(s.hover_time_constant) && s.hover_time_constant > 0.0)) {
+    return outOfRange("hover_time_constant", s.hover_time_constant, "> 0 s");
+  }
+  return "";
+}
+
+ThrustModel::ThrustModel(const ThrustModelSettings& settings, double hover_force) : settings_(settings) {
+  const std::string why = validationError(settings_);
+  if (!why.empty()) throw std::invalid_argument(why);
+  if (!(std::isfinite(hover_force) && hover_force > 0.0)) {
+    throw std::invalid_argument("thrust model: hover force must be > 0 N");
+  }
+  hover_force_ = hover_force;
+  hover_ = settings_.hover_throttle;
+}
+
+void ThrustModel::setHoverThrottle(double h) noexcept {
+  if (std::isfinite(h)) hover_ = std::clamp(h, settings_.hover_min, settings_.hover_max);
+}
+
+double ThrustModel::force(double u) const noexcept { return hover_force_ * curve(u) / curve(hover_); }
+
+double ThrustModel::normalised(double force) const noexcept {
+  if (!std::isfinite(force)) return std::clamp(hover_, settings_.min, settings_.max);
+  const double c = std::max(0.0, force) / hover_force_ * curve(hover_);  // = g(u)
+  const double k = settings_.curve;
+  double u = c;
+  if (k > 1e-9) u = (-(1.0 - k) + std::sqrt((1.0 - k) * (1.0 - k) + 4.0 * k * c)) / (2.0 * k);
+  return std::clamp(u, settings_.min, settings_.max);
+}
+
+bool HoverThrottleEstimator::update(double u, double cos_tilt, double a_z, double gravity, double dt) noexcept {
+  const ThrustModelSettings& s = model_.settings();
+  if (!s.estimate_hover) return false;
+  if (!(std::isfinite(u) && std::isfinite(cos_tilt) && std::isfinite(a_z) && std::isfinite(dt))) return false;
+  if (std::abs(a_z) > 3.0 || cos_tilt < std::cos(0.5) || dt <= 0.0 || u <= s.min || u >= s.max) return false;
+  const double k = s.curve;
+  const double gu = (1.0 - k) * u + k * u * u;
+  const double g_hover = gu * cos_tilt / (1.0 + a_z / gravity);  // g(h) this sample implies
+  double h = g_hover;
+  if (k > 1e-9) h = (-(1.0 - k) + std::sqrt((1.0 - k) * (1.0 - k) + 4.0 * k * g_hover)) / (2.0 * k);
+  const double alpha = std::min(1.0, dt / s.hover_time_constant);
+  model_.setHoverThrottle(model_.hoverThrottle() + alpha * (h - model_.hoverThrottle()));
+  ++used_;
+  return true;
+}
+
+}  // namespace slung::bridge
