@@ -59,10 +59,10 @@ target_link_libraries(slung_core INTERFACE Eigen3::Eigen ${SLUNG_CORE_TARGETS})
 # ---- thin layers on top ---------------------------------------------------------------------
 add_subdirectory(mavlink)     # MAVLink v2 codec (standard library only), slung::mavlink
 add_subdirectory(io)          # YAML loading (yaml-cpp), exported as slung::io
-add_subdirectory(bridge)      # MAVLink bridge to PX4 / ArduPilot (slung fly), slung::bridge
 if(SLUNG_BUILD_SIM)
   add_subdirectory(sim)       # MuJoCo plant, scenarios, metrics (not installed)
 endif()
+add_subdirectory(bridge)      # MAVLink bridge to PX4 / ArduPilot (slung fly, sim --serve-mavlink)
 add_subdirectory(apps/slung)  # the `slung` command-line program
 
 if(SLUNG_BUILD_TESTS)

@@ -1,7 +1,11 @@
 // `slung sim [SCENARIO] [--out DIR] [--render]`: runs a scenario on the MuJoCo plant and writes
 // DIR/log.csv, DIR/metrics.json and PNG plots; prints the metrics table. With no arguments at
 // all, `slung` runs this on the default scenario (the figure-8 flown by slung's MPC).
+// With --serve-mavlink URL the plant runs in real time behind a MAVLink endpoint that behaves
+// like a PX4 vehicle (bridge/include/slung/bridge/sim_vehicle.hpp), flown by `slung fly`.
 #include "command.hpp"
+
+#include "slung/bridge/sim_vehicle.hpp"
 
 #include "slung/sim/controller_factory.hpp"
 #include "slung/sim/outputs.hpp"
@@ -9,8 +13,11 @@
 #include "slung/sim/runner.hpp"
 #include "slung/sim/scenario_yaml.hpp"
 
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -25,7 +32,39 @@ struct SimOptions {
   bool render = false;
   double render_every = 1.0;
   bool plots = true;
+  std::string serve_mavlink;
 };
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop.store(true); }
+
+/// The scenario's plant as a PX4 vehicle over MAVLink, in real time, until its duration ends or
+/// a signal stops it; writes DIR/log.csv (truth) and DIR/metrics.json (from the take-over on).
+int serve(const slung::sim::Scenario& s, const std::string& url, const std::string& out) {
+  namespace fs = std::filesystem;
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  slung::bridge::SimVehicleOptions o;
+  o.url = url;
+  o.stop = &g_stop;
+  o.out = &std::cout;
+  std::cout << "slung sim: " << s.name << " served as a PX4 vehicle, " << s.duration << " s in real time\n";
+  const slung::bridge::SimVehicleResult r = slung::bridge::serveMavlink(s, o);
+  fs::create_directories(out);
+  slung::sim::writeLogCsv((fs::path(out) / "log.csv").string(), r.log);
+  std::cout << "set-points: " << r.setpoints << " flown, " << r.ignored_setpoints << " ignored\n";
+  if (r.metrics) {
+    std::ofstream((fs::path(out) / "metrics.json").string()) << slung::sim::metricsJson(*r.metrics) << "\n";
+    slung::sim::printMetricsTable(std::cout, *r.metrics, "metrics from the take-over (" + s.name + ", over MAVLink):");
+  } else {
+    std::cout << "no take-over: no metrics\n";
+  }
+  std::cout << "wrote " << out << "/log.csv" << (r.metrics ? ", metrics.json" : "") << "\n";
+  return r.physics_warnings > 0 ? 2 : 0;
+}
 
 // Path of this executable (to find scenarios/ and scripts/ of an installed or built tree).
 std::string selfExe() {
@@ -44,6 +83,7 @@ int runSim(const SimOptions& opt) {
   const slung::sim::ScenarioFile file = slung::sim::loadScenario(path);
   const slung::sim::Scenario& s = file.scenario;
   const std::string out = opt.out.empty() ? (fs::path("out") / s.name).string() : opt.out;
+  if (!opt.serve_mavlink.empty()) return serve(s, opt.serve_mavlink, out);
   auto controller = slung::sim::makeController(s.controller, slung::sim::contextFor(file));
 
   std::cout << "slung sim: " << s.name << " (" << path << "), controller " << controller->name()
@@ -89,6 +129,9 @@ const bool registered = slung::app::registerCommand(
        sub.add_option("--render-every", opt->render_every, "simulated seconds between frames (default 1)")
            ->check(CLI::Range(0.01, 3600.0));
        sub.add_flag("!--no-plots", opt->plots, "skip the PNG plots");
+       sub.add_option("--serve-mavlink", opt->serve_mavlink,
+                      "udp://127.0.0.1:PORT: serve the plant as a PX4 vehicle in real time (PORT 0: any free port) "
+                      "instead of flying the scenario's controller");
        return [opt] { return runSim(*opt); };
      },
      10});

@@ -1,0 +1,330 @@
+#include "slung/bridge/sim_vehicle.hpp"
+
+#include "slung/bridge/frames.hpp"
+#include "slung/bridge/link.hpp"
+#include "slung/control/se3_controller.hpp"
+#include "slung/mavlink/frame.hpp"
+#include "slung/mavlink/parser.hpp"
+#include "slung/sim/disturbances.hpp"
+#include "slung/sim/inner_loop.hpp"
+#include "slung/sim/plant.hpp"
+#include "slung/sim/sensors.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <ostream>
+#include <thread>
+
+namespace slung::bridge {
+namespace mav = slung::mavlink;
+namespace {
+
+constexpr std::uint32_t kPosctl = 3u << 16;
+constexpr std::uint32_t kOffboard = 6u << 16;
+constexpr std::uint32_t kLoiter = (4u << 16) | (3u << 24);
+
+class Vehicle {
+ public:
+  Vehicle(const sim::Scenario& s, const SimVehicleOptions& o)
+      : s_(s), o_(o), plant_(s.plant), inner_(s.inner_loop, s.plant), sensors_(s.sensors, s.seed),
+        wind_(s.wind, s.seed * 0x9E3779B97F4A7C15ULL + 3),
+        hold_(std::make_unique<control::Se3Controller>(s.vehicle)), enc_(1, 1) {
+    std::string url = o.url;
+    if (url.rfind("udp://", 0) == 0) url = "udpin://" + url.substr(6);  // we serve: listen there
+    link_ = openLink(url);
+    f_max_ = 4.0 * s.plant.rotorMaxThrust();
+  }
+
+  SimVehicleResult run();
+
+ private:
+  template <class M>
+  void send(const M& m) {
+    std::array<std::uint8_t, mav::kMaxFrameLength> buf{};
+    const std::size_t n = enc_.encode(m, buf);
+    link_->send(std::span<const std::uint8_t>(buf.data(), n));
+  }
+  void ack(std::uint16_t cmd, std::uint8_t result, const mav::Frame& f) {
+    mav::CommandAck a;
+    a.command = cmd;
+    a.result = result;
+    a.target_system = f.sysid;
+    a.target_component = f.compid;
+    send(a);
+  }
+  void event(const std::string& line) {
+    if (o_.out) *o_.out << line << "\n" << std::flush;
+  }
+  void text(const std::string& t) {
+    mav::Statustext st;
+    st.severity = mav::mav_severity::kWarning;
+    mav::setText(st.text, t);
+    send(st);
+  }
+  void setMode(std::uint32_t mode, double t, const sim::TruthState& truth) {
+    if (mode != kOffboard && mode_ == kOffboard) {
+      // A fresh position loop holding here: the old one's shaped reference still sits where the
+      // vehicle was before the take-over.
+      hold_ = std::make_unique<control::Se3Controller>(s_.vehicle);
+      hold_->setWaypoints(std::vector<control::Waypoint>{{t, truth.uav_position, truth.uav_attitude.z()}});
+    } else if (mode != kOffboard) {
+      hold_->setWaypoints(std::vector<control::Waypoint>{{t, truth.uav_position, truth.uav_attitude.z()}});
+    }
+    if (mode == kOffboard && !result_.offboard_at) result_.offboard_at = t;
+    mode_ = mode;
+    last_heartbeat_ = -1e9;  // announce the new mode at once
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "mode %s at t=%.3f", mode == kOffboard ? "OFFBOARD" : mode == kLoiter ? "AUTO.LOITER" : "POSCTL", t);
+    event(buf);
+  }
+  void onFrame(const mav::Frame& f, double t, const sim::TruthState& truth);
+  std::uint64_t bootNs(double t) const { return static_cast<std::uint64_t>((o_.boot_time + t) * 1e9); }
+
+  const sim::Scenario& s_;
+  SimVehicleOptions o_;
+  sim::Plant plant_;
+  sim::InnerLoop inner_;
+  sim::Sensors sensors_;
+  sim::Wind wind_;
+  std::unique_ptr<control::Se3Controller> hold_;
+  mav::Encoder enc_;
+  mav::Parser parser_;
+  std::unique_ptr<Link> link_;
+  double f_max_ = 0.0;
+  std::uint32_t mode_ = kPosctl;
+  double last_setpoint_ = -1e9, streak_start_ = -1e9, last_heartbeat_ = -1e9;
+  control::Command offboard_cmd_{};
+  SimVehicleResult result_;
+};
+
+void Vehicle::onFrame(const mav::Frame& f, double t, const sim::TruthState& truth) {
+  switch (f.msgid) {
+    case mav::SetAttitudeTarget::kId: {
+      mav::SetAttitudeTarget sp;
+      mav::decode(f, sp);
+      if ((sp.target_system != 0 && sp.target_system != 1) || (sp.target_component != 0 && sp.target_component != 1)) return;
+      const Eigen::Quaterniond q(sp.q[0], sp.q[1], sp.q[2], sp.q[3]);
+      using namespace mav::attitude_target_mask;
+      if (!q.coeffs().allFinite() || q.norm() < 0.001 || !std::isfinite(sp.thrust) ||
+          (sp.type_mask & (kIgnoreAttitude | kIgnoreThrottle | kThrustBodySet)) != 0) {
+        ++result_.ignored_setpoints;
+        return;  // not a set-point PX4 would fly, nor a live signal
+      }
+      ++result_.setpoints;
+      if (t - last_setpoint_ > 0.5) streak_start_ = t;  // below 2 Hz: the streak starts over
+      last_setpoint_ = t;
+      const Eigen::Vector3d rpy = eulerFromQuaternion(enuFluFromNedFrd(q.normalized()));
+      offboard_cmd_ = {rpy.x(), rpy.y(), rpy.z(), std::clamp(static_cast<double>(sp.thrust), 0.0, 1.0) * f_max_};
+      return;
+    }
+    case mav::CommandLong::kId: {
+      mav::CommandLong c;
+      mav::decode(f, c);
+      if (c.target_system != 0 && c.target_system != 1) return;
+      if (c.command == mav::mav_cmd::kDoSetMode) {
+        const int main = static_cast<int>(std::lround(c.param2)), sub = static_cast<int>(std::lround(c.param3));
+        if (main == 6) {
+          if (t - last_setpoint_ < 0.5 && last_setpoint_ - streak_start_ >= 1.0) {
+            if (mode_ != kOffboard) setMode(kOffboard, t, truth);
+            ack(c.command, mav::mav_result::kAccepted, f);
+          } else {
+            ack(c.command, mav::mav_result::kTemporarilyRejected, f);
+          }
+        } else if (main == 3 || (main == 4 && sub == 3)) {
+          setMode(main == 3 ? kPosctl : kLoiter, t, truth);
+          ack(c.command, mav::mav_result::kAccepted, f);
+        } else {
+          ack(c.command, mav::mav_result::kUnsupported, f);
+        }
+      } else if (c.command == mav::mav_cmd::kComponentArmDisarm) {
+        // Flying and armed: arming is a no-op; disarming in the air is refused.
+        ack(c.command, c.param1 >= 0.5f ? mav::mav_result::kAccepted : mav::mav_result::kDenied, f);
+      } else if (c.command == mav::mav_cmd::kSetMessageInterval) {
+        ack(c.command, mav::mav_result::kAccepted, f);
+      } else {
+        ack(c.command, mav::mav_result::kUnsupported, f);
+      }
+      return;
+    }
+    case mav::Timesync::kId: {
+      mav::Timesync ts;
+      mav::decode(f, ts);
+      if (ts.tc1 != 0) return;
+      mav::Timesync reply;
+      reply.tc1 = static_cast<std::int64_t>(bootNs(t));
+      reply.ts1 = ts.ts1;
+      reply.target_system = f.sysid;
+      reply.target_component = f.compid;
+      send(reply);
+      return;
+    }
+    default: return;
+  }
+}
+
+SimVehicleResult Vehicle::run() {
+  s_.validate();
+  const Eigen::Vector3d start = s_.initial_position.value_or(s_.reference.initialPosition());
+  plant_.reset(start, s_.reference.yaw(0.0), s_.initial_payload_angles);
+  hold_->setWaypoints(std::vector<control::Waypoint>{{0.0, start, s_.reference.yaw(0.0)}});
+  char line[128];
+  std::snprintf(line, sizeof line, "listening on udp://127.0.0.1:%d", link_->localPort());
+  event(line);
+
+  const double dt = s_.plant.timestep;
+  const int inner_every = s_.physicsStepsPerInnerTick();
+  const int ctrl_every = s_.physicsStepsPerControllerTick();
+  const auto steps = static_cast<long>(std::llround(s_.duration / dt));
+  const Eigen::Matrix3d offset = sim::rotationFromEuler(s_.sensors.attitude_offset);
+  control::Command command{0.0, 0.0, s_.reference.yaw(0.0), s_.plant.uav_mass * s_.plant.gravity};
+  Eigen::Vector3d f_uav, f_payload;
+  const auto wall0 = std::chrono::steady_clock::now();
+  result_.log.reserve(static_cast<std::size_t>(steps / ctrl_every + 2));
+  std::array<std::uint8_t, 2048> buf{};
+
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const sim::TruthState truth = plant_.truth();
+    const Eigen::Quaterniond fc_attitude(truth.uav_orientation.toRotationMatrix() * offset);
+    const Eigen::Matrix3d fc_rotation = fc_attitude.toRotationMatrix();
+    sensors_.sample(t, truth.uav_position, truth.uav_velocity, sim::eulerFromRotation(fc_rotation), fc_rotation,
+                    s_.plant.gravity);
+
+    if (k % ctrl_every == 0) {
+      // Real time: wait for the wall clock (a loaded machine runs late, never ahead).
+      std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                std::chrono::duration<double>(t)));
+      if (o_.stop != nullptr && o_.stop->load()) break;
+      for (int i = 0; i < 64; ++i) {
+        bool datagram = false;
+        const std::size_t n = link_->receive(buf, datagram);
+        if (n == 0) break;
+        parser_.parse(std::span<const std::uint8_t>(buf.data(), n),
+                      [&](const mav::Frame& f) { onFrame(f, t, truth); }, datagram);
+      }
+      if (mode_ == kOffboard && t - last_setpoint_ > o_.offboard_loss_timeout) {
+        if (!result_.offboard_lost) {
+          result_.offboard_lost = t;
+          result_.offboard_gap = t - last_setpoint_;
+        }
+        char msg[96];
+        std::snprintf(msg, sizeof msg, "offboard lost after %.3f s without set-points", t - last_setpoint_);
+        event(msg);
+        text("Offboard lost: holding (AUTO.LOITER)");
+        setMode(kLoiter, t, truth);
+      }
+      const control::Measurement m = sensors_.measure(t);
+      if (t - last_heartbeat_ >= 1.0) {
+        last_heartbeat_ = t;
+        mav::Heartbeat hb;
+        hb.custom_mode = mode_;
+        hb.type = mav::mav_type::kQuadrotor;
+        hb.autopilot = mav::mav_autopilot::kPx4;
+        hb.base_mode = mav::mav_mode_flag::kCustomModeEnabled | mav::mav_mode_flag::kSafetyArmed;
+        hb.system_status = mav::mav_state::kActive;
+        send(hb);
+      }
+      const double boot = o_.boot_time + t;
+      if (m.position_valid) {
+        mav::LocalPositionNed lp;
+        lp.time_boot_ms = static_cast<std::uint32_t>(std::lround((boot - s_.sensors.position.latency) * 1e3));
+        const Eigen::Vector3d p = nedFromEnu(m.position), v = nedFromEnu(truth.uav_velocity);
+        lp.x = static_cast<float>(p.x()); lp.y = static_cast<float>(p.y()); lp.z = static_cast<float>(p.z());
+        lp.vx = static_cast<float>(v.x()); lp.vy = static_cast<float>(v.y()); lp.vz = static_cast<float>(v.z());
+        send(lp);
+      }
+      if (m.attitude_valid) {
+        mav::AttitudeQuaternion aq;
+        aq.time_boot_ms = static_cast<std::uint32_t>(std::lround((boot - s_.sensors.attitude.latency) * 1e3));
+        const Eigen::Quaterniond q = nedFrdFromEnuFlu(quaternionFromEuler(m.attitude));
+        aq.q1 = static_cast<float>(q.w()); aq.q2 = static_cast<float>(q.x());
+        aq.q3 = static_cast<float>(q.y()); aq.q4 = static_cast<float>(q.z());
+        const Eigen::Vector3d w = frdFromFlu(truth.uav_body_rates);
+        aq.rollspeed = static_cast<float>(w.x()); aq.pitchspeed = static_cast<float>(w.y());
+        aq.yawspeed = static_cast<float>(w.z());
+        send(aq);
+      }
+      if (m.specific_force_valid) {
+        mav::HighresImu imu;
+        imu.time_usec = static_cast<std::uint64_t>(std::llround((boot - s_.sensors.accelerometer.latency) * 1e6));
+        const Eigen::Vector3d a = frdFromFlu(m.specific_force), w = frdFromFlu(truth.uav_body_rates);
+        imu.xacc = static_cast<float>(a.x()); imu.yacc = static_cast<float>(a.y()); imu.zacc = static_cast<float>(a.z());
+        imu.xgyro = static_cast<float>(w.x()); imu.ygyro = static_cast<float>(w.y()); imu.zgyro = static_cast<float>(w.z());
+        imu.fields_updated = 0x3F;
+        send(imu);
+      }
+      // The vehicle's own position loop flies outside OFFBOARD, on its (true) estimate.
+      control::Measurement own;
+      own.t = t;
+      own.position = truth.uav_position;
+      own.attitude = truth.uav_attitude;
+      const control::Output hold = hold_->update(own);
+      command = mode_ == kOffboard ? offboard_cmd_ : hold.command;
+
+      sim::LogRow row;
+      row.t = t;
+      row.x = truth.uav_position.x(); row.y = truth.uav_position.y(); row.z = truth.uav_position.z();
+      row.vx = truth.uav_velocity.x(); row.vy = truth.uav_velocity.y(); row.vz = truth.uav_velocity.z();
+      row.roll = truth.uav_attitude.x(); row.pitch = truth.uav_attitude.y(); row.yaw = truth.uav_attitude.z();
+      row.p = truth.uav_body_rates.x(); row.q = truth.uav_body_rates.y(); row.r = truth.uav_body_rates.z();
+      row.payload_x = truth.payload_position.x(); row.payload_y = truth.payload_position.y();
+      row.payload_z = truth.payload_position.z();
+      row.payload_vx = truth.payload_velocity.x(); row.payload_vy = truth.payload_velocity.y();
+      row.payload_vz = truth.payload_velocity.z();
+      row.phi_l = truth.payload_angles.x(); row.theta_l = truth.payload_angles.y();
+      row.dphi_l = truth.payload_angle_rates.x(); row.dtheta_l = truth.payload_angle_rates.y();
+      row.cable_tension = truth.cable_tension; row.cable_taut = truth.cable_taut ? 1.0 : 0.0;
+      row.meas_x = m.position.x(); row.meas_y = m.position.y(); row.meas_z = m.position.z();
+      row.meas_roll = m.attitude.x(); row.meas_pitch = m.attitude.y(); row.meas_yaw = m.attitude.z();
+      row.meas_position_valid = m.position_valid; row.meas_attitude_valid = m.attitude_valid;
+      row.est_phi_l = row.est_theta_l = std::numeric_limits<double>::quiet_NaN();
+      const double tr = result_.offboard_at ? t - *result_.offboard_at : 0.0;
+      const Eigen::Vector3d target = result_.offboard_at ? s_.reference.target(tr) : start;
+      row.target_x = target.x(); row.target_y = target.y(); row.target_z = target.z();
+      row.ref_x = target.x(); row.ref_y = target.y(); row.ref_z = target.z();
+      row.cmd_roll = command.roll; row.cmd_pitch = command.pitch; row.cmd_yaw = command.yaw;
+      row.cmd_thrust = command.thrust;
+      row.status = 0;
+      row.wind_x = wind_.velocity().x(); row.wind_y = wind_.velocity().y(); row.wind_z = wind_.velocity().z();
+      row.rotor0 = truth.rotor_thrust[0]; row.rotor1 = truth.rotor_thrust[1];
+      row.rotor2 = truth.rotor_thrust[2]; row.rotor3 = truth.rotor_thrust[3];
+      result_.log.push_back(row);
+    }
+    if (k == steps) break;
+    if (k % inner_every == 0) plant_.setRotorCommands(inner_.update(command, fc_attitude, truth.uav_body_rates));
+    const Eigen::Vector3d& w = wind_.step(dt);
+    plant_.setWind(w, w);
+    sim::scriptedForces(s_.forces, t, dt, f_uav, f_payload);
+    plant_.setExternalForces(f_uav, f_payload);
+    plant_.step();
+  }
+  result_.physics_warnings = plant_.warningCount();
+  if (result_.offboard_at && !result_.log.empty()) {
+    // The scenario's reference started at the take-over, measured from there on.
+    std::vector<sim::LogRow> flown;
+    for (const auto& r : result_.log) {
+      if (r.t >= *result_.offboard_at) {
+        flown.push_back(r);
+        flown.back().t -= *result_.offboard_at;
+      }
+    }
+    sim::MetricsContext context;
+    context.start = start;
+    context.cable_length = s_.plant.cable_length;
+    context.gravity = s_.plant.gravity;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    if (!flown.empty()) result_.metrics = sim::computeMetrics(flown, s_.reference, context, wall);
+  }
+  return result_;
+}
+
+}  // namespace
+
+SimVehicleResult serveMavlink(const sim::Scenario& scenario, const SimVehicleOptions& options) {
+  Vehicle v(scenario, options);
+  return v.run();
+}
+
+}  // namespace slung::bridge

@@ -1,0 +1,224 @@
+// End to end over loopback UDP, as two processes: `slung sim --serve-mavlink` (the plant as a
+// PX4 vehicle) and `slung fly`. Each test lets the system pick the vehicle's port and reads it
+// from the simulator's first line, names its files by test and process, and asserts outcomes
+// (target reached, swing damped, modes changed, fallbacks taken); the timeouts only bound a
+// hang. Run on the wall clock, beside whatever else the machine does.
+#include "slung/sim/log.hpp"
+
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const std::string kSlung = SLUNG_EXECUTABLE;
+const fs::path kSource = SLUNG_SOURCE_DIR;
+
+/// A child process whose stdout we read line by line.
+class Child {
+ public:
+  explicit Child(const std::vector<std::string>& args) {
+    int fds[2];
+    if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
+    posix_spawn_file_actions_addclose(&fa, fds[0]);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ) != 0) {
+      throw std::runtime_error("cannot start " + args[0]);
+    }
+    posix_spawn_file_actions_destroy(&fa);
+    ::close(fds[1]);
+    fd_ = fds[0];
+  }
+  ~Child() {
+    if (pid_ > 0 && !exited_) {
+      ::kill(pid_, SIGKILL);
+      int st = 0;
+      ::waitpid(pid_, &st, 0);
+    }
+    if (fd_ >= 0) ::close(fd_);
+  }
+  /// The next line containing `needle`, waiting up to `timeout_s`; every line read is kept.
+  std::optional<std::string> waitFor(const std::string& needle, double timeout_s) {
+    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+    while (true) {
+      while (true) {
+        const auto nl = pending_.find('\n');
+        if (nl == std::string::npos) break;
+        const std::string line = pending_.substr(0, nl);
+        pending_.erase(0, nl + 1);
+        lines_.push_back(line);
+        if (line.find(needle) != std::string::npos) return line;
+      }
+      const double left = std::chrono::duration<double>(end - Clock::now()).count();
+      if (left <= 0.0 || fd_ < 0) return std::nullopt;
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, static_cast<int>(std::min(left, 1.0) * 1000) + 1) <= 0) continue;
+      char buf[4096];
+      const ssize_t n = ::read(fd_, buf, sizeof buf);
+      if (n <= 0) {
+        ::close(fd_);
+        fd_ = -1;
+        continue;
+      }
+      pending_.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  /// Exit code, waiting up to `timeout_s` (then killed: -1).
+  int wait(double timeout_s) {
+    waitFor("\x01never\x01", 0.0);
+    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+    while (Clock::now() < end) {
+      waitFor("\x01never\x01", 0.05);  // keep the pipe drained
+      int st = 0;
+      if (::waitpid(pid_, &st, WNOHANG) == pid_) {
+        exited_ = true;
+        waitFor("\x01never\x01", 0.5);
+        return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      }
+    }
+    return -1;
+  }
+  void signal(int sig) { ::kill(pid_, sig); }
+  std::string output() const {
+    std::string s;
+    for (const auto& l : lines_) s += l + "\n";
+    return s + pending_;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int fd_ = -1;
+  bool exited_ = false;
+  std::string pending_;
+  std::vector<std::string> lines_;
+};
+
+fs::path testDir() {
+  const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const fs::path d = fs::temp_directory_path() / ("slung-e2e-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// Starts the served vehicle and returns its URL.
+std::string startVehicle(Child& sim) {
+  const auto line = sim.waitFor("listening on udp://127.0.0.1:", 60.0);
+  if (!line) throw std::runtime_error("the simulator did not start:\n" + sim.output());
+  return line->substr(line->find("udp://"));
+}
+
+TEST(MavlinkEndToEnd, FiveMetreStepWithThePayloadDamped) {
+  const fs::path dir = testDir();
+  const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
+  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "udp://127.0.0.1:0", "--out", (dir / "sim").string(), "--no-plots"});
+  const std::string url = startVehicle(sim);
+  Child fly({kSlung, "fly", (kSource / "config" / "f450.yaml").string(), "--connect", url, "--mission", scenario,
+             "--duration", "14", "--log", (dir / "fly.csv").string()});
+  const int fly_rc = fly.wait(120.0);
+  ASSERT_EQ(fly_rc, 0) << fly.output();
+  EXPECT_NE(fly.output().find("in control: yes"), std::string::npos) << fly.output();
+  EXPECT_NE(fly.output().find("handed back"), std::string::npos) << fly.output();
+  ASSERT_EQ(sim.wait(120.0), 0) << sim.output();
+
+  // The truth, from the simulator's log: at the hand-back the UAV is at the target and the
+  // payload hangs still (the simulator's MPC step criteria).
+  const slung::sim::CsvTable log = slung::sim::readCsv((dir / "sim" / "log.csv").string());
+  const auto& t = log.column("t");
+  const auto& x = log.column("x");
+  const auto& y = log.column("y");
+  const auto& z = log.column("z");
+  const auto& phi = log.column("phi_l");
+  const auto& theta = log.column("theta_l");
+  std::optional<std::size_t> handback;
+  const auto off = sim.output().find("mode OFFBOARD at t=");
+  ASSERT_NE(off, std::string::npos) << sim.output();
+  const double t_off = std::stod(sim.output().substr(off + 19));
+  double swing_max = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < t_off) continue;
+    if (t[i] <= t_off + 13.5) swing_max = std::max(swing_max, std::hypot(phi[i], theta[i]));
+    if (!handback && t[i] >= t_off + 13.5) handback = i;
+  }
+  ASSERT_TRUE(handback) << "the log ends before the hand-back";
+  const std::size_t i = *handback;
+  const double err = std::sqrt((x[i] - 5) * (x[i] - 5) + y[i] * y[i] + (z[i] - 2) * (z[i] - 2));
+  EXPECT_LT(err, 0.1) << "target not reached";
+  EXPECT_LT(std::hypot(phi[i], theta[i]), 0.05) << "swing not damped";
+  EXPECT_GT(swing_max, 0.02) << "a 5 m step should swing the payload at all";
+  EXPECT_LT(swing_max, 0.35);
+  ::testing::Test::RecordProperty("swing_max", std::to_string(swing_max));
+  fs::remove_all(dir);
+}
+
+TEST(MavlinkEndToEnd, KillingFlyMakesTheVehicleLeaveOffboard) {
+  const fs::path dir = testDir();
+  const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
+  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "udp://127.0.0.1:0", "--out", (dir / "sim").string(), "--no-plots"});
+  const std::string url = startVehicle(sim);
+  Child fly({kSlung, "fly", (kSource / "config" / "f450.yaml").string(), "--connect", url, "--log",
+             (dir / "fly.csv").string()});
+  ASSERT_TRUE(sim.waitFor("mode OFFBOARD", 60.0)) << sim.output() << fly.output();
+  fly.signal(SIGKILL);  // no hand-back: the vehicle's own rule must act
+  fly.wait(30.0);
+  const auto lost = sim.waitFor("offboard lost after", 60.0);
+  ASSERT_TRUE(lost) << sim.output();
+  const double gap = std::stod(lost->substr(lost->find("after") + 6));
+  EXPECT_GE(gap, 1.0);   // COM_OF_LOSS_T
+  EXPECT_LE(gap, 1.05);  // in the simulator's own time: the first tick past the timeout
+  EXPECT_TRUE(sim.waitFor("mode AUTO.LOITER", 10.0)) << sim.output();
+  sim.signal(SIGTERM);
+  EXPECT_EQ(sim.wait(60.0), 0) << sim.output();
+  fs::remove_all(dir);
+}
+
+TEST(MavlinkEndToEnd, StalledPositionStreamTriggersTheHoverFallback) {
+  const fs::path dir = testDir();
+  const std::string scenario = (kSource / "scenarios" / "mavlink_stall.yaml").string();
+  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "udp://127.0.0.1:0", "--out", (dir / "sim").string(), "--no-plots"});
+  const std::string url = startVehicle(sim);
+  Child fly({kSlung, "fly", (kSource / "config" / "f450.yaml").string(), "--connect", url, "--log",
+             (dir / "fly.csv").string()});
+  const int rc = fly.wait(120.0);
+  EXPECT_EQ(rc, 3) << fly.output();
+  EXPECT_NE(fly.output().find("position went stale"), std::string::npos) << fly.output();
+  EXPECT_TRUE(sim.waitFor("offboard lost after", 60.0)) << sim.output();
+  EXPECT_TRUE(sim.waitFor("mode AUTO.LOITER", 10.0)) << sim.output();
+  sim.signal(SIGTERM);
+  EXPECT_EQ(sim.wait(60.0), 0) << sim.output();
+
+  const slung::sim::CsvTable log = slung::sim::readCsv((dir / "fly.csv").string());
+  const auto& status = log.column("status");
+  const auto& in_control = log.column("in_control");
+  long fallback = 0, controlled = 0;
+  for (std::size_t i = 0; i < status.size(); ++i) {
+    fallback += status[i] == 2 ? 1 : 0;  // control::Status::HoverFallback
+    controlled += in_control[i] == 1 ? 1 : 0;
+  }
+  EXPECT_GT(controlled, 100) << "slung never flew before the stall";
+  EXPECT_GT(fallback, 10) << "no hover fallback ticks in the log";
+  fs::remove_all(dir);
+}
+
+}  // namespace
