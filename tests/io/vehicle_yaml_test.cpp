@@ -79,7 +79,7 @@ TEST(VehicleYaml, EachMalformedFileHasItsError) {
       {kGood + "  mass: 3\n", "vehicle.yaml:10: vehicle.mass: unknown key (allowed: uav_mass, payload_mass, "
                               "cable_length, payload_drag, gravity, pitch, roll, yaw)"},
       {kGood + "controller: {}\n",
-       "vehicle.yaml:10: controller: unknown key (allowed: vehicle, estimator, mpc, generator, se3)"},
+       "vehicle.yaml:10: controller: unknown key (allowed: vehicle, estimator, mpc, generator, se3, autopilot, thrust_model)"},
       {"mpc: {}\n", "vehicle.yaml:1: vehicle: missing required key"},
       {"vehicle: 3\n", "vehicle.yaml:1: vehicle: expected a mapping, got '3'"},
       {kGood + "  gravity: 9.8\n", "vehicle.yaml:10: vehicle.gravity: duplicate key"},
