@@ -535,7 +535,11 @@ FlySummary Session::run() {
 
     switch (phase_) {
       case Phase::Waiting:
-        if (tel_.have_heartbeat && !stale && out.status != control::Status::NotInitialised) {
+        if (guid_reported_ && !guid_ok_) {
+          // ArduPilot would read the thrust as a climb rate: never stream, never take over.
+          s.end = FlyEnd::Refused;
+          s.reason = "ArduPilot's GUID_OPTIONS lacks bit 3 (8): slung does not fly without it";
+        } else if (tel_.have_heartbeat && !stale && guid_ok_ && out.status != control::Status::NotInitialised) {
           phase_ = Phase::Streaming;
           stream_start_ = t;
           say("telemetry up (time from " +
@@ -596,7 +600,9 @@ FlySummary Session::run() {
           command(mav::mav_cmd::kComponentArmDisarm, 1.0f);
         } else if (opt_.duration > 0.0 && t - takeover_t_ >= opt_.duration) {
           s.end = FlyEnd::Duration;
-          s.reason = "flew the requested " + std::to_string(opt_.duration) + " s";
+          char buf[64];
+          std::snprintf(buf, sizeof buf, "flew the requested %.1f s", opt_.duration);
+          s.reason = buf;
         }
         break;
       case Phase::Fallback:
