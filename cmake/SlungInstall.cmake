@@ -18,6 +18,13 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/slungConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/slungConfig.cmake ${PROJECT_BINARY_DIR}/slungConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/slung)
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/slung/config)
+# What the installed `slung` finds next to itself (<prefix>/share/slung): scenarios, plan files
+# and the plot scripts.
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/slung/scenarios)
+install(DIRECTORY plans/ DESTINATION ${CMAKE_INSTALL_DATADIR}/slung/plans)
+install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/slung/scripts
+  FILES_MATCHING PATTERN "*.py" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ
+  GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 if(TARGET slung)
   install(TARGETS slung RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

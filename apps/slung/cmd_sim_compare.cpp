@@ -3,8 +3,9 @@
 // the SE(3) baseline, both built by sim::makeController exactly as `slung sim` builds
 // `controller: mpc` and `controller: se3` — and prints a side-by-side table (settling time, overshoot of UAV and
 // payload, peak and residual swing, tracking error, solve times). Writes DIR/mpc/ and DIR/se3/
-// (log.csv, metrics.json) and DIR/compare.png with both runs in one plot.
+// (log.csv, metrics.json) and DIR/compare.png with both runs in one plot (scripts/plot_compare.py).
 #include "command.hpp"
+#include "scripts.hpp"
 
 #include "slung/model/helpers.hpp"
 #include "slung/sim/controller_factory.hpp"
@@ -15,9 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -47,34 +46,6 @@ std::string fmtOpt(const std::optional<double>& v) {
   std::snprintf(b, sizeof b, "%.2f", *v);
   return b;
 }
-
-const char* kPlotScript = R"PY(
-import csv, sys
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-import numpy as np
-out, title = sys.argv[1], sys.argv[2]
-def load(p):
-    with open(p) as f:
-        rows = list(csv.DictReader(f))
-    cols = ["t", "x", "y", "z", "payload_x", "phi_l", "theta_l", "target_x", "target_y", "target_z"]
-    return {k: np.array([float(r[k]) for r in rows]) for k in cols}
-runs = [("mpc", load(out + "/mpc/log.csv"), "tab:blue"), ("se3", load(out + "/se3/log.csv"), "tab:red")]
-fig, ax = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
-for name, d, c in runs:
-    ax[0].plot(d["t"], d["x"], color=c, label=name + " UAV x")
-    ax[0].plot(d["t"], d["payload_x"], color=c, ls="--", label=name + " payload x")
-    ax[1].plot(d["t"], np.hypot(d["x"] - d["target_x"], np.hypot(d["y"] - d["target_y"], d["z"] - d["target_z"])), color=c, label=name)
-    ax[2].plot(d["t"], np.degrees(np.hypot(d["phi_l"], d["theta_l"])), color=c, label=name)
-ax[0].plot(runs[0][1]["t"], runs[0][1]["target_x"], color="k", lw=0.8, label="target x")
-ax[0].set_ylabel("x [m]"); ax[1].set_ylabel("|p - target| [m]"); ax[2].set_ylabel("swing [deg]")
-ax[2].set_xlabel("t [s]")
-for a in ax: a.grid(True); a.legend(fontsize=8)
-fig.suptitle(title)
-fig.tight_layout()
-fig.savefig(out + "/compare.png", dpi=110)
-)PY";
 
 int runCompare(const CompareOptions& opt) {
   namespace fs = std::filesystem;
@@ -113,11 +84,8 @@ int runCompare(const CompareOptions& opt) {
   std::printf("%-28s %12.0f %12s\n", "MPC solve max [us]", a.metrics.mpc_solve_us_max.value_or(0.0), "-");
   std::printf("(residual swing: largest swing over the last %.1f s)\n", window);
   if (opt.plots) {
-    const std::string py = (fs::path(out) / "compare_plot.py").string();
-    std::ofstream(py) << kPlotScript;
-    const std::string cmd = "/usr/bin/python3 '" + py + "' '" + out + "' '" + s.name +
-                            ": mpc vs se3' > /dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0) std::cerr << "slung compare: warning: no plot (python3/matplotlib)\n";
+    const std::string why = slung::app::runScript("plot_compare.py", {out, s.name + ": mpc vs se3"}, true);
+    if (!why.empty()) std::cerr << "slung compare: warning: no plot (python3/matplotlib): " << why << "\n";
   }
   std::cout << "wrote " << out << "/mpc, " << out << "/se3" << (opt.plots ? ", compare.png" : "") << "\n";
   return a.metrics.nan_commands + b.metrics.nan_commands > 0 ? 2 : 0;
