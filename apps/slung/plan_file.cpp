@@ -1,5 +1,6 @@
 #include "plan_file.hpp"
 
+#include "slung/io/file_kind.hpp"
 #include "slung/io/yaml_reader.hpp"
 #include "slung/model/helpers.hpp"
 #include "slung/model/state.hpp"
@@ -32,6 +33,7 @@ Eigen::Vector3d vec3(const slung::io::YamlMap& m, std::string_view key) {
 PlanInput loadPlanInput(const std::string& path) {
   const auto file = slung::io::YamlFile::load(path);
   const auto root = file.root();
+  io::requireFileKind(root, io::FileKind::Plan);
   root.allowOnly({"plan"});
   const auto p = root.map("plan");
   p.allowOnly({"name", "start", "start_time", "waypoints", "vehicle", "settings"});

@@ -1,5 +1,6 @@
 #include "slung/io/vehicle_yaml.hpp"
 
+#include "slung/io/file_kind.hpp"
 #include "slung/model/validation.hpp"
 
 #include <filesystem>
@@ -10,6 +11,7 @@ namespace slung::io {
 YamlFile openVehicleFile(const std::string& path) {
   YamlFile file = YamlFile::load(path);
   const YamlMap root = file.root();
+  requireFileKind(root, FileKind::Vehicle);
   root.allowOnly(std::vector<std::string_view>(kVehicleFileSections.begin(), kVehicleFileSections.end()));
   return file;
 }

@@ -1,6 +1,7 @@
 #include "slung/sim/scenario_yaml.hpp"
 
 #include "slung/io/estimator_yaml.hpp"
+#include "slung/io/file_kind.hpp"
 #include "slung/io/vehicle_yaml.hpp"
 #include "slung/io/yaml_reader.hpp"
 #include "slung/sim/controller_factory.hpp"
@@ -208,6 +209,7 @@ void readInnerLoop(const YamlMap& m, InnerLoopParams& p) {
 
 ScenarioFile read(const io::YamlFile& file, const std::string& base_dir) {
   const YamlMap root = file.root();
+  io::requireFileKind(root, io::FileKind::Scenario);
   root.allowOnly({"name", "description", "vehicle", "payload_mass", "cable_length", "controller",
                   "controller_rate", "duration", "seed", "initial", "reference", "disturbances",
                   "sensors", "plant", "inner_loop", "estimator"});
