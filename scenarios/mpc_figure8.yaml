@@ -16,7 +16,7 @@ reference:
   laps: 2
   ramp: 3                # [s] speed ramp in and out (raised cosine): entered from hover. Without
                          # it the target starts at 4.4 m/s and the first seconds dominate the
-                         # errors (tg_err_mean 0.405 m instead of 0.126 m)
+                         # errors
 sensors:
   position: {rate: 10, noise_std: 0.01, latency: 0.05}      # RTK GPS
   attitude: {rate: 100, noise_std: 0.005, offset: [0, 0, 0]} # flight controller estimate

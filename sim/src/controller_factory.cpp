@@ -41,7 +41,7 @@ const std::vector<ControllerEntry>& controllerTable() {
          if (!c.observe) return se3;
          return std::make_unique<control::ObservedController>(std::move(se3), c.vehicle, c.estimator);
        }},
-      // MPC stack (added by the mpc engineer): synchronous planner and a generous QP time budget
+      // MPC stack: synchronous planner and a generous QP time budget
       // so that a run depends on the seed only, never on the machine's load.
       {"mpc", "MPC stack: Kalman filter + sway-free generator + tracking MPC (offset-free)",
        [](const ControllerContext& c) -> std::unique_ptr<control::Controller> {

@@ -209,7 +209,7 @@ void SwingEstimator::discretiseFor(double dt) noexcept {
 
 double SwingEstimator::flightBlend() const noexcept {
   // Without the accelerometer the position fixes carry the swing alone: trusting them less there
-  // slowed the convergence after a knock from about 2 to over 5 T_l (measured).
+  // slows the convergence after a knock more than twofold.
   if (!accelerometerInUse()) return 1.0;
   const double v = std::hypot(z_(ix::VX), z_(ix::VY)), v0 = settings_.hover_speed;
   return std::clamp((v - v0) / v0, 0.0, 1.0);

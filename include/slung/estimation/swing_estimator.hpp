@@ -176,8 +176,8 @@ class SwingEstimator {
   /// Kick detector (EstimatorSettings::detect_kicks): applies the most likely swing-rate jump
   /// once its likelihood ratio passes kick_threshold, near hover and outside the hold-off.
   /// It fits every sensor's innovations. On position fixes alone it needs the force states: a
-  /// steady force the model cannot explain was fitted as wrong jumps (measured: 0.55 rad of
-  /// error with estimate_force off, 0.32 without the detector).
+  /// steady force the model cannot explain is otherwise fitted as wrong jumps, and the estimate
+  /// ends worse than without the detector.
   void checkForKick() noexcept;
   bool covarianceHealthy() const noexcept;
   /// After a non-finite or non-PSD covariance: P back to P0 (z zeroed if not finite), kick
