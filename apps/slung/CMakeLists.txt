@@ -11,5 +11,6 @@ if(TARGET slung_sim)
   target_link_libraries(slung PRIVATE slung_sim)
   target_compile_definitions(slung PRIVATE SLUNG_HAVE_SIM=1)
 endif()
-target_compile_definitions(slung PRIVATE SLUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(slung PRIVATE SLUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                         SLUNG_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 slung_set_warnings(slung)
