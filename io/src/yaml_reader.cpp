@@ -202,6 +202,58 @@ SLUNG_YAML_INSTANTIATE(std::vector<double>)
 SLUNG_YAML_INSTANTIATE(std::vector<std::string>)
 #undef SLUNG_YAML_INSTANTIATE
 
+YamlMap::Kind YamlMap::kind(std::string_view key) const {
+  for (const auto& kv : node_->node) {
+    if (kv.first.Scalar() != key) continue;
+    switch (kv.second.Type()) {
+      case YAML::NodeType::Sequence: return Kind::Sequence;
+      case YAML::NodeType::Map: return Kind::Map;
+      case YAML::NodeType::Scalar: return Kind::Scalar;
+      default: return Kind::Null;
+    }
+  }
+  fail(key, "missing required key");
+}
+
+namespace {
+// Flow style; a scalar quoted in the source stays quoted (the reader takes it for a string).
+void emitFlow(YAML::Emitter& out, const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map:
+      out << YAML::Flow << YAML::BeginMap;
+      for (const auto& kv : n) {
+        out << YAML::Key;
+        emitFlow(out, kv.first);
+        out << YAML::Value;
+        emitFlow(out, kv.second);
+      }
+      out << YAML::EndMap;
+      break;
+    case YAML::NodeType::Sequence:
+      out << YAML::Flow << YAML::BeginSeq;
+      for (const auto& item : n) emitFlow(out, item);
+      out << YAML::EndSeq;
+      break;
+    case YAML::NodeType::Scalar:
+      if (!isPlainScalar(n)) out << YAML::DoubleQuoted;
+      out << n.Scalar();
+      break;
+    default:
+      out << YAML::Null;
+  }
+}
+}  // namespace
+
+std::string YamlMap::yaml(std::string_view key) const {
+  for (const auto& kv : node_->node) {
+    if (kv.first.Scalar() != key) continue;
+    YAML::Emitter out;
+    emitFlow(out, kv.second);
+    return out.c_str();
+  }
+  fail(key, "missing required key");
+}
+
 YamlMap YamlMap::map(std::string_view key) const {
   const auto v = value(key);
   if (!v->node.IsMap()) {

@@ -94,6 +94,22 @@ TEST(YamlReader, UnknownAndDuplicateKeys) {
   expectError([&] { dup.allowOnly({"a", "b"}); }, "dup.yaml:3: a: duplicate key");
 }
 
+TEST(YamlReader, KindAndYamlTextOfAValue) {
+  const YamlMap r = root();
+  EXPECT_EQ(r.kind("a"), YamlMap::Kind::Scalar);
+  EXPECT_EQ(r.kind("list"), YamlMap::Kind::Sequence);
+  EXPECT_EQ(r.kind("sub"), YamlMap::Kind::Map);
+  EXPECT_EQ(r.kind("empty"), YamlMap::Kind::Null);
+  expectError([&] { r.kind("nothing"); }, "test.yaml:1: nothing: missing required key");
+  // The text parses back to the same values, with a quoted string still a string.
+  EXPECT_EQ(r.yaml("list"), "[1, 2.5, 3]");
+  const YamlMap again = YamlFile::parse("sub: " + r.yaml("sub") + "\nq: " + r.yaml("quoted") + "\n", "again.yaml").root();
+  EXPECT_EQ(again.map("sub").map("inner").get<int>("k"), 4);
+  EXPECT_EQ(again.map("sub").get<double>("x"), 2.0);
+  expectError([&] { again.get<double>("q"); }, "again.yaml:2: q: expected a number, got '2.0'");
+  expectError([&] { r.yaml("nothing"); }, "test.yaml:1: nothing: missing required key");
+}
+
 TEST(YamlReader, SyntaxErrorsFilesAndRoots) {
   try {
     YamlFile::parse("a: 1\nb: [1, 2\nc: 3\n", "syntax.yaml");

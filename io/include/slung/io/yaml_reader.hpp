@@ -68,6 +68,13 @@ class YamlMap {
     out = get<T>(key, out);
   }
 
+  /// What a present key holds (a required key: missing is an error).
+  enum class Kind { Null, Scalar, Sequence, Map };
+  Kind kind(std::string_view key) const;
+  /// A present key's value re-emitted as YAML text (flow style), to be parsed again elsewhere:
+  /// a sweep file carries scenario values it does not interpret itself.
+  std::string yaml(std::string_view key) const;
+
   /// Required nested mapping.
   YamlMap map(std::string_view key) const;
   /// Nested mapping if present.
