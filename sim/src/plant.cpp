@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +26,30 @@ Eigen::Matrix3d rotationFromEuler(const Eigen::Vector3d& rpy) {
       .toRotationMatrix();
 }
 
+namespace {
+/// Payload drag coefficient c of f = c·|v_a|·v_a [N/(m/s)²] (v_a: the air's velocity relative
+/// to the payload).
+double payloadDragFactor(const PlantParams& p) {
+  const double area = M_PI * p.payload_radius * p.payload_radius;
+  return 0.5 * p.air_density * p.payload_drag_coeff * area;
+}
+
+/// MuJoCo 2.2 keeps the last model it loaded in a process-wide global (for mj_saveLastXML):
+/// models built on several threads at once (slung sweep) are loaded one at a time.
+std::mutex& xmlLoadMutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
+Eigen::Vector2d restingPayloadAngles(const PlantParams& params, const Eigen::Vector3d& wind) {
+  if (params.payload_mass <= 0.0) return Eigen::Vector2d::Zero();
+  // Attachment → payload direction ∝ drag + gravity; angles as in TruthState::payload_angles.
+  const Eigen::Vector3d r = payloadDragFactor(params) * wind.norm() * wind +
+                            Eigen::Vector3d(0.0, 0.0, -params.payload_mass * params.gravity);
+  return {std::atan2(r.y(), -r.z()), std::atan2(-r.x(), std::hypot(r.y(), r.z()))};
+}
+
 Plant::Plant(const PlantParams& params) : params_(params) {
   params_.validate();
   const std::string xml = buildMjcf(params_);
@@ -38,7 +63,10 @@ Plant::Plant(const PlantParams& params) : params_(params) {
   const int idx = mj_findFileVFS(vfs.get(), name);
   std::memcpy(vfs->filedata[idx], xml.data(), xml.size());
   char error[1000] = "";
-  model_ = mj_loadXML(name, vfs.get(), error, sizeof error);
+  {
+    const std::lock_guard<std::mutex> lock(xmlLoadMutex());
+    model_ = mj_loadXML(name, vfs.get(), error, sizeof error);
+  }
   mj_deleteVFS(vfs.get());
   if (!model_) throw std::runtime_error(std::string("MuJoCo rejected the plant model: ") + error);
   data_ = mj_makeData(model_);
@@ -123,8 +151,7 @@ void Plant::applyAerodynamics() {
   if (hasPayload()) {
     const Eigen::Map<const Eigen::Vector3d> v_l(data_->qvel + payload_qvel_);
     const Eigen::Vector3d air = v_l - wind_payload_;
-    const double area = M_PI * params_.payload_radius * params_.payload_radius;
-    const double c = 0.5 * params_.air_density * params_.payload_drag_coeff * area;
+    const double c = payloadDragFactor(params_);
     Eigen::Map<Eigen::Vector3d>(data_->xfrc_applied + 6 * payload_body_) =
         -c * air.norm() * air + force_payload_;
   }

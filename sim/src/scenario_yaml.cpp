@@ -4,6 +4,7 @@
 #include "slung/io/vehicle_yaml.hpp"
 #include "slung/io/yaml_reader.hpp"
 #include "slung/sim/controller_factory.hpp"
+#include "slung/sim/plant.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -167,7 +168,7 @@ void readPlant(const YamlMap& p, PlantParams& pl) {
                "rotor_torque_coeff", "rotor_max_speed", "rotor_min_speed", "motor_time_constant",
                "cable_attach_offset", "cable_segments", "rope_mass", "cable_timeconst",
                "cable_dampratio", "payload_radius", "payload_drag_coeff", "air_density",
-               "payload_mass", "cable_length"});
+               "payload_mass", "cable_length", "payload_mass_scale", "cable_length_scale"});
   pl.timestep = number(p, "timestep", pl.timestep, 0.0, 0.01, "s", true);
   pl.uav_inertia = positive3(p, "uav_inertia", pl.uav_inertia);
   pl.arm_length = number(p, "arm_length", pl.arm_length, 0.0, 5.0, "m", true);
@@ -189,8 +190,18 @@ void readPlant(const YamlMap& p, PlantParams& pl) {
   pl.payload_drag_coeff = number(p, "payload_drag_coeff", pl.payload_drag_coeff, 0.0, 10.0, "");
   pl.air_density = number(p, "air_density", pl.air_density, 0.0, 10.0, "kg/m^3");
   // Plant mismatch on purpose: the true payload/cable differ from what the controller is told.
+  // Either the true value or its ratio to what the controller is told (a sweep varies the
+  // told value and the mismatch apart).
+  if (p.has("payload_mass") && p.has("payload_mass_scale")) {
+    p.fail("payload_mass_scale", "cannot be given with plant.payload_mass: set one of them");
+  }
+  if (p.has("cable_length") && p.has("cable_length_scale")) {
+    p.fail("cable_length_scale", "cannot be given with plant.cable_length: set one of them");
+  }
   pl.payload_mass = number(p, "payload_mass", pl.payload_mass, 0.0, 100.0, "kg");
   pl.cable_length = number(p, "cable_length", pl.cable_length, 0.0, 100.0, "m", true);
+  pl.payload_mass *= number(p, "payload_mass_scale", 1.0, 0.0, 10.0, "(true / told)");
+  pl.cable_length *= number(p, "cable_length_scale", 1.0, 0.0, 10.0, "(true / told)", true);
 }
 
 void readInnerLoop(const YamlMap& m, InnerLoopParams& p) {
@@ -250,8 +261,13 @@ ScenarioFile read(const io::YamlFile& file, const std::string& base_dir) {
   s.reference = readReference(root.map("reference"), implied_start);
   s.initial_position = implied_start;
 
+  bool payload_at_rest = false;
   if (auto init = root.optionalMap("initial")) {
-    init->allowOnly({"position", "payload_angles"});
+    init->allowOnly({"position", "payload_angles", "payload_at_rest"});
+    payload_at_rest = init->get<bool>("payload_at_rest", false);
+    if (payload_at_rest && init->has("payload_angles")) {
+      init->fail("payload_at_rest", "cannot be true with initial.payload_angles: set one of them");
+    }
     if (init->has("position")) s.initial_position = vec3(*init, "position", Eigen::Vector3d::Zero());
     if (init->has("payload_angles")) {
       const auto a = init->get<std::vector<double>>("payload_angles");
@@ -264,8 +280,18 @@ ScenarioFile read(const io::YamlFile& file, const std::string& base_dir) {
   if (auto d = root.optionalMap("disturbances")) {
     d->allowOnly({"wind", "forces"});
     if (auto w = d->optionalMap("wind")) {
-      w->allowOnly({"mean", "gust_std", "gust_time_constant"});
+      w->allowOnly({"mean", "speed", "direction", "gust_std", "gust_time_constant"});
+      if (w->has("mean") && (w->has("speed") || w->has("direction"))) {
+        w->fail(w->has("speed") ? "speed" : "direction", "cannot be given with mean: set mean, or speed and direction");
+      }
+      if (w->has("direction") && !w->has("speed")) w->fail("direction", "needs speed");
       s.wind.mean = vec3(*w, "mean", s.wind.mean);
+      if (w->has("speed")) {
+        // Horizontal wind blowing towards `direction`, counter-clockwise from +x.
+        const double speed = number(*w, "speed", 0.0, 0.0, 100.0, "m/s");
+        const double direction = number(*w, "direction", 0.0, -2.0 * M_PI, 2.0 * M_PI, "rad");
+        s.wind.mean = Eigen::Vector3d(speed * std::cos(direction), speed * std::sin(direction), 0.0);
+      }
       s.wind.gust_std = nonNegative3(*w, "gust_std", s.wind.gust_std);
       s.wind.gust_time_constant = number(*w, "gust_time_constant", s.wind.gust_time_constant, 0.0, 3600.0, "s", true);
     }
@@ -281,6 +307,8 @@ ScenarioFile read(const io::YamlFile& file, const std::string& base_dir) {
   }
   if (auto p = root.optionalMap("plant")) readPlant(*p, s.plant);
   if (auto il = root.optionalMap("inner_loop")) readInnerLoop(*il, s.inner_loop);
+  // After plant and wind: the resting angle depends on the true payload and the mean wind.
+  if (payload_at_rest) s.initial_payload_angles = restingPayloadAngles(s.plant, s.wind.mean);
 
   // Cross-field checks (rate divisibility and the like): same message format, at the root.
   try {

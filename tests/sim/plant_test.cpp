@@ -42,6 +42,40 @@ TEST(Plant, RestsInHoverWithHoverThrust) {
   EXPECT_EQ(r.physics_warnings, 0);
 }
 
+TEST(Plant, PayloadStartedAtItsRestingAngleInWindStaysThere) {
+  // A light payload in strong wind hangs 0.11 rad off the vertical. Started there, it stays; started
+  // hanging straight down, it swings about that angle with the same amplitude.
+  PlantParams p;
+  p.payload_mass = 0.1;
+  // A heavy UAV without drag: the cable's sideways pull barely accelerates it (in a frame
+  // accelerating at a the rest angle would shift by a/g).
+  p.uav_mass = 50.0;
+  p.rotor_max_speed = 5000.0;
+  p.uav_drag_coeff = 0.0;
+  p.cable_attach_offset = 0.0;   // no torque from the cable on the UAV
+  const Eigen::Vector3d wind(7.0 * std::cos(0.6), 7.0 * std::sin(0.6), 0.0);
+  const Eigen::Vector2d rest = restingPayloadAngles(p, wind);
+  EXPECT_GT(rest.norm(), 0.1);
+  EXPECT_LT(rest.norm(), 0.12);
+  EXPECT_EQ(restingPayloadAngles(p, Eigen::Vector3d::Zero()), Eigen::Vector2d::Zero());
+  const auto deviation = [&](const Eigen::Vector2d& start) {
+    Plant plant(p);
+    plant.reset(Eigen::Vector3d(0, 0, 5), 0.0, start);
+    const double each = (p.uav_mass + p.payload_mass) * p.gravity / 4.0;
+    double worst = 0.0;
+    for (int k = 0; k < 500; ++k) {  // 1 s
+      plant.setRotorCommands({each, each, each, each});
+      plant.setWind(wind, wind);
+      plant.step();
+      worst = std::max(worst, (plant.truth().payload_angles - rest).norm());
+    }
+    return worst;
+  };
+  const double from_rest = deviation(rest), from_vertical = deviation(Eigen::Vector2d::Zero());
+  EXPECT_GT(from_vertical, 0.9 * rest.norm());
+  EXPECT_LT(from_rest, 0.05 * from_vertical);
+}
+
 TEST(Plant, BaselineHoversWithThePayloadAtRest) {
   // Noise-free sensors (latency and rates as default): the plant and the inner loop alone must
   // not excite the swing. (With 1 cm GPS noise the baseline itself stirs it to ~0.1 rad.)

@@ -2,11 +2,13 @@
 // what is allowed; the controller factory knows the baseline.
 #include "slung/io/yaml_reader.hpp"
 #include "slung/sim/controller_factory.hpp"
+#include "slung/sim/plant.hpp"
 #include "slung/sim/scenario_yaml.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 namespace slung::sim {
@@ -99,6 +101,54 @@ TEST(Scenario, ParsesDisturbancesAndSensors) {
   // Step: hold, then jump.
   EXPECT_DOUBLE_EQ(s.reference.target(0.99).x(), 0.0);
   EXPECT_DOUBLE_EQ(s.reference.target(1.5).x(), 5.0);
+}
+
+TEST(Scenario, WindBySpeedAndDirection) {
+  const ScenarioFile f = parseScenario(
+      "vehicle: ../config/f450.yaml\nreference: {type: figure8}\n"
+      "disturbances: {wind: {speed: 4, direction: 1.0, gust_std: [0.5, 0.5, 0]}}\n",
+      "ok.yaml", kScenarios);
+  EXPECT_NEAR(f.scenario.wind.mean.x(), 4.0 * std::cos(1.0), 1e-12);
+  EXPECT_NEAR(f.scenario.wind.mean.y(), 4.0 * std::sin(1.0), 1e-12);
+  EXPECT_EQ(f.scenario.wind.mean.z(), 0.0);
+  const std::string head = "vehicle: ../config/f450.yaml\nreference: {type: figure8}\n";
+  EXPECT_THAT(errorOf(head + "disturbances: {wind: {mean: [1, 0, 0], speed: 2}}\n"),
+              HasSubstr("speed: cannot be given with mean"));
+  EXPECT_THAT(errorOf(head + "disturbances: {wind: {direction: 2}}\n"), HasSubstr("direction: needs speed"));
+  EXPECT_THAT(errorOf(head + "disturbances:\n  wind: {speed: -1}\n"),
+              HasSubstr("bad.yaml:4: disturbances.wind.speed: -1 is out of range: must be in [0, 100] m/s"));
+}
+
+TEST(Scenario, PlantMismatchAsRatios) {
+  const ScenarioFile f = parseScenario(
+      "vehicle: ../config/f450.yaml\ncable_length: 2.0\npayload_mass: 0.8\nreference: {type: figure8}\n"
+      "plant: {cable_length_scale: 1.3, payload_mass_scale: 0.5}\n",
+      "ok.yaml", kScenarios);
+  EXPECT_DOUBLE_EQ(f.scenario.vehicle.cable_length, 2.0);  // what the controller is told
+  EXPECT_DOUBLE_EQ(f.scenario.vehicle.payload_mass, 0.8);
+  EXPECT_DOUBLE_EQ(f.scenario.plant.cable_length, 2.6);   // what MuJoCo flies
+  EXPECT_DOUBLE_EQ(f.scenario.plant.payload_mass, 0.4);
+  const std::string head = "vehicle: ../config/f450.yaml\nreference: {type: figure8}\n";
+  EXPECT_THAT(errorOf(head + "plant: {cable_length: 1.2, cable_length_scale: 1.1}\n"),
+              HasSubstr("cable_length_scale: cannot be given with plant.cable_length"));
+  EXPECT_THAT(errorOf(head + "plant:\n  payload_mass_scale: -0.5\n"),
+              HasSubstr("bad.yaml:4: plant.payload_mass_scale: -0.5 is out of range: must be in [0, 10]"));
+  EXPECT_THAT(errorOf(head + "plant: {cable_length_scale: 0}\n"), HasSubstr("must be in (0, 10]"));
+}
+
+TEST(Scenario, PayloadAtRestInTheMeanWind) {
+  const ScenarioFile f = parseScenario(
+      "vehicle: ../config/f450.yaml\npayload_mass: 0.2\nreference: {type: figure8}\n"
+      "initial: {payload_at_rest: true}\ndisturbances: {wind: {speed: 6, direction: -2.0}}\n"
+      "plant: {payload_mass_scale: 0.5}\n",
+      "ok.yaml", kScenarios);
+  // The true (0.1 kg) payload's resting angle, not the told one's.
+  const Eigen::Vector2d expected = restingPayloadAngles(f.scenario.plant, f.scenario.wind.mean);
+  EXPECT_GT(expected.norm(), 0.05);
+  EXPECT_EQ(f.scenario.initial_payload_angles, expected);
+  EXPECT_THAT(errorOf("vehicle: ../config/f450.yaml\nreference: {type: figure8}\n"
+                      "initial: {payload_at_rest: true, payload_angles: [0, 0]}\n"),
+              HasSubstr("payload_at_rest: cannot be true with initial.payload_angles"));
 }
 
 TEST(ControllerFactory, BuildsTheBaselineAndRejectsUnknownNames) {

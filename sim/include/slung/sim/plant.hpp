@@ -39,6 +39,11 @@ Eigen::Vector3d eulerFromRotation(const Eigen::Matrix3d& R);
 /// R = Rz(ψ)·Ry(θ)·Rx(φ) from (φ, θ, ψ) [rad].
 Eigen::Matrix3d rotationFromEuler(const Eigen::Vector3d& rpy);
 
+/// Cable angles (φ_l, θ_l) [rad] of the payload hanging at rest in a steady wind `wind` [m/s] in
+/// W: gravity and the payload's drag ½ρC_dA|w|w balanced along the cable (the drag the plant
+/// applies). (0, 0) in still air or without a payload.
+Eigen::Vector2d restingPayloadAngles(const PlantParams& params, const Eigen::Vector3d& wind);
+
 class Plant {
  public:
   /// Validates the params, generates the MJCF and loads it. Throws std::invalid_argument on bad
