@@ -3,10 +3,9 @@
 // all, `slung` runs this on the default scenario (the figure-8 flown by slung's MPC).
 #include "command.hpp"
 
-#include "slung/sim/controller_factory.hpp"
 #include "slung/sim/outputs.hpp"
 #include "slung/sim/render.hpp"
-#include "slung/sim/runner.hpp"
+#include "slung/sim/scenario_run.hpp"
 #include "slung/sim/scenario_yaml.hpp"
 
 #include <cmath>
@@ -44,9 +43,7 @@ int runSim(const SimOptions& opt) {
   const slung::sim::ScenarioFile file = slung::sim::loadScenario(path);
   const slung::sim::Scenario& s = file.scenario;
   const std::string out = opt.out.empty() ? (fs::path("out") / s.name).string() : opt.out;
-  auto controller = slung::sim::makeController(s.controller, slung::sim::contextFor(file));
-
-  std::cout << "slung sim: " << s.name << " (" << path << "), controller " << controller->name()
+  std::cout << "slung sim: " << s.name << " (" << path << "), controller " << s.controller
             << ", " << s.duration << " s simulated\n";
   slung::sim::RunOptions run;
   if (s.duration >= 20.0) run.progress = &std::cerr;  // long runs show progress
@@ -62,7 +59,7 @@ int runSim(const SimOptions& opt) {
       renderer->renderPng(plant, (fs::path(out) / "frames" / name).string());
     };
   }
-  const slung::sim::Result result = slung::sim::runScenario(s, *controller, run);
+  const slung::sim::Result result = slung::sim::runScenarioFile(file, run);
   slung::sim::writeRunFiles(out, result);
   if (opt.plots) {
     const std::string why = slung::sim::makePlots(out, s.name + " (" + result.controller + ")",
