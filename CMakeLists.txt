@@ -60,6 +60,7 @@ target_link_libraries(slung_core INTERFACE Eigen3::Eigen ${SLUNG_CORE_TARGETS})
 add_subdirectory(io)          # YAML loading (yaml-cpp), exported as slung::io
 if(SLUNG_BUILD_SIM)
   add_subdirectory(sim)       # MuJoCo plant, scenarios, metrics (not installed)
+  add_subdirectory(sweep)     # `slung sweep`: Monte-Carlo / grid evaluation on the sim (not installed)
 endif()
 add_subdirectory(apps/slung)  # the `slung` command-line program
 
