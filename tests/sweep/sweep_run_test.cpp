@@ -70,7 +70,9 @@ TEST(SweepRun, SmokeSweepEndToEnd) {
     EXPECT_NE(at(v, Criterion::SteadyError).outcome, Outcome::NotApplicable);
     EXPECT_EQ(at(v, Criterion::OnTime).outcome, Outcome::NotApplicable);
     EXPECT_EQ(at(v, Criterion::QuietStartEntry).outcome, Outcome::NotApplicable);
-    if (run.controller == 1) EXPECT_EQ(at(v, Criterion::Settling).outcome, Outcome::NotApplicable);  // se3 itself
+    if (run.controller == 1) {
+      EXPECT_EQ(at(v, Criterion::Settling).outcome, Outcome::NotApplicable);  // se3 itself
+    }
   }
   // The files.
   const std::string csv = readText(fs::path(dir) / "runs.csv");
