@@ -92,6 +92,14 @@ std::string requirePath(const YamlMap& m, const std::string& key, const std::str
   return p;
 }
 
+/// Rejects a key given twice in a mapping whose keys are free (scenario paths, labels).
+void noDuplicates(const YamlMap& m) {
+  std::set<std::string> seen;
+  for (const std::string& k : m.keys()) {
+    if (!seen.insert(k).second) m.fail(k, "duplicate key");
+  }
+}
+
 /// [lo, hi] from a two-number list, finite, lo <= hi.
 std::pair<double, double> range(const YamlMap& m, const std::string& key) {
   const auto v = m.get<std::vector<double>>(key);
@@ -104,11 +112,11 @@ std::pair<double, double> range(const YamlMap& m, const std::string& key) {
 /// Labelled option sets: {label: {key: value, ...}, ...}.
 std::vector<Choice> readOptions(const YamlMap& parent, const std::string& key, const std::string& where) {
   const YamlMap opts = parent.map(key);
+  noDuplicates(opts);
   std::vector<Choice> out;
-  std::set<std::string> seen;
   for (const std::string& label : opts.keys()) {
-    if (!seen.insert(label).second) opts.fail(label, "duplicate key");
     const YamlMap keys = opts.map(label);
+    noDuplicates(keys);
     Choice c;
     c.label = label;
     for (const std::string& p : keys.keys()) {
@@ -153,6 +161,7 @@ std::vector<Choice> readList(const YamlMap& parent, const std::string& key, cons
 void readKeys(const YamlMap& m, Variable& v) {
   if (m.kind("keys") == YamlMap::Kind::Map) {
     const YamlMap keys = m.map("keys");
+    noDuplicates(keys);
     for (const std::string& p : keys.keys()) {
       const std::string path = requirePath(keys, p, p);
       double scale = 1.0, offset = 0.0;
@@ -261,6 +270,7 @@ Variable readVariable(const YamlMap& vary, const std::string& key) {
 void readScope(const YamlMap& m, Group& g, std::set<std::string>& varied) {
   std::set<std::string> set_here;
   if (auto s = m.optionalMap("set")) {
+    noDuplicates(*s);
     for (const std::string& key : s->keys()) {
       const std::string p = requirePath(*s, key, key);
       // Every `set` is applied before every `vary`: setting a key varied above would do nothing.
@@ -270,6 +280,7 @@ void readScope(const YamlMap& m, Group& g, std::set<std::string>& varied) {
     }
   }
   if (auto v = m.optionalMap("vary")) {
+    noDuplicates(*v);
     for (const std::string& k : v->keys()) {
       Variable var = readVariable(*v, k);
       for (const auto& g_var : g.vary) {

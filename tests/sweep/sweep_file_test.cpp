@@ -140,6 +140,8 @@ TEST(SweepFile, StructuralErrorsNameTheLine) {
               HasSubstr("criteria.peak_swing.max: 2 is out of range: must be in [0, 1.5] rad"));
   EXPECT_THAT(errorOf("base: envelope_base.yaml\ncriteria: {swing: {}}\n"), HasSubstr("unknown key"));
   EXPECT_THAT(errorOf("base: envelope_base.yaml\nspeed: 3\n"), HasSubstr("bad.yaml:2: speed: unknown key"));
+  EXPECT_THAT(errorOf("base: envelope_base.yaml\nset:\n  duration: 3\n  duration: 4\n"),
+              HasSubstr("bad.yaml:3: set.duration: duplicate key"));
   EXPECT_THAT(errorOf("base: envelope_base.yaml\nvary:\n  x: {values: [a, b], keys: {cable_length: {scale: 2}}}\n"),
               HasSubstr("entry a is not a number"));
 }
