@@ -1,12 +1,13 @@
 # The base scenario of sweeps/envelope.yaml and sweeps/smoke.yaml (a scenario file: `slung sim`
-# runs it as it is): the thesis's F450 hovering at 5 m, the payload hanging at rest in the wind,
+# runs it as it is): the thesis's F450 hovering at 5 m at rest in the wind (tilted against it, the
+# payload at its resting angle),
 # RTK-grade position. Each group of a sweep sets its own reference; the sweep varies the rest.
 name: envelope_base
 vehicle: ../config/f450.yaml
 controller: mpc
 duration: 30
 seed: 1
-initial: {payload_at_rest: true}
+initial: {at_rest: true}
 reference:
   type: waypoints
   points:

@@ -42,12 +42,24 @@ std::mutex& xmlLoadMutex() {
 }
 }  // namespace
 
-Eigen::Vector2d restingPayloadAngles(const PlantParams& params, const Eigen::Vector3d& wind) {
-  if (params.payload_mass <= 0.0) return Eigen::Vector2d::Zero();
-  // Attachment → payload direction ∝ drag + gravity; angles as in TruthState::payload_angles.
-  const Eigen::Vector3d r = payloadDragFactor(params) * wind.norm() * wind +
-                            Eigen::Vector3d(0.0, 0.0, -params.payload_mass * params.gravity);
-  return {std::atan2(r.y(), -r.z()), std::atan2(-r.x(), std::hypot(r.y(), r.z()))};
+RestingState restingState(const PlantParams& params, const Eigen::Vector3d& wind, double yaw) {
+  RestingState rest;
+  // At rest the air moves past at -wind: drag c·|w|·w on each body.
+  const Eigen::Vector3d drag_payload =
+      params.payload_mass > 0.0 ? Eigen::Vector3d(payloadDragFactor(params) * wind.norm() * wind)
+                                : Eigen::Vector3d::Zero();
+  if (params.payload_mass > 0.0) {
+    // Attachment → payload direction ∝ drag + gravity; angles as in TruthState::payload_angles.
+    const Eigen::Vector3d r = drag_payload + Eigen::Vector3d(0.0, 0.0, -params.payload_mass * params.gravity);
+    rest.payload_angles = {std::atan2(r.y(), -r.z()), std::atan2(-r.x(), std::hypot(r.y(), r.z()))};
+  }
+  // The thrust holds the whole weight and both drags; its axis in the heading frame is
+  // Ry(θ)·Rx(φ)·e_z = (sin θ cos φ, −sin φ, cos θ cos φ).
+  const Eigen::Vector3d thrust = Eigen::Vector3d(0.0, 0.0, (params.uav_mass + params.suspendedMass()) * params.gravity) -
+                                 params.uav_drag_coeff * wind.norm() * wind - drag_payload;
+  const Eigen::Vector3d b = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()) * thrust.normalized();
+  rest.uav_tilt = {std::asin(std::clamp(-b.y(), -1.0, 1.0)), std::atan2(b.x(), b.z())};
+  return rest;
 }
 
 Plant::Plant(const PlantParams& params) : params_(params) {
@@ -90,16 +102,19 @@ Plant::~Plant() {
   if (model_) mj_deleteModel(model_);
 }
 
-void Plant::reset(const Eigen::Vector3d& position, double yaw, const Eigen::Vector2d& payload_angles) {
+void Plant::reset(const Eigen::Vector3d& position, double yaw, const Eigen::Vector2d& payload_angles,
+                  const Eigen::Vector2d& tilt) {
   mj_resetData(model_, data_);
-  const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  const bool level = tilt.x() == 0.0 && tilt.y() == 0.0;
+  const Eigen::Quaterniond q = level ? Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()))
+                                     : Eigen::Quaterniond(rotationFromEuler(Eigen::Vector3d(tilt.x(), tilt.y(), yaw)));
   double* qp = data_->qpos + uav_qpos_;
   qp[0] = position.x(); qp[1] = position.y(); qp[2] = position.z();
   qp[3] = q.w(); qp[4] = q.x(); qp[5] = q.y(); qp[6] = q.z();
   if (hasPayload()) {
     const int n = params_.cable_segments;
     const double seg = params_.cable_length / n;
-    const Eigen::Vector3d top = position - Eigen::Vector3d(0.0, 0.0, params_.cable_attach_offset);
+    const Eigen::Vector3d top = position + q * Eigen::Vector3d(0.0, 0.0, -params_.cable_attach_offset);
     const double ph = payload_angles.x(), th = payload_angles.y();
     const Eigen::Vector3d dir(-std::sin(th), std::sin(ph) * std::cos(th), -std::cos(ph) * std::cos(th));
     // Rope joints on the straight cable (three slide joints each, relative to their body origin).
@@ -114,7 +129,9 @@ void Plant::reset(const Eigen::Vector3d& position, double yaw, const Eigen::Vect
     pp[0] = pl.x(); pp[1] = pl.y(); pp[2] = pl.z();
     pp[3] = 1.0; pp[4] = pp[5] = pp[6] = 0.0;
   }
-  const double hover = (params_.uav_mass + params_.suspendedMass()) * params_.gravity / 4.0;
+  // Each rotor's share of the thrust whose vertical part carries the weight at this tilt.
+  const double hover = (params_.uav_mass + params_.suspendedMass()) * params_.gravity / 4.0 /
+                       (std::cos(tilt.x()) * std::cos(tilt.y()));
   const double w = std::sqrt(hover / params_.rotor_thrust_coeff);
   rotor_speed_.fill(std::clamp(w, params_.rotor_min_speed, params_.rotor_max_speed));
   rotor_speed_cmd_ = rotor_speed_;

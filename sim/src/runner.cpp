@@ -50,7 +50,7 @@ Result runScenario(const Scenario& scenario, control::Controller& controller,
 
   Plant plant(scenario.plant);
   const Eigen::Vector3d start = scenario.initial_position.value_or(scenario.reference.initialPosition());
-  plant.reset(start, scenario.reference.yaw(0.0), scenario.initial_payload_angles);
+  plant.reset(start, scenario.reference.yaw(0.0), scenario.initial_payload_angles, scenario.initial_tilt);
   InnerLoop inner(scenario.inner_loop, scenario.plant);
   Sensors sensors(scenario.sensors, scenario.seed);
   Wind wind(scenario.wind, scenario.seed * 0x9E3779B97F4A7C15ULL + 3);

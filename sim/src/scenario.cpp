@@ -83,6 +83,9 @@ void Scenario::validate() const {
     if (!f.value.allFinite()) fail("disturbances.forces[].value", f.value.norm(), "finite");
   }
   if (initial_position && !initial_position->allFinite()) fail("initial.position", initial_position->norm(), "finite");
+  if (!(initial_tilt.allFinite() && initial_tilt.cwiseAbs().maxCoeff() < 1.0)) {
+    fail("initial tilt", initial_tilt.cwiseAbs().maxCoeff(), "finite, |angle| < 1 rad (a wind the vehicle cannot hold?)");
+  }
   if (!(initial_payload_angles.allFinite() && initial_payload_angles.cwiseAbs().maxCoeff() < 1.5)) {
     fail("initial.payload_angles", initial_payload_angles.cwiseAbs().maxCoeff(), "finite, |angle| < 1.5 rad");
   }

@@ -261,12 +261,12 @@ ScenarioFile read(const io::YamlFile& file, const std::string& base_dir) {
   s.reference = readReference(root.map("reference"), implied_start);
   s.initial_position = implied_start;
 
-  bool payload_at_rest = false;
+  bool at_rest = false;
   if (auto init = root.optionalMap("initial")) {
-    init->allowOnly({"position", "payload_angles", "payload_at_rest"});
-    payload_at_rest = init->get<bool>("payload_at_rest", false);
-    if (payload_at_rest && init->has("payload_angles")) {
-      init->fail("payload_at_rest", "cannot be true with initial.payload_angles: set one of them");
+    init->allowOnly({"position", "payload_angles", "at_rest"});
+    at_rest = init->get<bool>("at_rest", false);
+    if (at_rest && init->has("payload_angles")) {
+      init->fail("at_rest", "cannot be true with initial.payload_angles: set one of them");
     }
     if (init->has("position")) s.initial_position = vec3(*init, "position", Eigen::Vector3d::Zero());
     if (init->has("payload_angles")) {
@@ -307,8 +307,12 @@ ScenarioFile read(const io::YamlFile& file, const std::string& base_dir) {
   }
   if (auto p = root.optionalMap("plant")) readPlant(*p, s.plant);
   if (auto il = root.optionalMap("inner_loop")) readInnerLoop(*il, s.inner_loop);
-  // After plant and wind: the resting angle depends on the true payload and the mean wind.
-  if (payload_at_rest) s.initial_payload_angles = restingPayloadAngles(s.plant, s.wind.mean);
+  // After plant and wind: the resting state depends on the true plant and the mean wind.
+  if (at_rest) {
+    const RestingState rest = restingState(s.plant, s.wind.mean, s.reference.yaw(0.0));
+    s.initial_payload_angles = rest.payload_angles;
+    s.initial_tilt = rest.uav_tilt;
+  }
 
   // Cross-field checks (rate divisibility and the like): same message format, at the root.
   try {

@@ -330,12 +330,14 @@ Verdicts evaluateRun(const sim::Scenario& s, const sim::Result& result, const Li
   const double t_move = firstMoveTime(s);
   {  // QuietStartHold
     Verdict& x = at(v, Criterion::QuietStartHold);
-    const Eigen::Vector2d rest = sim::restingPayloadAngles(s.plant, s.wind.mean);
+    const sim::RestingState resting = sim::restingState(s.plant, s.wind.mean, s.reference.yaw(0.0));
+    const Eigen::Vector2d rest = resting.payload_angles;
     const double until = std::isfinite(t_move) ? t_move : std::min(cs.hold_window, t_end);
     bool forced = false;
     for (const auto& f : s.forces) forced = forced || f.start < until;
-    if (!((s.initial_payload_angles - rest).cwiseAbs().maxCoeff() < 1e-6)) {
-      x.note = "the payload does not start at rest (initial.payload_at_rest)";
+    if (!((s.initial_payload_angles - rest).cwiseAbs().maxCoeff() < 1e-6 &&
+          (s.initial_tilt - resting.uav_tilt).cwiseAbs().maxCoeff() < 1e-6)) {
+      x.note = "the vehicle does not start at rest in its wind (initial.at_rest)";
     } else if (!(until > 0.0)) {
       x.note = "the target moves at once";
     } else if (forced) {

@@ -42,38 +42,48 @@ TEST(Plant, RestsInHoverWithHoverThrust) {
   EXPECT_EQ(r.physics_warnings, 0);
 }
 
-TEST(Plant, PayloadStartedAtItsRestingAngleInWindStaysThere) {
-  // A light payload in strong wind hangs 0.11 rad off the vertical. Started there, it stays; started
-  // hanging straight down, it swings about that angle with the same amplitude.
+TEST(Plant, StartedAtRestInWindStaysAtRest) {
+  // In 7 m/s wind a 0.1 kg payload hangs 0.11 rad off the vertical and the F450 must lean into the
+  // wind. Started in that resting state, with the rotors held at the thrust it needs, nothing
+  // moves; started level with the payload hanging straight down, the vehicle is blown away.
   PlantParams p;
   p.payload_mass = 0.1;
-  // A heavy UAV without drag: the cable's sideways pull barely accelerates it (in a frame
-  // accelerating at a the rest angle would shift by a/g).
-  p.uav_mass = 50.0;
-  p.rotor_max_speed = 5000.0;
-  p.uav_drag_coeff = 0.0;
-  p.cable_attach_offset = 0.0;   // no torque from the cable on the UAV
+  p.cable_attach_offset = 0.0;  // no torque from the cable on the UAV: open loop stays balanced
   const Eigen::Vector3d wind(7.0 * std::cos(0.6), 7.0 * std::sin(0.6), 0.0);
-  const Eigen::Vector2d rest = restingPayloadAngles(p, wind);
-  EXPECT_GT(rest.norm(), 0.1);
-  EXPECT_LT(rest.norm(), 0.12);
-  EXPECT_EQ(restingPayloadAngles(p, Eigen::Vector3d::Zero()), Eigen::Vector2d::Zero());
-  const auto deviation = [&](const Eigen::Vector2d& start) {
+  const double yaw = 0.3;
+  const RestingState rest = restingState(p, wind, yaw);
+  EXPECT_GT(rest.payload_angles.norm(), 0.1);
+  EXPECT_LT(rest.payload_angles.norm(), 0.12);
+  EXPECT_GT(rest.uav_tilt.norm(), 0.1);  // (0.05 + 0.0023) * 49 N of drag against 20.6 N
+  const RestingState still = restingState(p, Eigen::Vector3d::Zero(), yaw);
+  EXPECT_EQ(still.payload_angles, Eigen::Vector2d::Zero());
+  EXPECT_EQ(still.uav_tilt, Eigen::Vector2d::Zero());
+  struct Drift {
+    double speed, swing, tilt;
+  };
+  const auto fly = [&](const RestingState& start) {
     Plant plant(p);
-    plant.reset(Eigen::Vector3d(0, 0, 5), 0.0, start);
-    const double each = (p.uav_mass + p.payload_mass) * p.gravity / 4.0;
-    double worst = 0.0;
+    plant.reset(Eigen::Vector3d(0, 0, 5), yaw, start.payload_angles, start.uav_tilt);
+    const double each = (p.uav_mass + p.payload_mass) * p.gravity / 4.0 /
+                        (std::cos(start.uav_tilt.x()) * std::cos(start.uav_tilt.y()));
+    Drift d{0, 0, 0};
     for (int k = 0; k < 500; ++k) {  // 1 s
       plant.setRotorCommands({each, each, each, each});
       plant.setWind(wind, wind);
       plant.step();
-      worst = std::max(worst, (plant.truth().payload_angles - rest).norm());
+      const TruthState t = plant.truth();
+      d.speed = std::max(d.speed, t.uav_velocity.norm());
+      d.swing = std::max(d.swing, (t.payload_angles - rest.payload_angles).norm());
+      d.tilt = std::max(d.tilt, (t.uav_attitude.head<2>() - rest.uav_tilt).norm());
     }
-    return worst;
+    return d;
   };
-  const double from_rest = deviation(rest), from_vertical = deviation(Eigen::Vector2d::Zero());
-  EXPECT_GT(from_vertical, 0.9 * rest.norm());
-  EXPECT_LT(from_rest, 0.05 * from_vertical);
+  const Drift at_rest = fly(rest), level = fly(still);
+  EXPECT_LT(at_rest.speed, 0.01);
+  EXPECT_LT(at_rest.swing, 0.005);
+  EXPECT_LT(at_rest.tilt, 0.001);
+  EXPECT_GT(level.speed, 0.5);
+  EXPECT_GT(level.swing, 0.09);
 }
 
 TEST(Plant, BaselineHoversWithThePayloadAtRest) {

@@ -136,19 +136,21 @@ TEST(Scenario, PlantMismatchAsRatios) {
   EXPECT_THAT(errorOf(head + "plant: {cable_length_scale: 0}\n"), HasSubstr("must be in (0, 10]"));
 }
 
-TEST(Scenario, PayloadAtRestInTheMeanWind) {
+TEST(Scenario, AtRestInTheMeanWind) {
   const ScenarioFile f = parseScenario(
       "vehicle: ../config/f450.yaml\npayload_mass: 0.2\nreference: {type: figure8}\n"
-      "initial: {payload_at_rest: true}\ndisturbances: {wind: {speed: 6, direction: -2.0}}\n"
+      "initial: {at_rest: true}\ndisturbances: {wind: {speed: 6, direction: -2.0}}\n"
       "plant: {payload_mass_scale: 0.5}\n",
       "ok.yaml", kScenarios);
   // The true (0.1 kg) payload's resting angle, not the told one's.
-  const Eigen::Vector2d expected = restingPayloadAngles(f.scenario.plant, f.scenario.wind.mean);
-  EXPECT_GT(expected.norm(), 0.05);
-  EXPECT_EQ(f.scenario.initial_payload_angles, expected);
+  const RestingState expected = restingState(f.scenario.plant, f.scenario.wind.mean, 0.0);
+  EXPECT_GT(expected.payload_angles.norm(), 0.05);
+  EXPECT_GT(expected.uav_tilt.norm(), 0.05);
+  EXPECT_EQ(f.scenario.initial_payload_angles, expected.payload_angles);
+  EXPECT_EQ(f.scenario.initial_tilt, expected.uav_tilt);
   EXPECT_THAT(errorOf("vehicle: ../config/f450.yaml\nreference: {type: figure8}\n"
-                      "initial: {payload_at_rest: true, payload_angles: [0, 0]}\n"),
-              HasSubstr("payload_at_rest: cannot be true with initial.payload_angles"));
+                      "initial: {at_rest: true, payload_angles: [0, 0]}\n"),
+              HasSubstr("at_rest: cannot be true with initial.payload_angles"));
 }
 
 TEST(ControllerFactory, BuildsTheBaselineAndRejectsUnknownNames) {

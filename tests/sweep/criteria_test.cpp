@@ -93,7 +93,7 @@ TEST(Criteria, NeverMovesAwayOnAMove) {
 }
 
 TEST(Criteria, QuietStartHoldBeforeTheTargetMoves) {
-  const sim::Scenario s = scenarioFrom(std::string(kPreviewStep) + "initial: {payload_at_rest: true}\n");
+  const sim::Scenario s = scenarioFrom(std::string(kPreviewStep) + "initial: {at_rest: true}\n");
   Trace t = ramp({0, 0, 5}, {10, 0, 5}, 2, 8);
   t.angles = [](double time) { return Eigen::Vector2d(0.0, time < 2 ? 0.02 : 0.3); };  // swings after the step only
   EXPECT_EQ(judge(s, t, Criterion::QuietStartHold).outcome, Outcome::Pass);
@@ -103,7 +103,7 @@ TEST(Criteria, QuietStartHoldBeforeTheTargetMoves) {
   EXPECT_NEAR(v.value, 0.1, 1e-12);
   // Measured from the resting angle in the wind: a light payload hangs 0.11 rad off at 7 m/s.
   const sim::Scenario windy = scenarioFrom(std::string(kPreviewStep) +
-                                           "payload_mass: 0.1\ninitial: {payload_at_rest: true}\n"
+                                           "payload_mass: 0.1\ninitial: {at_rest: true}\n"
                                            "disturbances: {wind: {speed: 7, direction: 0}}\n");
   const Eigen::Vector2d rest = windy.initial_payload_angles;
   ASSERT_GT(rest.norm(), 0.1);

@@ -41,7 +41,7 @@ TEST(SweepFile, ReadsEveryPart) {
       "controllers: [se3, mpc]\n"
       "seed: 42\n"
       "samples: 3\n"
-      "set: {duration: 12, initial.payload_at_rest: true}\n"
+      "set: {duration: 12, initial.at_rest: true}\n"
       "vary:\n"
       "  cable_length: [0.5, 1.5]\n"
       "  payload_mass: {uniform: [0.1, 1.0]}\n"

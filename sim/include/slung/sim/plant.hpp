@@ -39,10 +39,17 @@ Eigen::Vector3d eulerFromRotation(const Eigen::Matrix3d& R);
 /// R = Rz(ψ)·Ry(θ)·Rx(φ) from (φ, θ, ψ) [rad].
 Eigen::Matrix3d rotationFromEuler(const Eigen::Vector3d& rpy);
 
-/// Cable angles (φ_l, θ_l) [rad] of the payload hanging at rest in a steady wind `wind` [m/s] in
-/// W: gravity and the payload's drag ½ρC_dA|w|w balanced along the cable (the drag the plant
-/// applies). (0, 0) in still air or without a payload.
-Eigen::Vector2d restingPayloadAngles(const PlantParams& params, const Eigen::Vector3d& wind);
+/// The vehicle at rest in a steady wind: nothing moves, every force balances.
+struct RestingState {
+  /// Cable angles (φ_l, θ_l) [rad]: the payload's gravity and drag ½ρC_dA|w|w along the cable.
+  Eigen::Vector2d payload_angles = Eigen::Vector2d::Zero();
+  /// UAV (roll φ, pitch θ) [rad] at the given heading: the thrust axis against gravity and the
+  /// drag on UAV and payload together.
+  Eigen::Vector2d uav_tilt = Eigen::Vector2d::Zero();
+};
+/// The resting state in the wind `wind` [m/s] in W at heading `yaw` [rad], with the drag the
+/// plant applies (UAV and payload, by airspeed). Level and hanging straight down in still air.
+RestingState restingState(const PlantParams& params, const Eigen::Vector3d& wind, double yaw);
 
 class Plant {
  public:
@@ -53,11 +60,13 @@ class Plant {
   Plant(const Plant&) = delete;
   Plant& operator=(const Plant&) = delete;
 
-  /// Puts the UAV at rest at `position` with heading `yaw` [rad], the cable straight at full
-  /// length at the angles (φ_l, θ_l) [rad] (0: hanging straight down), everything at rest, the
-  /// rotors spinning at hover speed for the whole suspended mass, time 0.
+  /// Puts the UAV at rest at `position` with heading `yaw` [rad] and tilt (roll, pitch) [rad],
+  /// the cable straight at full length at the angles (φ_l, θ_l) [rad] (0: hanging straight
+  /// down), everything at rest, the rotors spinning at the speed that carries the whole weight
+  /// at that tilt, time 0.
   void reset(const Eigen::Vector3d& position, double yaw = 0.0,
-             const Eigen::Vector2d& payload_angles = Eigen::Vector2d::Zero());
+             const Eigen::Vector2d& payload_angles = Eigen::Vector2d::Zero(),
+             const Eigen::Vector2d& tilt = Eigen::Vector2d::Zero());
 
   /// Commanded thrust of each rotor [N] (PX4 quad-X order); saturated to the rotor's range and
   /// followed with the first-order motor response.

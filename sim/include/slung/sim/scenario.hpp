@@ -45,6 +45,8 @@ struct Scenario {
   /// (φ_l, θ_l) [rad] (default: hanging at rest).
   std::optional<Eigen::Vector3d> initial_position;
   Eigen::Vector2d initial_payload_angles = Eigen::Vector2d::Zero();
+  /// Initial UAV (roll, pitch) [rad] (default level; `initial.at_rest` tilts it against the wind).
+  Eigen::Vector2d initial_tilt = Eigen::Vector2d::Zero();
 
   /// Copies uav_mass, payload_mass and cable_length from `vehicle` into `plant`.
   void syncPlantWithVehicle();
