@@ -57,11 +57,13 @@ target_include_directories(slung_core INTERFACE
 target_link_libraries(slung_core INTERFACE Eigen3::Eigen ${SLUNG_CORE_TARGETS})
 
 # ---- thin layers on top ---------------------------------------------------------------------
+add_subdirectory(mavlink)     # MAVLink v2 codec (standard library only), slung::mavlink
 add_subdirectory(io)          # YAML loading (yaml-cpp), exported as slung::io
 if(SLUNG_BUILD_SIM)
   add_subdirectory(sim)       # MuJoCo plant, scenarios, metrics (not installed)
   add_subdirectory(sweep)     # `slung sweep`: Monte-Carlo / grid evaluation on the sim (not installed)
 endif()
+add_subdirectory(bridge)      # MAVLink bridge to PX4 / ArduPilot (slung fly, sim --serve-mavlink)
 add_subdirectory(apps/slung)  # the `slung` command-line program
 
 if(SLUNG_BUILD_TESTS)
