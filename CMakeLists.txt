@@ -61,6 +61,7 @@ add_subdirectory(mavlink)     # MAVLink v2 codec (standard library only), slung:
 add_subdirectory(io)          # YAML loading (yaml-cpp), exported as slung::io
 if(SLUNG_BUILD_SIM)
   add_subdirectory(sim)       # MuJoCo plant, scenarios, metrics (not installed)
+  add_subdirectory(sweep)     # `slung sweep`: Monte-Carlo / grid evaluation on the sim (not installed)
 endif()
 add_subdirectory(bridge)      # MAVLink bridge to PX4 / ArduPilot (slung fly, sim --serve-mavlink)
 add_subdirectory(apps/slung)  # the `slung` command-line program

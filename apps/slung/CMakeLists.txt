@@ -8,7 +8,7 @@ endif()
 add_executable(slung ${app_sources})
 target_link_libraries(slung PRIVATE slung_core slung_io slung_bridge CLI11::CLI11)
 if(TARGET slung_sim)
-  target_link_libraries(slung PRIVATE slung_sim slung_sim_vehicle)
+  target_link_libraries(slung PRIVATE slung_sim slung_sim_vehicle slung_sweep)
   target_compile_definitions(slung PRIVATE SLUNG_HAVE_SIM=1)
 endif()
 target_compile_definitions(slung PRIVATE SLUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -42,6 +42,50 @@ TEST(Plant, RestsInHoverWithHoverThrust) {
   EXPECT_EQ(r.physics_warnings, 0);
 }
 
+TEST(Plant, StartedAtRestInWindStaysAtRest) {
+  // In 7 m/s wind a 0.1 kg payload hangs 0.11 rad off the vertical and the F450 must lean into the
+  // wind. Started in that resting state, with the rotors held at the thrust it needs, nothing
+  // moves; started level with the payload hanging straight down, the vehicle is blown away.
+  PlantParams p;
+  p.payload_mass = 0.1;
+  p.cable_attach_offset = 0.0;  // no torque from the cable on the UAV: open loop stays balanced
+  const Eigen::Vector3d wind(7.0 * std::cos(0.6), 7.0 * std::sin(0.6), 0.0);
+  const double yaw = 0.3;
+  const RestingState rest = restingState(p, wind, yaw);
+  EXPECT_GT(rest.payload_angles.norm(), 0.1);
+  EXPECT_LT(rest.payload_angles.norm(), 0.12);
+  EXPECT_GT(rest.uav_tilt.norm(), 0.1);  // (0.05 + 0.0023) * 49 N of drag against 20.6 N
+  const RestingState still = restingState(p, Eigen::Vector3d::Zero(), yaw);
+  EXPECT_EQ(still.payload_angles, Eigen::Vector2d::Zero());
+  EXPECT_EQ(still.uav_tilt, Eigen::Vector2d::Zero());
+  struct Drift {
+    double speed, swing, tilt;
+  };
+  const auto fly = [&](const RestingState& start) {
+    Plant plant(p);
+    plant.reset(Eigen::Vector3d(0, 0, 5), yaw, start.payload_angles, start.uav_tilt);
+    const double each = (p.uav_mass + p.payload_mass) * p.gravity / 4.0 /
+                        (std::cos(start.uav_tilt.x()) * std::cos(start.uav_tilt.y()));
+    Drift d{0, 0, 0};
+    for (int k = 0; k < 500; ++k) {  // 1 s
+      plant.setRotorCommands({each, each, each, each});
+      plant.setWind(wind, wind);
+      plant.step();
+      const TruthState t = plant.truth();
+      d.speed = std::max(d.speed, t.uav_velocity.norm());
+      d.swing = std::max(d.swing, (t.payload_angles - rest.payload_angles).norm());
+      d.tilt = std::max(d.tilt, (t.uav_attitude.head<2>() - rest.uav_tilt).norm());
+    }
+    return d;
+  };
+  const Drift at_rest = fly(rest), level = fly(still);
+  EXPECT_LT(at_rest.speed, 0.01);
+  EXPECT_LT(at_rest.swing, 0.005);
+  EXPECT_LT(at_rest.tilt, 0.001);
+  EXPECT_GT(level.speed, 0.5);
+  EXPECT_GT(level.swing, 0.09);
+}
+
 TEST(Plant, BaselineHoversWithThePayloadAtRest) {
   // Noise-free sensors (latency and rates as default): the plant and the inner loop alone must
   // not excite the swing. (With 1 cm GPS noise the baseline itself stirs it to ~0.1 rad.)
