@@ -7,6 +7,11 @@ vehicle:
   cable_length: 1.0      # l [m]
   payload_drag: 0.0      # d [N*s/m], linear drag on the payload (the thesis gives no value)
   gravity: 9.81          # g [m/s^2]
+  # Thrust capacity: rotor_count x rotor_max_thrust [N] is the largest collective thrust (here
+  # 38 N; the 2.5 kg hover takes 64 % of it). Every thrust limit of the MPC, the generator and
+  # its re-timing is derived from it, and the simulator saturates its rotors at the same total.
+  rotor_count: 4         # [-]
+  rotor_max_thrust: 9.5  # [N] per rotor, at full throttle
   # Closed inner attitude loop G(s) = K/(T*s + 1) (thesis 2.7). The thesis identifies K, T by
   # regression on flight data but prints no values. pitch/roll identified on the simulator's
   # inner loop: slung sim scenarios/figure8.yaml --out out/f8 && slung identify out/f8/log.csv

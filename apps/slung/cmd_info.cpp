@@ -75,11 +75,14 @@ int runInfo(const InfoOptions& o) {
   std::printf("  cable_length  l     = %.4g m\n", p.cable_length);
   std::printf("  payload_drag  d     = %.4g N·s/m\n", p.payload_drag);
   std::printf("  gravity       g     = %.4g m/s²\n", p.gravity);
+  std::printf("  rotors        %d × %.4g N\n", p.rotor_count, p.rotor_max_thrust);
   std::printf("  inner loop    pitch K = %.4g, T = %.4g s; roll K = %.4g, T = %.4g s; yaw K = %.4g, T = %.4g s\n",
               p.pitch.gain, p.pitch.time_constant, p.roll.gain, p.roll.time_constant, p.yaw.gain,
               p.yaw.time_constant);
   std::printf("\nderived:\n");
   std::printf("  total mass M_t = %.4g kg, hover thrust M_t·g = %.4f N\n", p.totalMass(), p.hoverThrust());
+  std::printf("  thrust capacity = %.4g N (hover at %.0f %% of it)\n", p.maxThrust(),
+              100.0 * p.hoverThrust() / p.maxThrust());
   std::printf("  pendulum period T_l = 2π·sqrt(l/g) = %.4f s\n", pendulumPeriod(p));
   std::printf("  swing frequency ω = sqrt(M_t·g/(m_uav·l)) = %.4f rad/s (period %.4f s)\n",
               swingFrequency(p), 2 * 3.14159265358979323846 / swingFrequency(p));

@@ -52,7 +52,8 @@ Eigen::Vector3d vec3(const slung::io::YamlMap& m, std::string_view key) {
 //     waypoints:                # t [s], position [m], yaw [rad] (optional)
 //       - {t: 0.0, position: [0, 0, 2]}
 //       - {t: 7.5, position: [2, 0, 2]}
-//     vehicle: {uav_mass: 2.0, payload_mass: 0.5, cable_length: 1.0}   # optional
+//     vehicle: {uav_mass: 2.0, payload_mass: 0.5, cable_length: 1.0,
+//               rotor_count: 4, rotor_max_thrust: 9.5}                 # optional
 //     settings: {swing_weight: 100, tilt_max: 0.3, speed_max: 4, step: 0.1, horizon: 250,
 //                arrival_weight: 100}                                   # optional
 PlanInput loadPlanInput(const std::string& path) {
@@ -70,11 +71,14 @@ PlanInput loadPlanInput(const std::string& path) {
     in.waypoints.push_back({w.get<double>("t"), vec3(w, "position"), w.get<double>("yaw", 0.0)});
   }
   if (auto v = p.optionalMap("vehicle")) {
-    v->allowOnly({"uav_mass", "payload_mass", "cable_length", "payload_drag"});
+    v->allowOnly({"uav_mass", "payload_mass", "cable_length", "payload_drag", "rotor_count",
+                  "rotor_max_thrust"});
     in.vehicle.uav_mass = v->get<double>("uav_mass", in.vehicle.uav_mass);
     in.vehicle.payload_mass = v->get<double>("payload_mass", in.vehicle.payload_mass);
     in.vehicle.cable_length = v->get<double>("cable_length", in.vehicle.cable_length);
     in.vehicle.payload_drag = v->get<double>("payload_drag", in.vehicle.payload_drag);
+    in.vehicle.rotor_count = v->get<int>("rotor_count", in.vehicle.rotor_count);
+    in.vehicle.rotor_max_thrust = v->get<double>("rotor_max_thrust", in.vehicle.rotor_max_thrust);
   }
   if (auto s = p.optionalMap("settings")) {
     s->allowOnly({"swing_weight", "tilt_max", "speed_max", "step", "horizon", "arrival_weight",

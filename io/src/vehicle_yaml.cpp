@@ -22,13 +22,16 @@ model::InnerLoopAxis readAxis(const YamlMap& m) {
 }  // namespace
 
 model::VehicleParams readVehicleParams(const YamlMap& v) {
-  v.allowOnly({"uav_mass", "payload_mass", "cable_length", "payload_drag", "gravity", "pitch", "roll", "yaw"});
+  v.allowOnly({"uav_mass", "payload_mass", "cable_length", "payload_drag", "gravity", "rotor_count",
+               "rotor_max_thrust", "pitch", "roll", "yaw"});
   model::VehicleParams p;
   p.uav_mass = v.get<double>("uav_mass");
   p.payload_mass = v.get<double>("payload_mass");
   p.cable_length = v.get<double>("cable_length");
   p.payload_drag = v.get<double>("payload_drag");
   p.gravity = v.get<double>("gravity");
+  p.rotor_count = v.get<int>("rotor_count");
+  p.rotor_max_thrust = v.get<double>("rotor_max_thrust");
   p.pitch = readAxis(v.map("pitch"));
   p.roll = readAxis(v.map("roll"));
   p.yaw = readAxis(v.map("yaw"));

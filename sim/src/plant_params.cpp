@@ -27,6 +27,10 @@ std::array<Rotor, 4> PlantParams::rotors() const {
            {Eigen::Vector2d(-d, -d), -1}}};
 }
 
+void PlantParams::setRotorMaxThrust(double thrust) {
+  rotor_max_speed = std::sqrt(thrust / rotor_thrust_coeff);
+}
+
 double PlantParams::suspendedMass() const {
   if (payload_mass <= 0.0) return 0.0;
   return payload_mass + (cable_segments > 1 ? rope_mass : 0.0);

@@ -29,6 +29,12 @@ void Scenario::syncPlantWithVehicle() {
   plant.payload_mass = vehicle.payload_mass;
   plant.cable_length = vehicle.cable_length;
   plant.gravity = vehicle.gravity;
+  syncRotorsWithVehicle();
+}
+
+void Scenario::syncRotorsWithVehicle() {
+  // The plant is a quad-X: its four rotors share the vehicle's capacity, whatever its rotor count.
+  plant.setRotorMaxThrust(vehicle.maxThrust() / static_cast<double>(plant.rotors().size()));
 }
 
 int Scenario::physicsStepsPerInnerTick() const { return ratio(1.0 / plant.timestep, inner_loop.rate_hz); }

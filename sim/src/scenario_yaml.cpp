@@ -279,7 +279,12 @@ ScenarioFile read(const io::YamlFile& file, const std::string& base_dir) {
     if (auto a = sn->optionalMap("attitude")) readChannel(*a, s.sensors.attitude, "rad", &s.sensors.attitude_offset);
     if (auto a = sn->optionalMap("accelerometer")) readChannel(*a, s.sensors.accelerometer, "m/s^2", nullptr);
   }
-  if (auto p = root.optionalMap("plant")) readPlant(*p, s.plant);
+  if (auto p = root.optionalMap("plant")) {
+    readPlant(*p, s.plant);
+    // A new k_f keeps the vehicle's capacity unless the plant's rotor speed limit is set too (a
+    // plant mismatch on purpose, like its payload_mass).
+    if (!p->has("rotor_max_speed")) s.syncRotorsWithVehicle();
+  }
   if (auto il = root.optionalMap("inner_loop")) readInnerLoop(*il, s.inner_loop);
 
   // Cross-field checks (rate divisibility and the like): same message format, at the root.

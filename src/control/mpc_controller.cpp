@@ -136,7 +136,7 @@ void MpcController::applyTuning() noexcept {
       st.Q = Q * scale;
       st.R = R * scale;
       st.bu.lower(0) = l.thrust_min_ratio * vehicle_.hoverThrust();
-      st.bu.upper(0) = l.thrust_max_ratio * vehicle_.hoverThrust();
+      st.bu.upper(0) = thrustMax();
       st.su.lower.setConstant(-l.tilt_max);
       st.su.upper.setConstant(l.tilt_max);
       st.su.Zl.setConstant(l.soft_quadratic);
@@ -155,6 +155,10 @@ void MpcController::applyTuning() noexcept {
       st.sx.zu.setConstant(l.soft_linear);
     }
   }
+}
+
+double MpcController::thrustMax() const noexcept {
+  return std::min(tuning_.limits.thrust_max_ratio * vehicle_.hoverThrust(), vehicle_.maxThrust());
 }
 
 void MpcController::rotateStateToFrame(const model::State& w, double frame_yaw,
@@ -212,8 +216,8 @@ Command MpcController::clampCommand(const model::Input& u, double frame_yaw) con
   };
   c.pitch = clampf(u(iu::THETA_D), -l.tilt_max, l.tilt_max, 0.0);
   c.roll = clampf(u(iu::PHI_D), -l.tilt_max, l.tilt_max, 0.0);
-  c.thrust = clampf(u(iu::F), l.thrust_min_ratio * vehicle_.hoverThrust(),
-                    l.thrust_max_ratio * vehicle_.hoverThrust(), vehicle_.hoverThrust());
+  c.thrust = clampf(u(iu::F), l.thrust_min_ratio * vehicle_.hoverThrust(), thrustMax(),
+                    vehicle_.hoverThrust());
   c.yaw = std::isfinite(frame_yaw) ? frame_yaw : 0.0;
   return c;
 }

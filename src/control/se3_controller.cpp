@@ -55,9 +55,8 @@ std::string validationError(const Se3Params& p, const model::VehicleParams& vehi
   if (!(finiteNonNegative(p.thrust_min) && p.thrust_min < hover))
     return bad("Se3Params.thrust_min", p.thrust_min,
                "[0, hover thrust M_t*g = " + hover_s.str() + ") [N]");
-  if (!(std::isfinite(p.thrust_max) && p.thrust_max > hover))
-    return bad("Se3Params.thrust_max", p.thrust_max,
-               "> hover thrust M_t*g = " + hover_s.str() + " [N], finite");
+  if (!(p.thrust_max > hover))
+    return bad("Se3Params.thrust_max", p.thrust_max, "> hover thrust M_t*g = " + hover_s.str() + " [N]");
   if (p.bad_measurement_hold_ticks < 0)
     return bad("Se3Params.bad_measurement_hold_ticks", p.bad_measurement_hold_ticks, ">= 0");
   if (auto e = validationError(p.reference); !e.empty()) return "Se3Params.reference: " + e;
@@ -77,6 +76,7 @@ Se3Controller::Se3Controller(const model::VehicleParams& vehicle, const Se3Param
     : params_(validated(params, vehicle)),
       mass_(vehicle.totalMass()),
       gravity_(vehicle.gravity),
+      thrust_max_(std::min(params.thrust_max, vehicle.maxThrust())),
       shaper_(params.reference),
       estimator_(params.estimator) {
   last_command_ = levelHover();
@@ -90,7 +90,7 @@ bool Se3Controller::setWaypoints(std::span<const Waypoint> waypoints) {
 Command Se3Controller::levelHover() const noexcept {
   Command c;
   c.yaw = std::isfinite(last_command_.yaw) ? last_command_.yaw : 0.0;
-  c.thrust = std::clamp(mass_ * gravity_, params_.thrust_min, params_.thrust_max);
+  c.thrust = std::clamp(mass_ * gravity_, params_.thrust_min, thrust_max_);
   return c;
 }
 
@@ -128,7 +128,7 @@ Command Se3Controller::control(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   c.yaw = att.z();
   // Lee's thrust: the projection of f onto the measured body z axis.
   const double thrust = f.dot(bodyZFromRollPitchYaw(attitude_));
-  c.thrust = std::clamp(thrust, params_.thrust_min, params_.thrust_max);
+  c.thrust = std::clamp(thrust, params_.thrust_min, thrust_max_);
   return c;
 }
 

@@ -142,6 +142,10 @@ TrajectoryGenerator::TrajectoryGenerator(const model::VehicleParams& vehicle,
   arrival_.reserve(static_cast<std::size_t>(s_.max_waypoints));
 }
 
+double TrajectoryGenerator::thrustMax() const noexcept {
+  return std::min(s_.thrust_max_ratio * vehicle_.hoverThrust(), vehicle_.maxThrust());
+}
+
 void TrajectoryGenerator::applyLimits() {
   const double hover = vehicle_.hoverThrust();
   const int n = s_.horizon;
@@ -149,7 +153,7 @@ void TrajectoryGenerator::applyLimits() {
     auto& st = qp_.stage[static_cast<std::size_t>(k)];
     if (k < n) {
       st.bu.lower << -s_.tilt_max, -s_.tilt_max, s_.thrust_min_ratio * hover;
-      st.bu.upper << s_.tilt_max, s_.tilt_max, s_.thrust_max_ratio * hover;
+      st.bu.upper << s_.tilt_max, s_.tilt_max, thrustMax();
       st.R.setZero();
       st.R.diagonal() = s_.r_diag;
     }
@@ -239,7 +243,7 @@ bool TrajectoryGenerator::setSettings(const TrajectoryGeneratorSettings& setting
 
 void TrajectoryGenerator::retime(double t_start) noexcept {
   const double a_h = s_.retime_accel * vehicle_.gravity * std::tan(s_.tilt_max);
-  const double a_z = s_.retime_accel * vehicle_.gravity * (s_.thrust_max_ratio - 1.0);
+  const double a_z = s_.retime_accel * (thrustMax() - vehicle_.hoverThrust()) / vehicle_.totalMass();
   const double settle = s_.retime_settle * model::pendulumPeriod(vehicle_);
   Eigen::Vector3d prev = anchor_;
   double t_prev = t_start;

@@ -8,6 +8,8 @@ namespace {
 
 enum class Bound { Positive, NonNegative };
 
+constexpr int kMinRotors = 1, kMaxRotors = 16;
+
 void check(std::vector<ParamError>& errors, const std::string& field, double value, Bound bound,
            const char* unit) {
   const bool ok = std::isfinite(value) && (bound == Bound::Positive ? value > 0.0 : value >= 0.0);
@@ -42,6 +44,25 @@ std::vector<ParamError> validate(const VehicleParams& p) {
   for (const auto& [name, axis] : axes) {
     check(e, std::string(name) + ".gain", axis->gain, Bound::Positive, "");
     check(e, std::string(name) + ".time_constant", axis->time_constant, Bound::Positive, "s");
+  }
+  if (p.rotor_count < kMinRotors || p.rotor_count > kMaxRotors) {
+    std::ostringstream msg;
+    msg << "rotor_count = " << p.rotor_count << " is out of range: must be an integer in ["
+        << kMinRotors << ", " << kMaxRotors << "]";
+    e.push_back({"rotor_count", static_cast<double>(p.rotor_count), msg.str()});
+  }
+  check(e, "rotor_max_thrust", p.rotor_max_thrust, Bound::Positive, "N");
+  // The capacity check needs every term it is made of to be valid first.
+  if (e.empty()) {
+    const double capacity = p.maxThrust(), hover = p.hoverThrust();
+    if (!(capacity > hover)) {
+      std::ostringstream msg;
+      msg << "rotor_max_thrust = " << p.rotor_max_thrust << " is out of range: the rotors give "
+          << p.rotor_count << " x " << p.rotor_max_thrust << " = " << capacity
+          << " N, which must exceed the hover thrust (uav_mass + payload_mass) x gravity = "
+          << hover << " N: must be > " << hover / p.rotor_count << " N";
+      e.push_back({"rotor_max_thrust", p.rotor_max_thrust, msg.str()});
+    }
   }
   return e;
 }

@@ -50,7 +50,14 @@ TEST(MpcDare, SolvesRiccatiEquationAndMatchesValueIteration) {
   EXPECT_LT((P - d.P).cwiseAbs().maxCoeff(), 1e-6 * P.cwiseAbs().maxCoeff());
 }
 
-/// Limits that never bind, so the MPC is the unconstrained LQ problem.
+/// Rotors strong enough that the thrust bound never binds either.
+model::VehicleParams strongRotors() {
+  model::VehicleParams v;
+  v.rotor_max_thrust = 1e3;
+  return v;
+}
+
+/// Limits that never bind, so the MPC is the unconstrained LQ problem (with strongRotors()).
 MpcSettings unconstrained(MpcSettings s) {
   s.tuning.limits.tilt_max = 1.2;
   s.tuning.limits.speed_max = 1e3;
@@ -68,7 +75,7 @@ model::State smallOffset() {
 }
 
 TEST(MpcFormulation, UniformGridFirstInputIsLqrFeedback) {
-  const model::VehicleParams v;
+  const model::VehicleParams v = strongRotors();
   MpcSettings s = unconstrained(fastSettings());
   s.step = 0.05;
   s.tick = 0.05;  // every stage T_d: the MPC with the DARE terminal cost is the LQR
@@ -92,7 +99,7 @@ TEST(MpcFormulation, UniformGridFirstInputIsLqrFeedback) {
 }
 
 TEST(MpcFormulation, ShortFirstStageIsOneStepLqrOnThatGrid) {
-  const model::VehicleParams v;
+  const model::VehicleParams v = strongRotors();
   MpcController mpc(v, unconstrained(fastSettings()));
   ASSERT_GT(mpc.step(), mpc.settings().tick);
   const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d::Zero());
@@ -111,6 +118,26 @@ TEST(MpcFormulation, ShortFirstStageIsOneStepLqrOnThatGrid) {
   const model::Input expected = model::hoverInput(v) + K * e;
   const model::Input u(out.command.pitch, out.command.roll, out.command.thrust);
   EXPECT_LT((u - expected).cwiseAbs().maxCoeff(), 1e-5) << u.transpose() << " vs " << expected.transpose();
+}
+
+TEST(MpcLimits, ThrustNeverAboveTheRotorsCapacity) {
+  // 1 kg on the 2 kg vehicle: 1.5·M_t·g = 44.1 N, but the four rotors give 38 N.
+  model::VehicleParams v;
+  v.payload_mass = 1.0;
+  MpcController mpc(v, fastSettings());
+  for (int k = 0; k < mpc.settings().horizon; ++k) EXPECT_DOUBLE_EQ(mpc.problem().stage[k].bu.upper(0), 38.0);
+  // 3 m below the reference the MPC wants all the thrust there is, and no more.
+  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(0, 0, 3));
+  MpcInput in;
+  in.reference = &ref;
+  double peak = 0.0;
+  for (int i = 0; i < 5; ++i) {
+    in.t = 0.01 * i;
+    const MpcOutput out = mpc.update(in);
+    ASSERT_EQ(out.status, Status::Ok);
+    peak = std::max(peak, out.command.thrust);
+  }
+  EXPECT_NEAR(peak, 38.0, 1e-6);
 }
 
 TEST(MpcClosedLoop, StepReachesTargetAndDampsSwing) {

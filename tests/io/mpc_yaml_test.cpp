@@ -20,7 +20,9 @@ const std::string kVehicle =
     "  gravity: 9.81\n"                               // 6
     "  pitch: {gain: 1.0, time_constant: 0.15}\n"     // 7
     "  roll: {gain: 1.0, time_constant: 0.15}\n"      // 8
-    "  yaw: {gain: 1.0, time_constant: 0.15}\n";      // 9
+    "  yaw: {gain: 1.0, time_constant: 0.15}\n"       // 9
+    "  rotor_count: 4\n"                              // 10
+    "  rotor_max_thrust: 9.5\n";                      // 11
 
 std::string writeTemp(const std::string& text) {
   const std::string path = (std::filesystem::path(::testing::TempDir()) / "mpc_vehicle.yaml").string();
@@ -28,7 +30,7 @@ std::string writeTemp(const std::string& text) {
   return path;
 }
 
-/// The sections after the vehicle (their first line is line 10).
+/// The sections after the vehicle (their first line is line 12).
 control::SlungControllerSettings load(const std::string& sections,
                                       const control::SlungControllerSettings& base = {}) {
   return loadMpcStackSettings(writeTemp(kVehicle + sections), base);
@@ -216,36 +218,36 @@ TEST(MpcYaml, EachMalformedValueHasItsError) {
   };
   const Case cases[] = {
       {"mpc:\n  horizn: 100\n",
-       "mpc_vehicle.yaml:11: mpc.horizn: unknown key (allowed: horizon, step, tick, weights, limits, "
+       "mpc_vehicle.yaml:13: mpc.horizn: unknown key (allowed: horizon, step, tick, weights, limits, "
        "use_disturbance, warm_start, max_iterations, time_limit, tolerance, fallback_max_age)"},
       {"mpc:\n  horizon: 1000\n",
-       "mpc_vehicle.yaml:11: mpc.horizon: mpc.horizon = 1000 is out of range (allowed: [2, 400])"},
-      {"mpc:\n  horizon: 1.5\n", "mpc_vehicle.yaml:11: mpc.horizon: expected an integer, got '1.5'"},
+       "mpc_vehicle.yaml:13: mpc.horizon: mpc.horizon = 1000 is out of range (allowed: [2, 400])"},
+      {"mpc:\n  horizon: 1.5\n", "mpc_vehicle.yaml:13: mpc.horizon: expected an integer, got '1.5'"},
       {"mpc:\n  weights:\n    q: {x: 100, phi_l: -1}\n",
-       "mpc_vehicle.yaml:12: mpc.weights.q.phi_l: mpc.weights.q.phi_l = -1 is out of range (allowed: finite, >= 0)"},
+       "mpc_vehicle.yaml:14: mpc.weights.q.phi_l: mpc.weights.q.phi_l = -1 is out of range (allowed: finite, >= 0)"},
       {"mpc:\n  weights:\n    r: {roll: 1}\n",
-       "mpc_vehicle.yaml:12: mpc.weights.r.roll: unknown key (allowed: theta_d, phi_d, thrust)"},
+       "mpc_vehicle.yaml:14: mpc.weights.r.roll: unknown key (allowed: theta_d, phi_d, thrust)"},
       {"mpc:\n  limits:\n    tilt_max: 2\n",
-       "mpc_vehicle.yaml:12: mpc.limits.tilt_max: mpc.limits.tilt_max = 2 is out of range (allowed: (0, 1.2] rad)"},
+       "mpc_vehicle.yaml:14: mpc.limits.tilt_max: mpc.limits.tilt_max = 2 is out of range (allowed: (0, 1.2] rad)"},
       {"mpc:\n  use_disturbance: maybe\n",
-       "mpc_vehicle.yaml:11: mpc.use_disturbance: expected true or false, got 'maybe'"},
+       "mpc_vehicle.yaml:13: mpc.use_disturbance: expected true or false, got 'maybe'"},
       {"generator:\n  q: {theta_l: -2}\n",
-       "mpc_vehicle.yaml:11: generator.q.theta_l: generator.q.theta_l = -2 is invalid: allowed >= 0"},
+       "mpc_vehicle.yaml:13: generator.q.theta_l: generator.q.theta_l = -2 is invalid: allowed >= 0"},
       {"generator:\n  r: {phi_d: 0}\n",
-       "mpc_vehicle.yaml:11: generator.r.phi_d: generator.r.phi_d = 0 is invalid: allowed > 0"},
+       "mpc_vehicle.yaml:13: generator.r.phi_d: generator.r.phi_d = 0 is invalid: allowed > 0"},
       // A bound that depends on another key: step_max keeps its default 0.2 < step_min; the
       // error is at the mapping, the line of `generator:`.
       {"generator:\n  step_min: 0.3\n",
-       "mpc_vehicle.yaml:10: generator.step_max: generator.step_max = 0.2 is invalid: allowed [step_min, 0.5] [s]"},
+       "mpc_vehicle.yaml:12: generator.step_max: generator.step_max = 0.2 is invalid: allowed [step_min, 0.5] [s]"},
       {"generator:\n  discretization: rk4\n",
-       "mpc_vehicle.yaml:11: generator.discretization: expected 'zoh' or 'euler', got 'rk4'"},
+       "mpc_vehicle.yaml:13: generator.discretization: expected 'zoh' or 'euler', got 'rk4'"},
       {"generator:\n  planner: {mode: fast}\n",
-       "mpc_vehicle.yaml:11: generator.planner.mode: expected 'threaded' or 'synchronous', got 'fast'"},
+       "mpc_vehicle.yaml:13: generator.planner.mode: expected 'threaded' or 'synchronous', got 'fast'"},
       {"generator:\n  planner:\n    replan_period: -1\n",
-       "mpc_vehicle.yaml:12: generator.planner.replan_period: generator.planner.replan_period = -1 is "
+       "mpc_vehicle.yaml:14: generator.planner.replan_period: generator.planner.replan_period = -1 is "
        "invalid: allowed >= 0 [s]"},
       {"generator:\n  planner: {every: 1}\n",
-       "mpc_vehicle.yaml:11: generator.planner.every: unknown key (allowed: mode, replan_period, latency)"},
+       "mpc_vehicle.yaml:13: generator.planner.every: unknown key (allowed: mode, replan_period, latency)"},
   };
   for (const auto& c : cases) EXPECT_EQ(errorOf(c.sections), c.error) << c.sections;
 }

@@ -20,7 +20,9 @@ const std::string kGood =
     "  gravity: 9.81\n"                               // 6
     "  pitch: {gain: 1.0, time_constant: 0.15}\n"     // 7
     "  roll: {gain: 1.0, time_constant: 0.15}\n"      // 8
-    "  yaw: {gain: 1.0, time_constant: 0.15}\n";      // 9
+    "  yaw: {gain: 1.0, time_constant: 0.15}\n"       // 9
+    "  rotor_count: 4\n"                              // 10
+    "  rotor_max_thrust: 9.5\n";                      // 11
 
 std::string writeTemp(const std::string& name, const std::string& text) {
   const std::string path = (std::filesystem::path(::testing::TempDir()) / name).string();
@@ -52,6 +54,9 @@ TEST(VehicleYaml, ShippedF450IsTheThesisVehicle) {
   EXPECT_DOUBLE_EQ(p.gravity, 9.81);
   // Inner-loop K, T are the values `slung identify` fitted on the simulated flight (config comment).
   EXPECT_DOUBLE_EQ(p.pitch.time_constant, 0.163);
+  // Thrust capacity: four 9.5 N rotors, 38 N (the simulator's rotor saturation, plant_params.hpp).
+  EXPECT_EQ(p.rotor_count, 4);
+  EXPECT_DOUBLE_EQ(p.maxThrust(), 38.0);
   EXPECT_DOUBLE_EQ(p.roll.time_constant, 0.154);
   EXPECT_EQ(findDefaultVehicleFile(SLUNG_SOURCE_DIR, ""),
             (std::filesystem::path(SLUNG_SOURCE_DIR) / "config/f450.yaml").lexically_normal().string());
@@ -76,13 +81,26 @@ TEST(VehicleYaml, EachMalformedFileHasItsError) {
       {replaced(kGood, "pitch: \\{gain: 1.0", "pitch: {gain: [1]"),
        "vehicle.yaml:7: vehicle.pitch.gain: expected a number, got a sequence"},
       {replaced(kGood, "yaw: \\{gain: 1.0, ", "yaw: {"), "vehicle.yaml:9: vehicle.yaw.gain: missing required key"},
-      {kGood + "  mass: 3\n", "vehicle.yaml:10: vehicle.mass: unknown key (allowed: uav_mass, payload_mass, "
-                              "cable_length, payload_drag, gravity, pitch, roll, yaw)"},
+      {kGood + "  mass: 3\n", "vehicle.yaml:12: vehicle.mass: unknown key (allowed: uav_mass, payload_mass, "
+                              "cable_length, payload_drag, gravity, rotor_count, rotor_max_thrust, pitch, "
+                              "roll, yaw)"},
       {kGood + "controller: {}\n",
-       "vehicle.yaml:10: controller: unknown key (allowed: vehicle, estimator, mpc, generator, se3)"},
+       "vehicle.yaml:12: controller: unknown key (allowed: vehicle, estimator, mpc, generator, se3)"},
       {"mpc: {}\n", "vehicle.yaml:1: vehicle: missing required key"},
       {"vehicle: 3\n", "vehicle.yaml:1: vehicle: expected a mapping, got '3'"},
-      {kGood + "  gravity: 9.8\n", "vehicle.yaml:10: vehicle.gravity: duplicate key"},
+      {kGood + "  gravity: 9.8\n", "vehicle.yaml:12: vehicle.gravity: duplicate key"},
+      {replaced(kGood, "  rotor_count: 4\n", ""), "vehicle.yaml:1: vehicle.rotor_count: missing required key"},
+      {replaced(kGood, "rotor_count: 4", "rotor_count: 4.5"),
+       "vehicle.yaml:10: vehicle.rotor_count: expected an integer, got '4.5'"},
+      {replaced(kGood, "rotor_count: 4", "rotor_count: 0"),
+       "vehicle.yaml:10: vehicle.rotor_count: rotor_count = 0 is out of range: must be an integer in [1, 16]"},
+      {replaced(kGood, "rotor_max_thrust: 9.5", "rotor_max_thrust: -9.5"),
+       "vehicle.yaml:11: vehicle.rotor_max_thrust: rotor_max_thrust = -9.5 is out of range: must be > 0 N"},
+      // Four 6 N rotors cannot lift 2.5 kg (24.525 N of hover thrust).
+      {replaced(kGood, "rotor_max_thrust: 9.5", "rotor_max_thrust: 6"),
+       "vehicle.yaml:11: vehicle.rotor_max_thrust: rotor_max_thrust = 6 is out of range: the rotors give "
+       "4 x 6 = 24 N, which must exceed the hover thrust (uav_mass + payload_mass) x gravity = 24.525 N: "
+       "must be > 6.13125 N"},
       {"vehicle: [\n", "vehicle.yaml:2: YAML syntax error: end of sequence flow not found"},
   };
   for (const auto& c : cases) {

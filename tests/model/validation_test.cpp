@@ -22,6 +22,18 @@ struct Case {
 
 TEST(Validation, DefaultsAreValid) { EXPECT_TRUE(validate(VehicleParams{}).empty()); }
 
+TEST(Validation, ThrustCapacityIsRotorCountTimesRotorThrust) {
+  VehicleParams p;
+  EXPECT_DOUBLE_EQ(p.maxThrust(), 38.0);  // the F450 of the thesis: 4 x 9.5 N
+  p.rotor_count = 6;
+  p.rotor_max_thrust = 7.0;
+  EXPECT_DOUBLE_EQ(p.maxThrust(), 42.0);
+  // 1.0 kg on the 2 kg vehicle hovers at 29.43 N, 77 % of 38 N: still valid.
+  p = VehicleParams{};
+  p.payload_mass = 1.0;
+  EXPECT_TRUE(validate(p).empty());
+}
+
 TEST(Validation, EachBadFieldHasItsMessage) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
@@ -40,6 +52,14 @@ TEST(Validation, EachBadFieldHasItsMessage) {
       {"roll T negative", [](VehicleParams& p) { p.roll.time_constant = -0.15; }, "roll.time_constant = -0.15 is out of range: must be > 0 s"},
       {"roll gain nan", [nan](VehicleParams& p) { p.roll.gain = nan; }, "roll.gain = nan is out of range: must be a finite number > 0"},
       {"yaw T zero", [](VehicleParams& p) { p.yaw.time_constant = 0.0; }, "yaw.time_constant = 0 is out of range: must be > 0 s"},
+      {"rotor_count zero", [](VehicleParams& p) { p.rotor_count = 0; }, "rotor_count = 0 is out of range: must be an integer in [1, 16]"},
+      {"rotor_count 17", [](VehicleParams& p) { p.rotor_count = 17; }, "rotor_count = 17 is out of range: must be an integer in [1, 16]"},
+      {"rotor_max_thrust zero", [](VehicleParams& p) { p.rotor_max_thrust = 0.0; }, "rotor_max_thrust = 0 is out of range: must be > 0 N"},
+      {"rotor_max_thrust nan", [nan](VehicleParams& p) { p.rotor_max_thrust = nan; }, "rotor_max_thrust = nan is out of range: must be a finite number > 0 N"},
+      // 2 kg + 2 kg hover at 39.24 N: more than the four 9.5 N rotors give.
+      {"capacity below hover", [](VehicleParams& p) { p.payload_mass = 2.0; },
+       "rotor_max_thrust = 9.5 is out of range: the rotors give 4 x 9.5 = 38 N, which must exceed the "
+       "hover thrust (uav_mass + payload_mass) x gravity = 39.24 N: must be > 9.81 N"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);

@@ -2,12 +2,18 @@
 // what is allowed; the controller factory knows the baseline.
 #include "slung/io/yaml_reader.hpp"
 #include "slung/sim/controller_factory.hpp"
+#include "slung/sim/inner_loop.hpp"
 #include "slung/sim/scenario_yaml.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+
+#include <unistd.h>
 
 namespace slung::sim {
 namespace {
@@ -99,6 +105,47 @@ TEST(Scenario, ParsesDisturbancesAndSensors) {
   // Step: hold, then jump.
   EXPECT_DOUBLE_EQ(s.reference.target(0.99).x(), 0.0);
   EXPECT_DOUBLE_EQ(s.reference.target(1.5).x(), 5.0);
+}
+
+TEST(Scenario, RotorsSaturateAtTheVehiclesThrustCapacity) {
+  const auto capacity = [](const Scenario& s) {
+    return static_cast<double>(s.plant.rotors().size()) * s.plant.rotorMaxThrust();
+  };
+  const ScenarioFile f = loadScenario(kScenarios + "/figure8.yaml");
+  EXPECT_NEAR(capacity(f.scenario), f.scenario.vehicle.maxThrust(), 1e-9);
+  EXPECT_NEAR(capacity(f.scenario), 38.0, 1e-9);
+  // What the mixer delivers at a full-throttle request is that same number.
+  InnerLoop loop(f.scenario.inner_loop, f.scenario.plant);
+  control::Command full;
+  full.thrust = 100.0;
+  double total = 0.0;
+  for (double t : loop.update(full, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero())) total += t;
+  EXPECT_NEAR(total, 38.0, 1e-9);
+
+  // A hexacopter of 6 x 8 N is flown as the quad-X of the same 48 N.
+  const std::string hexa = (std::filesystem::path(::testing::TempDir()) /
+                            ("slung_hexa_" + std::to_string(::getpid()) + ".yaml")).string();
+  {
+    std::ifstream in(std::string(SLUNG_SOURCE_DIR) + "/config/f450.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string v = text.str();
+    v.replace(v.find("rotor_count: 4"), 14, "rotor_count: 6");
+    v.replace(v.find("rotor_max_thrust: 9.5"), 21, "rotor_max_thrust: 8.0");
+    std::ofstream(hexa) << v;
+  }
+  const std::string ref = "reference: {type: figure8}\n";
+  EXPECT_NEAR(capacity(parseScenario("vehicle: " + hexa + "\n" + ref, "h.yaml", kScenarios).scenario), 48.0, 1e-9);
+  // Another k_f keeps the capacity; a rotor speed limit of its own is a plant mismatch on purpose.
+  EXPECT_NEAR(capacity(parseScenario(ref + "plant: {rotor_thrust_coeff: 1.9e-5}\n", "k.yaml", kScenarios).scenario),
+              38.0, 1e-9);
+  EXPECT_NEAR(capacity(parseScenario(ref + "plant: {rotor_max_speed: 900}\n", "m.yaml", kScenarios).scenario),
+              4 * 9.5e-6 * 900 * 900, 1e-9);
+  std::filesystem::remove(hexa);
+  // A payload the rotors cannot lift is refused, naming the capacity.
+  EXPECT_THAT(errorOf(ref + "payload_mass: 1.9\n"),
+              HasSubstr("rotor_max_thrust = 9.5 is out of range: the rotors give 4 x 9.5 = 38 N, which must "
+                        "exceed the hover thrust (uav_mass + payload_mass) x gravity = 38.259 N"));
 }
 
 TEST(ControllerFactory, BuildsTheBaselineAndRejectsUnknownNames) {

@@ -5,7 +5,8 @@
 // Problem solved every tick (absolute coordinates, heading-aligned frame H, see below):
 //   min  Σ_{k=0}^{N−1} ½‖x_k − r_k‖²_{Q_k} + ½‖u_k − u_ff,k‖²_{R_k} + ½‖x_N − r_N‖²_P + slack cost
 //   s.t. x_0 = x̂,  x_{k+1} = A_k x_k + B_k u_k + c_k + Γ_k d̂        (hover linearisation, ZOH)
-//        F_min ≤ F_k ≤ F_max                                        (hard)
+//        F_min ≤ F_k ≤ F_max                                        (hard; F_max ≤ the
+//                                                        vehicle's capacity maxThrust())
 //        |θ_d,k|, |φ_d,k| ≤ tilt_max,  |ẋ_k|, |ẏ_k| ≤ speed_max        (soft, exact penalty)
 // Time grid: stage 0 lasts one controller tick (10 ms) and stages 1..N−1 last T_d (thesis rule
 // N·T_d ≈ 2.5·T_l), so u_0 is exactly the input held until the next tick and the horizon keeps its
@@ -112,6 +113,8 @@ class MpcController {
 
  private:
   void applyTuning() noexcept;
+  /// Hard thrust limit [N]: thrust_max_ratio·M_t·g, at most the rotors' capacity maxThrust().
+  double thrustMax() const noexcept;
   void rotateStateToFrame(const model::State& w, double frame_yaw, model::State& h) const noexcept;
   bool buildProblem(const MpcInput& in, double frame_yaw) noexcept;
   Command clampCommand(const model::Input& u, double frame_yaw) const noexcept;

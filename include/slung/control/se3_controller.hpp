@@ -40,6 +40,7 @@
 // - position_valid / attitude_valid false: prediction only (normal for a slower GPS), status Ok.
 #include <Eigen/Core>
 
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
@@ -67,7 +68,9 @@ struct Se3Params {
   /// Largest angle between the commanded body z axis and vertical [rad], in (0, 1.4].
   double tilt_max = 0.6;
   double thrust_min = 1.0;   ///< [N], ≥ 0, below hover thrust
-  double thrust_max = 38.0;  ///< [N], > hover thrust (F450 class: 4 × 9.5 N, as the simulator)
+  /// [N], > hover thrust; the command never exceeds the vehicle's capacity maxThrust() either
+  /// (default: that capacity alone).
+  double thrust_max = std::numeric_limits<double>::infinity();
   /// Consecutive unusable ticks (bad time stamp) that repeat the last command before it is
   /// replaced by a level hover command, ≥ 0.
   int bad_measurement_hold_ticks = 10;
@@ -110,6 +113,7 @@ class Se3Controller final : public Controller {
   Se3Params params_;
   double mass_;     // M_t [kg]: UAV + payload, the payload as extra mass only
   double gravity_;  // [m/s²]
+  double thrust_max_;  // [N]: Se3Params::thrust_max, at most the vehicle's capacity
   ReferenceShaper shaper_;
   Se3VelocityEstimator estimator_;
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();  // k_i∘∫e_x [m/s²]

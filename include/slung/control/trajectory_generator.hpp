@@ -100,7 +100,7 @@ struct TrajectoryGeneratorSettings {
   /// load swing past the UAV's tilt; tilt_max keeps the load hanging along the thrust axis.
   double swing_max = 0.3;
   double thrust_min_ratio = 0.5;  ///< hard F ≥ ratio·M_t·g, in [0, 1)
-  double thrust_max_ratio = 1.5;  ///< hard F ≤ ratio·M_t·g, > 1
+  double thrust_max_ratio = 1.5;  ///< hard F ≤ ratio·M_t·g (at most the vehicle's maxThrust()), > 1
   /// Exact-penalty slack weights of every soft row: linear (ℓ1, must exceed the row's multiplier)
   /// and quadratic (ℓ2, keeps the slack problem strictly convex), ≥ 0.
   double slack_linear = 1e3;
@@ -189,6 +189,8 @@ class TrajectoryGenerator {
 
  private:
   void applyLimits();
+  /// Hard thrust limit [N]: thrust_max_ratio·M_t·g, at most the rotors' capacity maxThrust().
+  double thrustMax() const noexcept;
   void retime(double t_start) noexcept;
   double chooseStep(double t) const noexcept;
   void discretiseModel(double dt) noexcept;  // A, B, b of every stage for step dt [s]

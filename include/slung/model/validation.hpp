@@ -22,7 +22,9 @@ struct ParamError {
 
 /// All violations of the allowed ranges documented in vehicle_params.hpp; empty when valid.
 /// Ranges: uav_mass, payload_mass, cable_length, gravity > 0; payload_drag ≥ 0;
-/// {pitch,roll,yaw}.gain > 0 and .time_constant > 0; every value finite.
+/// {pitch,roll,yaw}.gain > 0 and .time_constant > 0; rotor_count an integer in [1, 16];
+/// rotor_max_thrust > 0 and maxThrust() = rotor_count·rotor_max_thrust > hoverThrust() (reported
+/// on rotor_max_thrust); every value finite.
 std::vector<ParamError> validate(const VehicleParams& p);
 
 /// Thrown by requireValid(); what() joins every message with "; ".

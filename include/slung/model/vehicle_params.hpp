@@ -1,6 +1,7 @@
 #pragma once
 // Physical parameters of UAV + cable + payload and of the closed inner attitude loop.
-// Defaults are the thesis's vehicle: 2 kg F450-class UAV, 0.5 kg payload on a 1 m cable.
+// Defaults are the thesis's vehicle: 2 kg F450-class UAV, 0.5 kg payload on a 1 m cable, four
+// rotors of 9.5 N (38 N: the 2.5 kg hover at 64 % of it).
 // Allowed ranges are enforced by validate() in validation.hpp (every field must be finite).
 #include <string>
 
@@ -21,11 +22,19 @@ struct VehicleParams {
   InnerLoopAxis pitch;        ///< θ loop
   InnerLoopAxis roll;         ///< φ loop
   InnerLoopAxis yaw;          ///< ψ loop (yaw variant only)
+  /// Thrust capacity: number of rotors [-], an integer in [1, 16], and the largest thrust one
+  /// rotor gives (at full throttle, the battery under load) [N], > 0. Their product must exceed
+  /// the hover thrust M_t·g. Every thrust limit of the MPC, the generator and its re-timing is
+  /// derived from maxThrust(), and the simulator saturates its rotors at the same number.
+  int rotor_count = 4;
+  double rotor_max_thrust = 9.5;
 
   /// Total mass M_t = m_uav + m_l [kg].
   double totalMass() const { return uav_mass + payload_mass; }
   /// Hover thrust M_t·g [N].
   double hoverThrust() const { return totalMass() * gravity; }
+  /// Largest collective thrust the rotors give, rotor_count·rotor_max_thrust [N].
+  double maxThrust() const { return rotor_count * rotor_max_thrust; }
 };
 
 }  // namespace slung::model

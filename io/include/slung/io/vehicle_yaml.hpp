@@ -8,6 +8,8 @@
 //     cable_length: 1.0      # [m]
 //     payload_drag: 0.0      # [N*s/m]
 //     gravity: 9.81          # [m/s^2]
+//     rotor_count: 4         # [-], integer in [1, 16]
+//     rotor_max_thrust: 9.5  # [N] per rotor; rotor_count x rotor_max_thrust > hover thrust
 //     pitch: {gain: 1.0, time_constant: 0.15}   # inner loop K [-], T [s]
 //     roll:  {gain: 1.0, time_constant: 0.15}
 //     yaw:   {gain: 1.0, time_constant: 0.15}

@@ -24,8 +24,9 @@ struct PlantParams {
   // --- rotors: thrust f = k_f·ω², drag torque τ = k_m·ω² ---
   double rotor_thrust_coeff = 9.5e-6;   ///< k_f [N/(rad/s)²], > 0
   double rotor_torque_coeff = 1.52e-7;  ///< k_m [N·m/(rad/s)²], ≥ 0 (k_m/k_f = 0.016 m)
-  /// Rotor speed limit [rad/s]: k_f·ω_max² = 9.5 N per rotor, 38 N in all — enough to
-  /// manoeuvre with 0.5 kg and just over the hover thrust with the ~1.5 kg limit (thesis 6.1).
+  /// Rotor speed limit [rad/s]: k_f·ω_max² = 9.5 N per rotor, 38 N in all. A scenario sets it
+  /// from the vehicle file's thrust capacity (Scenario::syncPlantWithVehicle, setRotorMaxThrust),
+  /// so the rotors saturate at the thrust the controller was told.
   double rotor_max_speed = 1000.0;
   double rotor_min_speed = 100.0;  ///< idle speed [rad/s], ≥ 0, < max
   double motor_time_constant = 0.03;  ///< first-order rotor speed response [s], > 0
@@ -56,6 +57,8 @@ struct PlantParams {
   std::array<Rotor, 4> rotors() const;
   /// Maximum thrust of one rotor k_f·ω_max² [N].
   double rotorMaxThrust() const { return rotor_thrust_coeff * rotor_max_speed * rotor_max_speed; }
+  /// Sets rotor_max_speed so that one rotor gives `thrust` [N] at full speed (k_f unchanged).
+  void setRotorMaxThrust(double thrust);
   /// Idle thrust of one rotor k_f·ω_min² [N].
   double rotorMinThrust() const { return rotor_thrust_coeff * rotor_min_speed * rotor_min_speed; }
   /// Mass hanging from the UAV: payload plus rope joints [kg].

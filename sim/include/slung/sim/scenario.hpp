@@ -46,8 +46,13 @@ struct Scenario {
   std::optional<Eigen::Vector3d> initial_position;
   Eigen::Vector2d initial_payload_angles = Eigen::Vector2d::Zero();
 
-  /// Copies uav_mass, payload_mass and cable_length from `vehicle` into `plant`.
+  /// Copies uav_mass, payload_mass, cable_length and gravity from `vehicle` into `plant`, and
+  /// syncRotorsWithVehicle().
   void syncPlantWithVehicle();
+  /// Sets the plant's rotor speed limit so that its four rotors give the vehicle's thrust
+  /// capacity maxThrust() in all (the plant is a quad-X; a vehicle with another rotor count is
+  /// flown as the quad-X of the same capacity).
+  void syncRotorsWithVehicle();
   /// Throws std::invalid_argument naming the field, value and allowed range: rates (controller
   /// rate divides the inner-loop rate, which divides the physics rate), duration, params.
   void validate() const;
