@@ -85,7 +85,7 @@ TEST(VehicleYaml, EachMalformedFileHasItsError) {
                               "cable_length, payload_drag, gravity, rotor_count, rotor_max_thrust, pitch, "
                               "roll, yaw)"},
       {kGood + "controller: {}\n",
-       "vehicle.yaml:12: controller: unknown key (allowed: vehicle, estimator, mpc, generator, se3)"},
+       "vehicle.yaml:12: controller: unknown key (allowed: vehicle, estimator, mpc, generator, se3, autopilot, thrust_model)"},
       {"mpc: {}\n", "vehicle.yaml:1: vehicle: missing required key"},
       {"vehicle: 3\n", "vehicle.yaml:1: vehicle: expected a mapping, got '3'"},
       {kGood + "  gravity: 9.8\n", "vehicle.yaml:12: vehicle.gravity: duplicate key"},
