@@ -46,11 +46,14 @@ PlanInput loadPlanInput(const std::string& path) {
     in.waypoints.push_back({w.get<double>("t"), vec3(w, "position"), w.get<double>("yaw", 0.0)});
   }
   if (auto v = p.optionalMap("vehicle")) {
-    v->allowOnly({"uav_mass", "payload_mass", "cable_length", "payload_drag"});
+    v->allowOnly({"uav_mass", "payload_mass", "cable_length", "payload_drag", "rotor_count",
+                  "rotor_max_thrust"});
     in.vehicle.uav_mass = v->get<double>("uav_mass", in.vehicle.uav_mass);
     in.vehicle.payload_mass = v->get<double>("payload_mass", in.vehicle.payload_mass);
     in.vehicle.cable_length = v->get<double>("cable_length", in.vehicle.cable_length);
     in.vehicle.payload_drag = v->get<double>("payload_drag", in.vehicle.payload_drag);
+    in.vehicle.rotor_count = v->get<int>("rotor_count", in.vehicle.rotor_count);
+    in.vehicle.rotor_max_thrust = v->get<double>("rotor_max_thrust", in.vehicle.rotor_max_thrust);
   }
   if (auto s = p.optionalMap("settings")) {
     s->allowOnly({"swing_weight", "tilt_max", "speed_max", "step", "horizon", "arrival_weight",

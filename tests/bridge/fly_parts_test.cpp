@@ -91,6 +91,8 @@ const char* kVehicle = R"(vehicle:
   cable_length: 1.0
   payload_drag: 0.0
   gravity: 9.81
+  rotor_count: 4
+  rotor_max_thrust: 9.5
   pitch: {gain: 1.0, time_constant: 0.15}
   roll: {gain: 1.0, time_constant: 0.15}
   yaw: {gain: 1.0, time_constant: 0.15}
@@ -112,7 +114,7 @@ TEST(FlySettings, ReadsTheSectionsAndRejectsBadValuesAtTheirLine) {
     loadBridgeSettings(bad);
     FAIL() << "accepted attitude_timeout 9";
   } catch (const io::YamlError& e) {
-    EXPECT_EQ(e.line(), 12) << e.what();
+    EXPECT_EQ(e.line(), 14) << e.what();
     EXPECT_NE(std::string(e.what()).find("attitude_timeout = 9 is out of range"), std::string::npos) << e.what();
   }
   std::filesystem::remove(bad);
