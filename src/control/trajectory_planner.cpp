@@ -86,6 +86,7 @@ void Planner::runRequest(const Request& r) noexcept {
     Slot& slot = slots_[back_];
     copyTrajectory(generator_.trajectory(), slot.traj);
     slot.info = info;
+    slot.request = r.id;
     if (settings_.mode == PlannerMode::Synchronous) {
       sync_pending_ = true;  // published when the simulated latency has passed
       visible_at_ = r.t + settings_.latency;
@@ -110,10 +111,10 @@ void Planner::workerLoop() {
       pending_new_ = false;
     }
     lock.unlock();
-    runRequest(r);
+    runRequest(r);  // publishes first (release) ...
     {
       std::lock_guard<std::mutex> idle(idle_mutex_);
-      busy_.store(false);
+      finished_.store(r.id, std::memory_order_release);  // ... then says it is done
     }
     idle_cv_.notify_all();
     lock.lock();
@@ -126,15 +127,22 @@ const ReferenceTrajectory& Planner::update(double t, const model::State& x_hat) 
     sync_pending_ = false;
     publish();
   }
+  // Read before the hand-over: a request seen finished here has its plan (if any) already
+  // published, so the swap below picks it up in this same tick.
+  const std::uint64_t finished = finished_.load(std::memory_order_acquire);
   if (ready_.load(std::memory_order_acquire) & kFresh) {
     const int old = ready_.exchange(front_, std::memory_order_acq_rel);
     front_ = old & ~kFresh;
   }
+  const std::uint64_t requested = requested_.load(std::memory_order_relaxed);
+  pending_ = settings_.mode == PlannerMode::Synchronous
+                 ? sync_pending_
+                 : finished < requested && slots_[front_].request < requested;
   // 2. Request a new plan when one is due and none is running.
   const bool dirty = waypoints_dirty_.load();
   const bool receding = settings_.replan_period > 0.0 && have_requested_ &&
                         t - last_request_t_ >= settings_.replan_period;
-  const bool idle = !busy_.load() && !sync_pending_;
+  const bool idle = !pending_;
   if ((dirty || receding) && idle && std::isfinite(t) && x_hat.allFinite()) {
     if (settings_.mode == PlannerMode::Synchronous) {
       bool new_waypoints = false;
@@ -151,21 +159,26 @@ const ReferenceTrajectory& Planner::update(double t, const model::State& x_hat) 
         waypoints_dirty_.store(false);
         last_request_t_ = t;
         have_requested_ = true;
-        runRequest({t, x_hat});
+        const std::uint64_t id = requested + 1;
+        requested_.store(id, std::memory_order_relaxed);
+        runRequest({id, t, x_hat});
         if (sync_pending_ && t >= visible_at_) {  // zero latency: visible in this very tick
           sync_pending_ = false;
           publish();
           const int old = ready_.exchange(front_, std::memory_order_acq_rel);
           front_ = old & ~kFresh;
         }
+        pending_ = sync_pending_;
       }
     } else {
       std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
       if (lock.owns_lock()) {  // busy mailbox: try again next tick
+        request_.id = requested + 1;
         request_.t = t;
         request_.x = x_hat;
         request_pending_ = true;
-        busy_.store(true);
+        requested_.store(request_.id, std::memory_order_relaxed);
+        pending_ = true;  // this tick returns the previous plan
         waypoints_dirty_.store(false);
         last_request_t_ = t;
         have_requested_ = true;
@@ -179,8 +192,9 @@ const ReferenceTrajectory& Planner::update(double t, const model::State& x_hat) 
 
 void Planner::waitIdle() {
   if (settings_.mode != PlannerMode::Threaded) return;
+  const std::uint64_t requested = requested_.load(std::memory_order_relaxed);
   std::unique_lock<std::mutex> lock(idle_mutex_);
-  idle_cv_.wait(lock, [this] { return !busy_.load(); });
+  idle_cv_.wait(lock, [&] { return finished_.load(std::memory_order_acquire) >= requested; });
 }
 
 }  // namespace slung::control

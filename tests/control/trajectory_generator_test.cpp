@@ -11,7 +11,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -233,9 +232,12 @@ TEST(TrajectoryPlanner, SynchronousModeModelsLatencyDeterministically) {
   ASSERT_TRUE(planner.setWaypoints(std::vector<Waypoint>{{0.0, {2, 0, 2}, 0.0}}, 0.0));
   const auto x = hoverAt(kStart);
   EXPECT_TRUE(planner.update(0.0, x).empty());
+  EXPECT_TRUE(planner.busy());
   EXPECT_TRUE(planner.update(0.19, x).empty());  // still planning (simulated)
+  EXPECT_TRUE(planner.busy());
   const auto& ref = planner.update(0.2, x);
   ASSERT_FALSE(ref.empty());
+  EXPECT_FALSE(planner.busy());
   EXPECT_DOUBLE_EQ(ref.t0, 0.0);  // planned at the request time
   // Same inputs → bit-identical plan.
   control::Planner again(model::VehicleParams{}, {}, ps);
@@ -245,6 +247,20 @@ TEST(TrajectoryPlanner, SynchronousModeModelsLatencyDeterministically) {
   for (int k = 0; k < ref.count; ++k) ASSERT_EQ(ref.x[k], ref2.x[k]);
 }
 
+// Ticks at t = 0 until one has posted the first request (a tick that finds the mailbox held by
+// the worker, e.g. while it starts, does not wait: it tries again at the next tick).
+void postFirstRequest(control::Planner& planner, const model::State& x) {
+  for (;;) {
+    ASSERT_TRUE(planner.update(0.0, x).empty());  // nothing to fly yet
+    if (planner.busy()) return;
+    std::this_thread::yield();
+  }
+}
+
+// The planner's promise to the tick (trajectory_planner.hpp): busy() after an update() says
+// whether the plan that update() returned answers the latest request; while it does not, the
+// plan is the previous one, intact. Every assertion holds whatever the worker's timing: a tick
+// may land before, during or after the re-plan, and the loop checks the promise on each one.
 TEST(TrajectoryPlanner, ThreadedTickNeverWaitsNorAllocates) {
   control::PlannerSettings ps;
   ps.mode = control::PlannerMode::Threaded;
@@ -252,36 +268,72 @@ TEST(TrajectoryPlanner, ThreadedTickNeverWaitsNorAllocates) {
   control::Planner planner(model::VehicleParams{}, {}, ps);
   ASSERT_TRUE(planner.setWaypoints(std::vector<Waypoint>{{0.0, {4, 0, 2}, 0.0}}, 0.0));
   const auto x = hoverAt(kStart);
-  planner.update(0.0, x);  // posts the first request
+  postFirstRequest(planner, x);
   planner.waitIdle();
   const auto& first = planner.update(0.01, x);
   ASSERT_FALSE(first.empty());
+  EXPECT_FALSE(planner.busy());
   EXPECT_DOUBLE_EQ(first.t0, 0.0);
 
-  // Ticks at 100 Hz of simulated time, as fast as possible in wall time: a re-plan is posted at
-  // t = 0.5; while it runs, every tick returns at once with the previous plan.
-  int ticks_while_busy = 0;
+  // 100 Hz of simulated time up to the re-plan due at t = 0.5, then ticks at t = 0.5 as fast as
+  // the loop runs. Allocations are counted on this thread only, so the worker's own work is not
+  // charged to the tick.
   std::size_t allocations = 0;
   double t = 0.01;
-  std::uint64_t published = planner.plansPublished();
-  for (int i = 0; i < 200000 && planner.plansPublished() == published; ++i) {
+  // Until a tick posts the re-plan: not busy, the first plan. The tick that posts returns the
+  // previous plan and says busy. (It may take more than one tick at t = 0.5: while the worker
+  // holds the mailbox for a moment the tick does not wait but tries again at the next one.)
+  for (;;) {
     t = std::min(t + 0.01, 0.5);
     test::AllocationScope scope;
     const auto& ref = planner.update(t, x);
     allocations += scope.count();
+    ASSERT_FALSE(ref.empty());
+    ASSERT_DOUBLE_EQ(ref.t0, 0.0) << "t = " << t << ": the first plan";
     if (planner.busy()) {
-      ++ticks_while_busy;
-      EXPECT_DOUBLE_EQ(ref.t0, 0.0);  // the previous plan, intact
+      ASSERT_GE(t, 0.5) << "no request is due before t = 0.5";
+      break;
     }
-    if (planner.busy() && ticks_while_busy > 50) std::this_thread::yield();
+    if (t >= 0.5) std::this_thread::yield();
+  }
+  // While the worker plans: busy and the previous plan, intact; once not busy, the re-plan.
+  for (int i = 0; i < 2000; ++i) {
+    test::AllocationScope scope;
+    const auto& ref = planner.update(t, x);
+    allocations += scope.count();
+    if (planner.busy()) {
+      ASSERT_DOUBLE_EQ(ref.t0, 0.0) << "tick " << i << ": the previous plan, intact";
+      ASSERT_EQ(planner.currentInfo().status, PlanStatus::Ok);
+    } else {
+      ASSERT_DOUBLE_EQ(ref.t0, 0.5) << "tick " << i << ": not busy, so the re-plan is in hand";
+      break;
+    }
   }
   EXPECT_EQ(allocations, 0u);
-  EXPECT_GT(ticks_while_busy, 0);
   planner.waitIdle();
-  const auto& next = planner.update(t, x);  // swapped in by the tick
+  const auto& next = planner.update(0.5, x);  // swapped in by now, whatever the loop saw
+  EXPECT_FALSE(planner.busy());
   EXPECT_DOUBLE_EQ(next.t0, 0.5);
   EXPECT_EQ(planner.currentInfo().status, PlanStatus::Ok);
   EXPECT_EQ(planner.lastAttempt(), PlanStatus::Ok);
+}
+
+// A failed attempt publishes nothing, and still ends busy(): the tick is not left waiting for
+// a plan that will never come.
+TEST(TrajectoryPlanner, ThreadedFailedPlanClearsBusyAndKeepsNothingStale) {
+  TrajectoryGeneratorSettings tg;
+  tg.solver.max_iterations = 1;  // every plan fails: one IPM iteration never converges
+  control::PlannerSettings ps;
+  ps.mode = control::PlannerMode::Threaded;
+  control::Planner planner(model::VehicleParams{}, tg, ps);
+  ASSERT_TRUE(planner.setWaypoints(std::vector<Waypoint>{{0.0, {4, 0, 2}, 0.0}}, 0.0));
+  const auto x = hoverAt(kStart);
+  postFirstRequest(planner, x);
+  planner.waitIdle();
+  EXPECT_TRUE(planner.update(0.01, x).empty());
+  EXPECT_FALSE(planner.busy());
+  EXPECT_EQ(planner.lastAttempt(), PlanStatus::SolverFailed);
+  EXPECT_EQ(planner.plansPublished(), 0u);
 }
 
 }  // namespace

@@ -1,15 +1,16 @@
 // Replaces the global operator new/delete with counting versions (see alloc_counter.hpp).
 #include "alloc_counter.hpp"
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
 namespace {
-std::atomic<std::size_t> g_allocations{0};
+// Zero-initialised and trivially destructible: lives in the thread's static TLS block, so
+// reading it inside operator new never allocates (nor recurses), even while a thread starts.
+thread_local std::size_t t_allocations = 0;
 
 void* countedAlloc(std::size_t size, std::size_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
   if (size == 0) size = 1;
   void* p = align > alignof(std::max_align_t)
                 ? std::aligned_alloc(align, (size + align - 1) / align * align)
@@ -20,7 +21,7 @@ void* countedAlloc(std::size_t size, std::size_t align) {
 }  // namespace
 
 namespace slung::test {
-std::size_t allocationCount() { return g_allocations.load(std::memory_order_relaxed); }
+std::size_t allocationCount() { return t_allocations; }
 }  // namespace slung::test
 
 void* operator new(std::size_t size) { return countedAlloc(size, 0); }

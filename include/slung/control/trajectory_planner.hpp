@@ -21,6 +21,14 @@
 // When a plan is requested: after setWaypoints() (new waypoints), and every replan_period
 // seconds on a receding basis (0: never), each time from the tick's x̂; never while a plan is
 // still being computed. A failed plan leaves the previous one in use (lastAttempt() says why).
+//
+// What the tick sees is one consistent state, decided inside update() and changed by nothing
+// else: busy() is true exactly when the plan update() returned is not yet the answer to the
+// latest request (that plan is then the previous one, intact), and false once the answer has
+// been swapped in or the attempt has failed. Each request carries a number; the worker
+// publishes the plan tagged with it, then the number of the request it finished, so the tick
+// tells "answered" from "still running" by the plan it holds, never by a second flag that the
+// worker could change between two of the tick's reads.
 #include "slung/control/controller.hpp"
 #include "slung/control/reference_trajectory.hpp"
 #include "slung/control/trajectory_generator.hpp"
@@ -84,9 +92,11 @@ class Planner {
   PlanStatus lastAttempt() const noexcept { return static_cast<PlanStatus>(last_attempt_.load()); }
   /// Plans finished successfully so far (published, not necessarily swapped in yet).
   std::uint64_t plansPublished() const noexcept { return published_.load(); }
-  /// True while a requested plan is not finished yet.
-  bool busy() const noexcept { return busy_.load(); }
-  /// Blocks until no plan is being computed (tools and tests only; never from the tick).
+  /// The tick's view as of the last update() (tick thread only): true when a requested plan
+  /// had not been swapped in nor had failed, i.e. update() returned the previous plan.
+  bool busy() const noexcept { return pending_; }
+  /// Blocks until the worker has finished every request posted so far, so that the next
+  /// update() swaps in its plan and clears busy() (tools and tests only; never from the tick).
   void waitIdle();
 
   PlannerMode mode() const { return settings_.mode; }
@@ -96,8 +106,10 @@ class Planner {
   struct Slot {
     ReferenceTrajectory traj;
     PlanInfo info;
+    std::uint64_t request = 0;  // number of the request this plan answers (0: none)
   };
   struct Request {
+    std::uint64_t id = 0;
     double t = 0.0;
     model::State x = model::State::Zero();
   };
@@ -127,7 +139,9 @@ class Planner {
   bool pending_new_ = false;                 // guarded by mutex_
 
   std::atomic<bool> waypoints_dirty_{false};  // set by setWaypoints, cleared by the tick's request
-  std::atomic<bool> busy_{false};
+  std::atomic<std::uint64_t> requested_{0};  // requests posted (written by the tick only)
+  std::atomic<std::uint64_t> finished_{0};   // last request finished, stored after its publish
+  bool pending_ = false;                     // busy(): tick thread only
   std::atomic<int> last_attempt_{static_cast<int>(PlanStatus::NoWaypoints)};
   std::atomic<std::uint64_t> published_{0};
   double last_request_t_ = 0.0;  // tick thread only
