@@ -4,9 +4,9 @@
 #include "slung/io/mpc_yaml.hpp"
 
 #include <gtest/gtest.h>
+#include <temp_file.hpp>
 
 #include <filesystem>
-#include <fstream>
 
 namespace slung::io {
 namespace {
@@ -22,16 +22,12 @@ const std::string kVehicle =
     "  roll: {gain: 1.0, time_constant: 0.15}\n"      // 8
     "  yaw: {gain: 1.0, time_constant: 0.15}\n";      // 9
 
-std::string writeTemp(const std::string& text) {
-  const std::string path = (std::filesystem::path(::testing::TempDir()) / "mpc_vehicle.yaml").string();
-  std::ofstream(path) << text;
-  return path;
-}
 
 /// The sections after the vehicle (their first line is line 10).
 control::SlungControllerSettings load(const std::string& sections,
                                       const control::SlungControllerSettings& base = {}) {
-  return loadMpcStackSettings(writeTemp(kVehicle + sections), base);
+  const test::TempFile file("mpc_vehicle.yaml", kVehicle + sections);
+  return loadMpcStackSettings(file.path(), base);
 }
 
 std::string errorOf(const std::string& sections) {

@@ -3,9 +3,9 @@
 #include "slung/io/vehicle_yaml.hpp"
 
 #include <gtest/gtest.h>
+#include <temp_file.hpp>
 
 #include <filesystem>
-#include <fstream>
 #include <regex>
 
 namespace slung::io {
@@ -22,20 +22,15 @@ const std::string kGood =
     "  roll: {gain: 1.0, time_constant: 0.15}\n"      // 8
     "  yaw: {gain: 1.0, time_constant: 0.15}\n";      // 9
 
-std::string writeTemp(const std::string& name, const std::string& text) {
-  const std::string path = (std::filesystem::path(::testing::TempDir()) / name).string();
-  std::ofstream(path) << text;
-  return path;
-}
 
 std::string replaced(const std::string& text, const std::string& from, const std::string& to) {
   return std::regex_replace(text, std::regex(from), to);
 }
 
 std::string errorOf(const std::string& text) {
-  const std::string path = writeTemp("vehicle.yaml", text);
+  const test::TempFile file("vehicle.yaml", text);
   try {
-    loadVehicleParams(path);
+    loadVehicleParams(file.path());
   } catch (const YamlError& e) {
     // Strip the temp directory so the expectations read as in the docs.
     std::string what = e.what();
@@ -92,8 +87,8 @@ TEST(VehicleYaml, EachMalformedFileHasItsError) {
 }
 
 TEST(VehicleYaml, OtherSectionsAreLeftToTheirLoaders) {
-  const std::string path = writeTemp("with_sections.yaml", kGood + "mpc:\n  horizon: 100\n");
-  const YamlFile file = openVehicleFile(path);
+  const test::TempFile temp("with_sections.yaml", kGood + "mpc:\n  horizon: 100\n");
+  const YamlFile file = openVehicleFile(temp.path());
   EXPECT_DOUBLE_EQ(readVehicleParams(file.root().map("vehicle")).uav_mass, 2.0);
   EXPECT_EQ(file.root().optionalMap("mpc")->get<int>("horizon"), 100);
   EXPECT_FALSE(file.root().optionalMap("estimator").has_value());

@@ -3,12 +3,11 @@
 
 #include <gtest/gtest.h>
 #include <lodepng.h>
+#include <temp_file.hpp>
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <string>
-#include <unistd.h>
 
 namespace slung::sim {
 namespace {
@@ -16,8 +15,8 @@ namespace {
 TEST(Render, WritesAPngOfTheScene) {
   Plant plant(PlantParams{});
   OffscreenRenderer renderer(plant, 160, 120);
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("slung_render_test_" + std::to_string(::getpid()) + ".png")).string();
+  const test::TempFile file("frame.png", "");  // per test and process; removed at the end
+  const std::string& path = file.path();
   renderer.renderPng(plant, path);
   unsigned char* image = nullptr;
   unsigned w = 0, h = 0;
@@ -28,7 +27,6 @@ TEST(Render, WritesAPngOfTheScene) {
   const auto [lo, hi] = std::minmax_element(image, image + 3 * w * h);
   EXPECT_GT(*hi - *lo, 50);
   free(image);
-  std::filesystem::remove(path);
 }
 
 }  // namespace
