@@ -47,7 +47,7 @@ mpc:
   warm_start: false
   max_iterations: 30        # QP iterations per tick
   # time_limit: 0.008       # QP wall-time budget per tick [s]; left unset so that the
-  #                         # simulator keeps its 1 s (a run then depends on its seed only)
+  #                         # simulator keeps none (a run then depends on its seed only)
   tolerance: 1.0e-6         # QP KKT tolerances
   fallback_max_age: 0.5     # shifted previous plan used for at most this long, then hover [s]
 # Sway-free trajectory generator (thesis 5.3.2, 5.3.5, 5.3.7, 5.3.8; Table 5.3 weights):

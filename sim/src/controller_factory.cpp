@@ -7,14 +7,16 @@
 #include "slung/sim/scenario.hpp"
 #include "slung/sim/scenario_yaml.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 namespace slung::sim {
 
 namespace {
 /// The MPC stack's settings in the simulator: the vehicle file's `mpc:` and `generator:`
-/// sections (io/mpc_yaml.hpp) over the simulator's own defaults — a synchronous planner and a
-/// 1 s QP budget, so that a run depends on its seed only — which stay unless the file sets them.
+/// sections (io/mpc_yaml.hpp) over the simulator's own defaults — a synchronous planner and no
+/// QP wall-time budget (max_iterations still bounds each solve), so that a run depends on its
+/// seed only, never on the machine's speed or load — which stay unless the file sets them.
 /// The `_no_dhat` entry then turns the disturbance estimate off whatever the file says.
 control::SlungControllerSettings mpcSimSettings(const ControllerContext& c, bool truth, bool use_disturbance) {
   control::SlungControllerSettings s;
@@ -22,7 +24,7 @@ control::SlungControllerSettings mpcSimSettings(const ControllerContext& c, bool
   // Receding re-plan from the estimate: one plan spans only N·T = 25 s, and a scenario longer than
   // that (the 40 s figure-8) would otherwise track the plan's frozen last knot after it ends.
   s.planner.replan_period = 1.0;
-  s.mpc.time_limit = 1.0;
+  s.mpc.time_limit = std::numeric_limits<double>::infinity();
   if (!c.vehicle_file.empty()) s = io::loadMpcStackSettings(c.vehicle_file, s);
   s.estimator = c.estimator;
   if (!use_disturbance) s.mpc.use_disturbance = false;
@@ -41,8 +43,8 @@ const std::vector<ControllerEntry>& controllerTable() {
          if (!c.observe) return se3;
          return std::make_unique<control::ObservedController>(std::move(se3), c.vehicle, c.estimator);
        }},
-      // MPC stack (added by the mpc engineer): synchronous planner and a generous QP time budget
-      // so that a run depends on the seed only, never on the machine's load.
+      // MPC stack: synchronous planner and no QP time budget (mpcSimSettings), so that a run
+      // depends on the seed only, never on the machine's load.
       {"mpc", "MPC stack: Kalman filter + sway-free generator + tracking MPC (offset-free)",
        [](const ControllerContext& c) -> std::unique_ptr<control::Controller> {
          return std::make_unique<control::SlungController>(c.vehicle, mpcSimSettings(c, false, true));

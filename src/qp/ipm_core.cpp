@@ -2,7 +2,6 @@
 #include "ipm_core.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -737,10 +736,9 @@ void Core<NX, NU>::writeSolution(OcpQpSolution& sol) const {
 template <int NX, int NU>
 SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
                                 const OcpQpSettings& set) {
-  using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
+  const double start = now(set);
   SolveInfo info;
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  auto elapsed = [&] { return now(set) - start; };
   auto finish = [&](SolveStatus st) {
     info.status = st;
     info.solve_time = elapsed();

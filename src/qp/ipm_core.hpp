@@ -12,9 +12,16 @@
 
 #include <Eigen/Core>
 
+#include <chrono>
 #include <vector>
 
 namespace slung::qp::detail {
+
+/// Now [s] on the settings' clock (OcpQpSettings::clock, else the steady clock).
+inline double now(const OcpQpSettings& set) noexcept {
+  if (set.clock != nullptr) return set.clock();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 /// Sizes of qp's data and of sol against dims (the only checks shared by every core).
 bool dataSized(const OcpQpDims& dims, const OcpQp& qp);

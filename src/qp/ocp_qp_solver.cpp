@@ -5,7 +5,6 @@
 #include "ipm_core.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -232,9 +231,8 @@ bool OcpQpSolver::Impl::stillSeparable(const OcpQp& qp) const {
 }
 
 SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm) {
-  using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  const double start = detail::now(settings);
+  auto elapsed = [&] { return detail::now(settings) - start; };
   SolveInfo info;
   auto fail = [&](SolveStatus st) {
     info.status = st;

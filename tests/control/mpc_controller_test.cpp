@@ -11,6 +11,7 @@
 #include <Eigen/LU>
 
 #include <cmath>
+#include <limits>
 
 namespace slung::control {
 namespace {
@@ -26,7 +27,8 @@ auto noop = [](double, const model::StateYaw&) {};
 MpcSettings fastSettings() {
   MpcSettings s;
   s.horizon = 40;
-  s.time_limit = 1.0;  // deterministic in tests (no wall-time dependence)
+  s.time_limit = std::numeric_limits<double>::infinity();  // max_iterations bounds the solve:
+                                                           // no outcome depends on the machine
   return s;
 }
 
@@ -274,16 +276,19 @@ TEST(MpcFallback, SolverFailureUsesPreviousPlanThenHover) {
   EXPECT_NEAR(out.command.pitch, 0.0, 1e-9);  // holds where it is (at rest): level
   EXPECT_NEAR(out.command.thrust, v.hoverThrust(), 1e-9);
 
-  // A tiny time budget is a failure as well.
+  // A budget that runs out is a failure as well: on a clock that moves 1 s per reading, 0.5 s
+  // are gone after the first iteration, however fast the machine.
   bad.max_iterations = 30;
-  bad.time_limit = 1e-9;
+  bad.time_limit = 0.5;
+  bad.clock = [] () noexcept { static double now = 0.0; return now += 1.0; };
   ASSERT_TRUE(mpc.setSolverSettings(bad).ok());
   in.t = 0.21;
   out = mpc.update(in);
   EXPECT_EQ(out.solver_status, qp::SolveStatus::time_limit);
   EXPECT_EQ(out.status, Status::HoverFallback);
   // Recovery.
-  bad.time_limit = 1.0;
+  bad.time_limit = std::numeric_limits<double>::infinity();
+  bad.clock = nullptr;
   ASSERT_TRUE(mpc.setSolverSettings(bad).ok());
   in.t = 0.22;
   EXPECT_EQ(mpc.update(in).status, Status::Ok);
@@ -336,7 +341,8 @@ TEST(MpcTuning, RuntimeChangeTakesEffectAtNextTick) {
 TEST(MpcAllocation, TickAndTuningAllocateNothing) {
   const model::VehicleParams v;
   MpcSettings s;  // full N = 100 problem
-  s.time_limit = 1.0;  // a loaded machine must not turn this into a fallback test
+  s.time_limit = std::numeric_limits<double>::infinity();  // a loaded machine must not turn this
+                                                           // into a fallback test
   MpcController mpc(v, s);
   const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(1, 0, 0), 0.3);
   MpcInput in;

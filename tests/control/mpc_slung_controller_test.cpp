@@ -22,7 +22,7 @@ SlungControllerSettings simSettings(bool truth = false) {
   SlungControllerSettings s;
   s.planner.mode = PlannerMode::Synchronous;
   s.mpc.horizon = 40;  // fast test; the rule gives T_d ≈ 125 ms
-  s.mpc.time_limit = 1.0;
+  s.mpc.time_limit = std::numeric_limits<double>::infinity();  // max_iterations bounds each solve
   s.generator.horizon = 150;
   s.use_ground_truth = truth;
   return s;

@@ -129,6 +129,11 @@ struct Case {
   int N;
   std::vector<Block> blocks;
 };
+// Test names show the case, not its bytes (which include a pointer: they change every run).
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << "N" << c.N;
+  for (const Block& b : c.blocks) *os << "_" << b.nx << "x" << b.nu << "b" << static_cast<int>(b.bounds);
+}
 
 class Separable : public ::testing::TestWithParam<std::tuple<Case, unsigned>> {};
 
@@ -266,10 +271,12 @@ TEST(Separable, TimeLimitAndIterationLimitAreReportedMerged) {
   EXPECT_EQ(info.iterations, 2);
   EXPECT_EQ(info.components, 2);
   set.max_iterations = 50;
-  set.time_limit = 1e-9;
+  set.time_limit = 0.5;
+  set.clock = [] () noexcept { static double now = 0.0; return now += 1.0; };  // 1 s per reading
   ASSERT_TRUE(solver.setSettings(set).ok());
   info = solver.solve(qp, sol);
   EXPECT_EQ(info.status, SolveStatus::time_limit);
+  EXPECT_EQ(info.components, 2);
   EXPECT_TRUE(sol.u[0].allFinite());
 }
 

@@ -72,16 +72,32 @@ TEST(Status, NanInDataIsReportedAndSolutionStaysFinite) {
   }
 }
 
+// Clocks for the time limit (OcpQpSettings::clock): whether it is reached is decided by the
+// clock, never by how fast this machine happens to be.
+double g_ticking_now = 0.0;
+double tickingClock() noexcept { return g_ticking_now += 1.0; }  // each reading 1 s later
+double frozenClock() noexcept { return 0.0; }
+
 TEST(Status, TimeLimitStopsEarlyWithFiniteIterate) {
   const OcpQp qp = test::randomProblem(40, 8, 3, test::Bounds::mixed, 6);
   OcpQpSettings set;
-  set.time_limit = 1e-9;
+  set.time_limit = 0.5;
+  set.clock = tickingClock;  // more than 0.5 s have passed after the first iteration
   OcpQpSolver solver(qp.dims, set);
   OcpQpSolution sol(qp.dims);
   const SolveInfo info = solver.solve(qp, sol);
   EXPECT_EQ(info.status, SolveStatus::time_limit);
-  EXPECT_EQ(info.iterations, 1);
+  EXPECT_EQ(info.iterations, 1);  // the limit is checked from the second iteration on
+  EXPECT_GE(info.solve_time, 1.0);  // measured on the same clock
   EXPECT_TRUE(allFinite(sol));
+  // The same tiny limit on a clock that does not move: the solve runs to convergence.
+  set.time_limit = 1e-9;
+  set.clock = frozenClock;
+  ASSERT_TRUE(solver.setSettings(set).ok());
+  const SolveInfo frozen = solver.solve(qp, sol);
+  EXPECT_EQ(frozen.status, SolveStatus::solved);
+  EXPECT_GT(frozen.iterations, 1);
+  EXPECT_EQ(frozen.solve_time, 0.0);
 }
 
 TEST(Status, IterationLimit) {

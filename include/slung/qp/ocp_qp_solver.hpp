@@ -59,6 +59,10 @@ struct OcpQpSettings {
   double reg = 1e-12;          ///< added to the reduced input Hessians' diagonal; ≥ 0
   /// Wall-time limit per solve [s]; the solve stops after the iteration that crosses it.
   double time_limit = std::numeric_limits<double>::infinity();  ///< > 0
+  /// The clock time_limit and SolveInfo::solve_time are read on: seconds from any origin,
+  /// never decreasing. nullptr: std::chrono::steady_clock. A test injects its own, so that
+  /// whether the limit is reached depends on the clock it wrote, not on the machine's load.
+  double (*clock)() noexcept = nullptr;
   /// Split the problem into its independent sub-problems (connected components of the union
   /// sparsity of A_k, B_k, Q_k, S_k, R_k over all stages) and solve each on its own; every
   /// solve checks that the data still have no coupling entry across the split and otherwise
