@@ -6,9 +6,13 @@ include(GoogleTest)
 add_library(slung_alloc_counter OBJECT support/alloc_counter.cpp)
 target_include_directories(slung_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
-# slung_add_gtest(NAME SOURCES a.cpp b.cpp LIBS slung::model [ALLOC_COUNTER])
+# slung_add_gtest(NAME SOURCES a.cpp b.cpp LIBS slung::model [ALLOC_COUNTER]
+#                 [FLAKY_PRONE Suite.Test Suite.Prefix* ...])
+# FLAKY_PRONE: gtest filter patterns of this binary's tests that involve threads, the wall clock,
+# sockets, temp files or random seeds. They get the ctest label `flaky-prone`, which
+# scripts/flake_check.sh runs 200 times in a row beside a CPU hog (docs/contributing.md).
 function(slung_add_gtest name)
-  cmake_parse_arguments(ARG "ALLOC_COUNTER" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "ALLOC_COUNTER" "" "SOURCES;LIBS;FLAKY_PRONE" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/support)
@@ -19,12 +23,19 @@ function(slung_add_gtest name)
     target_sources(${name} PRIVATE $<TARGET_OBJECTS:slung_alloc_counter>)
   endif()
   slung_set_warnings(${name})
-  # PRE_TEST: discovery at ctest time, so building never runs a test binary.
+  set(env "")
   if(SLUNG_SANITIZE)
-    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES
-      ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/support/lsan.supp")
+    set(env ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/support/lsan.supp")
+  endif()
+  # PRE_TEST: discovery at ctest time, so building never runs a test binary.
+  if(ARG_FLAKY_PRONE)
+    list(JOIN ARG_FLAKY_PRONE ":" filter)
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+      TEST_FILTER "-${filter}" PROPERTIES ${env})
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+      TEST_FILTER "${filter}" PROPERTIES ${env} LABELS flaky-prone)
   else()
-    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES ${env})
   endif()
 endfunction()
 

@@ -10,23 +10,28 @@ slung_add_gtest(se3_baseline_test
     se3_controller_test.cpp
     se3_closed_loop_test.cpp
   LIBS slung::control
-  ALLOC_COUNTER)
+  ALLOC_COUNTER
+  FLAKY_PRONE Se3ClosedLoop.HoversWithinCentimetresOnNoisyFixes  # seeded noise
+              Se3VelocityEstimator.IsUnbiasedAndConsistentWithItsCovarianceOnNoisyFixes)
 
 # MPC: DARE, LQR equivalence, closed loops on the nonlinear model, fallbacks, runtime tuning,
 # no allocation in the tick.
 slung_add_gtest(mpc_controller_test
   SOURCES mpc_controller_test.cpp
   LIBS slung::control
-  ALLOC_COUNTER)
+  ALLOC_COUNTER
+  FLAKY_PRONE MpcFallback.SolverFailureUsesPreviousPlanThenHover)  # the QP's time limit
 
 # The full controller (filter + generator + MPC) in closed loop on the nonlinear model.
 slung_add_gtest(mpc_slung_controller_test
   SOURCES mpc_slung_controller_test.cpp
   LIBS slung::control
-  ALLOC_COUNTER)
+  ALLOC_COUNTER
+  FLAKY_PRONE SlungController.PlanTimeReportedOnTheTicksAPlanIsAdopted)  # wall-clock plan time
 
 # Sway-free trajectory generator and its planner wrapper (threaded + deterministic modes).
 slung_add_gtest(trajectory_generator_test
   SOURCES trajectory_generator_test.cpp
   LIBS slung::control
-  ALLOC_COUNTER)
+  ALLOC_COUNTER
+  FLAKY_PRONE TrajectoryPlanner.Threaded*)  # a worker thread

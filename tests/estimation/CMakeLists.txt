@@ -3,7 +3,8 @@ slung_add_gtest(estimation_tests
           disturbance_test.cpp bad_input_test.cpp allocation_test.cpp observability_test.cpp
           specific_force_test.cpp jump_detector_test.cpp hover_tuning_test.cpp
   LIBS slung::estimation
-  ALLOC_COUNTER)
+  ALLOC_COUNTER
+  FLAKY_PRONE KickDetector.NoFalseKickInQuietHover JumpDetector.WithoutAJumpTheStatisticIsChiSquare)  # seeds
 
 # The YAML loader and the observer wrapper (they sit in io and control, on top of estimation).
 slung_add_gtest(estimation_io_tests

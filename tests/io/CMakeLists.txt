@@ -1,3 +1,4 @@
 slung_add_gtest(io_tests
   SOURCES yaml_reader_test.cpp vehicle_yaml_test.cpp mpc_yaml_test.cpp
-  LIBS slung::io)
+  LIBS slung::io
+  FLAKY_PRONE VehicleYaml.* MpcYaml.*)  # temp files

@@ -4,5 +4,6 @@ slung_add_gtest(test_qp
   SOURCES test_vs_dense.cpp test_unconstrained.cpp test_reference_problem.cpp
           test_status_errors.cpp test_warm_alloc.cpp test_decompose.cpp
   LIBS slung::qp slung::model
-  ALLOC_COUNTER)
+  ALLOC_COUNTER
+  FLAKY_PRONE Status.TimeLimit* Separable.TimeLimit*)  # the time limit (on injected clocks)
 target_include_directories(test_qp PRIVATE ${PROJECT_SOURCE_DIR}/bench)

@@ -17,6 +17,10 @@ struct Case {
   int N, nx, nu;
   Bounds bounds;
 };
+// Test names show the case, not its bytes.
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << "N" << c.N << "_nx" << c.nx << "_nu" << c.nu << "_bounds" << static_cast<int>(c.bounds);
+}
 
 class VsDense : public ::testing::TestWithParam<std::tuple<Case, unsigned>> {};
 
