@@ -4,9 +4,9 @@
 #include "slung/io/mpc_yaml.hpp"
 
 #include <gtest/gtest.h>
+#include <temp_file.hpp>
 
 #include <filesystem>
-#include <fstream>
 
 namespace slung::io {
 namespace {
@@ -24,16 +24,12 @@ const std::string kVehicle =
     "  rotor_count: 4\n"                              // 10
     "  rotor_max_thrust: 9.5\n";                      // 11
 
-std::string writeTemp(const std::string& text) {
-  const std::string path = (std::filesystem::path(::testing::TempDir()) / "mpc_vehicle.yaml").string();
-  std::ofstream(path) << text;
-  return path;
-}
 
 /// The sections after the vehicle (their first line is line 12).
 control::SlungControllerSettings load(const std::string& sections,
                                       const control::SlungControllerSettings& base = {}) {
-  return loadMpcStackSettings(writeTemp(kVehicle + sections), base);
+  const test::TempFile file("mpc_vehicle.yaml", kVehicle + sections);
+  return loadMpcStackSettings(file.path(), base);
 }
 
 std::string errorOf(const std::string& sections) {
