@@ -4,7 +4,7 @@ find_package(benchmark REQUIRED)
 
 function(slung_add_bench name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE slung_core benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(${name} PRIVATE slung_core slung_io benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(${name} PRIVATE SLUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   slung_set_warnings(${name})
 endfunction()

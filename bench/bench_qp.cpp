@@ -1,11 +1,11 @@
-// Google Benchmark of the OCP-QP solver on the shipped UAV + payload problem (tests/qp/data):
+// Google Benchmark of the OCP-QP solver on the shipped UAV + payload problem (data/qp):
 // cold solve for N = 25..250, one interior-point iteration (load + init + one factorisation and
 // two Riccati solves: the per-iteration kernel cost), a warm-started receding-horizon step, the
 // generic dynamic-size kernels on the same problem (nx = 12 padded to 13 with a decoupled
 // state), and the data check. Second argument of the solves: 1 = independent sub-problems solved
 // apart (OcpQpSettings::decompose, default), 0 = the coupled problem. Reports median/min/max
 // via --benchmark_repetitions.
-#include "qp_problem_json.hpp"
+#include "slung/io/qp_problem_json.hpp"
 #include "slung/qp/ocp_qp_solver.hpp"
 
 #include <benchmark/benchmark.h>
@@ -18,12 +18,12 @@ namespace {
 
 using namespace slung::qp;
 
-const std::string kProblem = std::string(SLUNG_SOURCE_DIR) + "/tests/qp/data/uav_payload_N100.json";
+const std::string kProblem = std::string(SLUNG_SOURCE_DIR) + "/data/qp/uav_payload_N100.json";
 
 const OcpQp& problem(int N) {
   static std::map<int, OcpQp> cache;
   auto it = cache.find(N);
-  if (it == cache.end()) it = cache.emplace(N, json::loadProblem(kProblem, N)).first;
+  if (it == cache.end()) it = cache.emplace(N, slung::io::loadQpProblem(kProblem, N)).first;
   return it->second;
 }
 

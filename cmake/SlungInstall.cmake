@@ -1,5 +1,5 @@
 # Install rules and the exported CMake package: find_package(slung) gives slung::core (Eigen
-# only) and slung::io (YAML loading).
+# only) and slung::io (YAML and QP problem-file loading).
 include(CMakePackageConfigHelpers)
 
 set(SLUNG_EXPORTED ${SLUNG_CORE_TARGETS} slung_core slung_io)
@@ -18,6 +18,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/slungConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/slungConfig.cmake ${PROJECT_BINARY_DIR}/slungConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/slung)
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/slung/config)
+install(DIRECTORY data/qp/ DESTINATION ${CMAKE_INSTALL_DATADIR}/slung/qp)
 if(TARGET slung)
   install(TARGETS slung RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -1,5 +1,7 @@
-# slung::io — loading vehicle files (YAML) into the core library's validated structs.
+# slung::io — loading vehicle files (YAML) and OCP-QP problem files (JSON) into the core
+# library's validated structs.
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
 file(GLOB_RECURSE io_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 set(io_scope PUBLIC)
 if(io_sources)
@@ -15,5 +17,6 @@ target_include_directories(slung_io ${io_scope}
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(slung_io ${io_scope} slung_core yaml-cpp)
 if(io_sources)
+  target_link_libraries(slung_io PRIVATE nlohmann_json::nlohmann_json)
   slung_set_warnings(slung_io)
 endif()

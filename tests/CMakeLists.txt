@@ -6,6 +6,13 @@ include(GoogleTest)
 add_library(slung_alloc_counter OBJECT support/alloc_counter.cpp)
 target_include_directories(slung_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
+# The tests' own oracles (not part of the installed libraries): the dense-KKT reference solver
+# and the condensed closed form the OCP-QP solver is checked against.
+add_library(slung_test_support STATIC support/dense_reference.cpp)
+target_include_directories(slung_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(slung_test_support PUBLIC slung::qp)
+slung_set_warnings(slung_test_support)
+
 # slung_add_gtest(NAME SOURCES a.cpp b.cpp LIBS slung::model [ALLOC_COUNTER])
 function(slung_add_gtest name)
   cmake_parse_arguments(ARG "ALLOC_COUNTER" "" "SOURCES;LIBS" ${ARGN})

@@ -1,13 +1,14 @@
 // `slung bench qp [FILE.json] [--runs R] [--receding STEPS] [--horizon N] [--no-decompose]
-// [--mu0 M] [--tol T] [--tol-stat T] [--warm-start-min M]`: times the OCP-QP solver on a problem in the reference JSON format (default: the shipped N = 100 UAV + payload
-// MPC problem) and prints one JSON line. Cold solves: median/min/max over R runs. --receding:
+// [--mu0 M] [--tol T] [--tol-stat T] [--warm-start-min M]`: times the OCP-QP solver on a problem
+// file (slung/io/qp_problem_json.hpp; default: the shipped N = 100 UAV + payload MPC problem,
+// data/qp/uav_payload_N100.json of the build or install tree) and prints one JSON line. Cold solves: median/min/max over R runs. --receding:
 // a closed loop on the nominal model (apply u_0, shift, warm start) with per-step median/max.
 // --horizon N rebuilds the problem for horizon N with T = 2.5·2π·sqrt(l/g)/N (exact ZOH).
 // --no-decompose solves the coupled problem (OcpQpSettings::decompose = false). The other
 // options override the OcpQpSettings field of the same name (--tol: all four tolerances).
 #include "command.hpp"
 
-#include "../../bench/qp_problem_json.hpp"
+#include "slung/io/qp_problem_json.hpp"
 #include "slung/qp/ocp_qp_solver.hpp"
 
 #include <nlohmann/json.hpp>
@@ -22,7 +23,7 @@
 namespace {
 
 struct Options {
-  std::string file = std::string(SLUNG_SOURCE_DIR) + "/tests/qp/data/uav_payload_N100.json";
+  std::string file;  // empty: the shipped reference problem
   int runs = 200;
   int receding = 0;
   int horizon = 0;
@@ -56,9 +57,17 @@ double microseconds(std::chrono::steady_clock::duration d) {
 int runQp(const Options& o) {
   using namespace slung::qp;
   using Clock = std::chrono::steady_clock;
-  const OcpQp qp0 = json::loadProblem(o.file, o.horizon);
+  std::string file = o.file;
+  if (file.empty()) {
+    file = slung::io::findReferenceQpProblem(slung::app::executablePath());
+    if (file.empty())
+      throw std::runtime_error(
+          "no problem file given and the shipped data/qp/uav_payload_N100.json was not found "
+          "beside the program; pass FILE.json");
+  }
+  const OcpQp qp0 = slung::io::loadQpProblem(file, o.horizon);
   if (const InputCheck c = checkData(qp0); !c.ok())
-    throw std::runtime_error(o.file + ": " + c.message);
+    throw std::runtime_error(file + ": " + c.message);
   OcpQpSettings set;
   set.mu0 = o.mu0;
   set.decompose = !o.no_decompose;
@@ -81,7 +90,7 @@ int runQp(const Options& o) {
     times.push_back(microseconds(Clock::now() - t0));
   }
   const Stats cold = stats(times);
-  nlohmann::json out = {{"problem", o.file},
+  nlohmann::json out = {{"problem", file},
                         {"N", qp0.dims.N},
                         {"nx", qp0.dims.nx},
                         {"nu", qp0.dims.nu},
@@ -129,7 +138,8 @@ const bool registered = slung::app::registerCommand(
        auto o = std::make_shared<Options>();
        sub.require_subcommand(1);
        CLI::App* qp = sub.add_subcommand("qp", "Time the OCP-QP solver; prints one JSON line");
-       qp->add_option("file", o->file, "problem in the reference JSON format")->check(CLI::ExistingFile);
+       qp->add_option("file", o->file,
+                      "problem file (default: the shipped data/qp/uav_payload_N100.json)")->check(CLI::ExistingFile);
        qp->add_option("--runs", o->runs, "timed cold solves")->check(CLI::Range(1, 1000000));
        qp->add_option("--receding", o->receding, "closed-loop warm-started steps (0: none)")
            ->check(CLI::Range(0, 1000000));

@@ -23,12 +23,6 @@ namespace {
 
 using namespace slung::model;
 
-std::string executablePath() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : p.string();
-}
-
 struct InfoOptions {
   std::string vehicle;
   int horizon = 100;
@@ -64,7 +58,7 @@ void printComparison(const Dynamics& model, const LinearModel& lin, const InfoOp
 int runInfo(const InfoOptions& o) {
   std::string path = o.vehicle;
   if (path.empty()) {
-    path = slung::io::findDefaultVehicleFile(SLUNG_SOURCE_DIR, executablePath());
+    path = slung::io::findDefaultVehicleFile(SLUNG_SOURCE_DIR, slung::app::executablePath());
     if (path.empty()) throw std::runtime_error("no vehicle file given and config/f450.yaml not found");
   }
   const VehicleParams p = slung::io::loadVehicleParams(path);

@@ -27,18 +27,11 @@ struct SimOptions {
   bool plots = true;
 };
 
-// Path of this executable (to find scenarios/ and scripts/ of an installed or built tree).
-std::string selfExe() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : p.string();
-}
-
 int runSim(const SimOptions& opt) {
   namespace fs = std::filesystem;
   std::string path = opt.scenario;
   if (path.empty()) {
-    path = slung::sim::findDefaultScenario(selfExe());
+    path = slung::sim::findDefaultScenario(slung::app::executablePath());
     if (path.empty()) throw std::runtime_error("no scenario given and scenarios/mpc_figure8.yaml was not found");
   }
   const slung::sim::ScenarioFile file = slung::sim::loadScenario(path);
@@ -66,7 +59,7 @@ int runSim(const SimOptions& opt) {
   slung::sim::writeRunFiles(out, result);
   if (opt.plots) {
     const std::string why = slung::sim::makePlots(out, s.name + " (" + result.controller + ")",
-                                                  selfExe());
+                                                  slung::app::executablePath());
     if (!why.empty()) std::cerr << "slung sim: warning: no plots: " << why << "\n";
   }
   slung::sim::printMetricsTable(std::cout, result.metrics, "metrics (" + s.name + ", " + result.controller + "):");

@@ -27,4 +27,7 @@ bool registerCommand(CommandSpec spec);
 /// All registered commands, in registration order.
 std::vector<CommandSpec>& commands();
 
+/// Path of this executable ("" if unknown), to find the shipped files of a build or install tree.
+std::string executablePath();
+
 }  // namespace slung::app

@@ -2,6 +2,7 @@
 #include "command.hpp"
 
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 namespace slung::app {
@@ -14,6 +15,12 @@ std::vector<CommandSpec>& commands() {
 bool registerCommand(CommandSpec spec) {
   commands().push_back(std::move(spec));
   return true;
+}
+
+std::string executablePath() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : p.string();
 }
 
 }  // namespace slung::app

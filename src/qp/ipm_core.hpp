@@ -8,13 +8,27 @@
 // and the soft slacks s row by row, which adds W = lam/t to the diagonal of the stage Hessian
 // (Schur-complemented through s for soft rows); the remaining equality-constrained LQ problem is
 // solved by a Riccati recursion (Rao, Wright & Rawlings 1998; Frison & Diehl 2020, sec. 3).
+//
+// One file per part, as HPIPM splits its solver: ipm_workspace.cpp (the buffers), ipm_load.cpp
+// (the data into the core), ipm_start.cpp (cold and warm initial points), ipm_residuals.cpp
+// (KKT residuals, infeasibility certificate, objective), ipm_kkt.cpp (factorisation and Newton
+// step), ipm_iterate.cpp (the predictor-corrector iteration and the output); ipm_sizes.cpp
+// checks the sizes of the data and the solution.
 #include "slung/qp/ocp_qp_solver.hpp"
 
 #include <Eigen/Core>
 
+#include <chrono>
+#include <optional>
 #include <vector>
 
 namespace slung::qp::detail {
+
+/// The kernel sizes compiled: the dynamic-size fallback, the full 12×3 slung model and its
+/// independent 5×1 and 2×1 chains (ocp_qp_solver.cpp's makeCore picks one). Each ipm_*.cpp
+/// instantiates the members it defines for every size: SLUNG_QP_CORE_SIZES(M) expands to
+/// M(NX, NU) once per size.
+#define SLUNG_QP_CORE_SIZES(M) M(Eigen::Dynamic, Eigen::Dynamic) M(12, 3) M(5, 1) M(2, 1)
 
 /// Sizes of qp's data and of sol against dims (the only checks shared by every core).
 bool dataSized(const OcpQpDims& dims, const OcpQp& qp);
@@ -56,19 +70,58 @@ class Core final : public CoreBase {
                     const OcpQpSettings& set) override;
 
  private:
+  /// Where load() puts the next bound row: this slice's row and soft row, and the row's
+  /// position among the full problem's rows / soft rows of its stage.
+  struct RowCursor {
+    int row = 0, srow = 0, pos = 0, spos = 0;
+    bool infeasible = false;  // an empty hard box was met
+  };
+  /// Step lengths of one iteration: the one taken, and the one τ_min would give.
+  struct StepLength {
+    double alpha = 0.0, alpha_min_tau = 0.0;
+  };
+
+  // load (ipm_load.cpp)
+  void gatherSlice(const OcpQp& qp);
+  bool stageHasNaN(const OcpQp& qp, int k) const;
+  Load loadStageRows(const OcpQp& qp, int k, RowCursor& c);
+  /// Appends the rows of one box (this slice's components only); false on a bad index or NaN.
+  bool addRows(const Eigen::VectorXi& idx, const Eigen::VectorXd& lo, const Eigen::VectorXd& up,
+               int count, int n, bool isU, const SoftBox* soft, RowCursor& c);
+  // initial points (ipm_start.cpp)
   void initCold(const OcpQp& qp, const OcpQpSettings& set);
   void initWarm(const OcpQp& qp, const OcpQpSolution& sol, const OcpQpSettings& set);
+  // residuals (ipm_residuals.cpp)
   /// Residuals of the current iterate; fills the norms and mu.
   void residuals(const OcpQp& qp);
+  bool infeasibilityCertificate(const OcpQp& qp);
+  double objectiveValue(const OcpQp& qp) const;
+  // KKT factorisation and Newton step (ipm_kkt.cpp)
   bool factorize(const OcpQp& qp, double reg);
+  /// Row reduction: W = lam/t (through the soft slacks) into dQ_, dR_ and the per-row scalars.
+  void reduceRows(double reg);
+  /// Riccati factorisation of the reduced stage Hessians; false if an input Hessian is not ≻ 0.
+  bool riccatiFactor(const OcpQp& qp);
   /// Newton step for the complementarity right-hand sides rcl_, rcu_, rcsl_, rcsu_.
   void step(const OcpQp& qp);
+  void reducedGradients();
+  void riccatiSolve(const OcpQp& qp);
+  void boundRowsStep();
+  // the iteration (ipm_iterate.cpp)
+  /// The status the iteration ends with before iteration it, or nullopt to go on.
+  std::optional<SolveStatus> stopStatus(const OcpQp& qp, const OcpQpSettings& set, int it,
+                                        std::chrono::steady_clock::time_point start);
+  /// factorize(), retried once with a stronger regularisation.
+  bool factorizeRegularised(const OcpQp& qp, const OcpQpSettings& set);
+  /// Mehrotra predictor-corrector: leaves the step in dx_, du_, ... and returns its length.
+  StepLength predictorCorrector(const OcpQp& qp, const OcpQpSettings& set, bool adaptive_tau);
+  /// Centring target σ·mu from the affine step of length alpha.
+  double centringTarget(double alpha, const OcpQpSettings& set) const;
   double maxStep() const;
+  bool stepFinite() const;
   /// Moves the iterate by a times the step in dx_, du_, dpi_, dlam_*, dt_*, ds_*.
   void move(double a);
-  bool infeasibilityCertificate(const OcpQp& qp);
   void writeSolution(OcpQpSolution& sol) const;
-  double objectiveValue(const OcpQp& qp) const;
 
   // Stage data views: the user's column-major MatrixXd storage (whole problem) or the gathered
   // slice (sub-problem).

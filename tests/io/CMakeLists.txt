@@ -1,3 +1,3 @@
 slung_add_gtest(io_tests
-  SOURCES yaml_reader_test.cpp vehicle_yaml_test.cpp mpc_yaml_test.cpp
+  SOURCES yaml_reader_test.cpp vehicle_yaml_test.cpp mpc_yaml_test.cpp qp_problem_json_test.cpp
   LIBS slung::io)

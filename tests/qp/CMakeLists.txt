@@ -1,8 +1,8 @@
 # OCP-QP solver tests: against the dense reference, LQR / closed-form unconstrained solutions,
-# the shipped reference problem (tests/qp/data), statuses, input errors, allocation counting.
+# the shipped reference problem (data/qp, HPIPM's solution in tests/qp/data), statuses, input
+# errors, allocation counting.
 slung_add_gtest(test_qp
   SOURCES test_vs_dense.cpp test_unconstrained.cpp test_reference_problem.cpp
           test_status_errors.cpp test_warm_alloc.cpp test_decompose.cpp
-  LIBS slung::qp slung::model
+  LIBS slung::qp slung::model slung::io slung_test_support
   ALLOC_COUNTER)
-target_include_directories(test_qp PRIVATE ${PROJECT_SOURCE_DIR}/bench)

@@ -1,8 +1,8 @@
 // Independent sub-problems: problems built from independent blocks (indices interleaved) are
 // split into one IPM per block, and the merged answer equals the dense KKT reference and the
 // coupled path; one coupling entry sends the solve to the coupled path, still correct.
+#include "dense_reference.hpp"
 #include "random_problem.hpp"
-#include "slung/qp/dense_reference.hpp"
 #include "slung/qp/ocp_qp_solver.hpp"
 
 #include <gtest/gtest.h>
@@ -17,6 +17,8 @@ namespace slung::qp {
 namespace {
 
 using test::Bounds;
+using test::DenseReferenceResult;
+using test::solveDenseReference;
 
 struct Block {
   int nx, nu;

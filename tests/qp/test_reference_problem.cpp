@@ -1,5 +1,5 @@
 // The shipped reference problem (UAV + payload MPC, N = 100) against HPIPM's solution.
-#include "qp_problem_json.hpp"
+#include "slung/io/qp_problem_json.hpp"
 #include "slung/qp/ocp_qp_solver.hpp"
 
 #include <gtest/gtest.h>
@@ -7,23 +7,25 @@
 namespace slung::qp {
 namespace {
 
-const std::string kDir = std::string(SLUNG_SOURCE_DIR) + "/tests/qp/data/";
+const std::string kProblem = std::string(SLUNG_SOURCE_DIR) + "/data/qp/uav_payload_N100.json";
+const std::string kSolution =
+    std::string(SLUNG_SOURCE_DIR) + "/tests/qp/data/hpipm_solution_N100.json";
 
 class ReferenceProblem : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    qp_ = new OcpQp(json::loadProblem(kDir + "uav_payload_N100.json"));
-    ref_ = new json::ReferenceSolution(json::loadSolution(kDir + "hpipm_solution_N100.json"));
+    qp_ = new OcpQp(io::loadQpProblem(kProblem));
+    ref_ = new io::QpReferenceSolution(io::loadQpReferenceSolution(kSolution));
   }
   static void TearDownTestSuite() {
     delete qp_;
     delete ref_;
   }
   static OcpQp* qp_;
-  static json::ReferenceSolution* ref_;
+  static io::QpReferenceSolution* ref_;
 };
 OcpQp* ReferenceProblem::qp_ = nullptr;
-json::ReferenceSolution* ReferenceProblem::ref_ = nullptr;
+io::QpReferenceSolution* ReferenceProblem::ref_ = nullptr;
 
 TEST_F(ReferenceProblem, DataIsValid) { EXPECT_TRUE(checkData(*qp_).ok()) << checkData(*qp_).message; }
 
@@ -85,19 +87,17 @@ INSTANTIATE_TEST_SUITE_P(Paths, ReferenceBothPaths, ::testing::Values(true, fals
 TEST_F(ReferenceProblem, RediscretisedModelMatchesTheFile) {
   // The loader's --horizon path rebuilds A, B with slung::model's exact ZOH; at the file's own
   // step it must reproduce the file's matrices.
-  const nlohmann::json j = json::readFile(kDir + "uav_payload_N100.json");
-  Eigen::MatrixXd A, B;
-  json::hoverModel(j.at("physics"), j.at("Ts").get<double>(), A, B);
-  EXPECT_LT((A - json::matrix(j.at("A"))).lpNorm<Eigen::Infinity>(), 1e-10);
-  EXPECT_LT((B - json::matrix(j.at("B"))).lpNorm<Eigen::Infinity>(), 1e-10);
-  const OcpQp q250 = json::loadProblem(kDir + "uav_payload_N100.json", 250);
+  const io::QpHoverModel m = io::qpFileHoverModel(kProblem);  // at the file's Ts
+  EXPECT_LT((m.A - qp_->stage[0].A).lpNorm<Eigen::Infinity>(), 1e-10);
+  EXPECT_LT((m.B - qp_->stage[0].B).lpNorm<Eigen::Infinity>(), 1e-10);
+  const OcpQp q250 = io::loadQpProblem(kProblem, 250);
   EXPECT_EQ(q250.dims.N, 250);
   EXPECT_TRUE(checkData(q250).ok());
 }
 
 TEST_P(ReferenceBothPaths, Horizon250Solves) {
   // The trajectory-generator horizon: T = 2.5·2π·sqrt(l/g)/250, same weights and limits.
-  const OcpQp q = json::loadProblem(kDir + "uav_payload_N100.json", 250);
+  const OcpQp q = io::loadQpProblem(kProblem, 250);
   OcpQpSettings set;
   set.decompose = GetParam();
   OcpQpSolver solver(q.dims, set);

@@ -1,7 +1,7 @@
 // Without bounds the OCP-QP is an LQ problem: the solver must equal the condensed closed form of
 // thesis 4.4.4 (u = −H⁻¹F x0) and the finite-horizon LQR Riccati feedback, and report K0.
+#include "dense_reference.hpp"
 #include "random_problem.hpp"
-#include "slung/qp/dense_reference.hpp"
 #include "slung/qp/ocp_qp_solver.hpp"
 
 #include <Eigen/Cholesky>
@@ -9,6 +9,8 @@
 
 namespace slung::qp {
 namespace {
+
+using test::condensedUnconstrainedInputs;
 
 // Textbook finite-horizon LQR (no S, q, r, b): P_N = Q_N, K_k = (R + BᵀPB)⁻¹BᵀPA.
 Eigen::MatrixXd lqrFirstGain(const OcpQp& qp) {

@@ -1,7 +1,7 @@
 // The Riccati IPM against the dense KKT reference on random problems: same primal solution and
 // objective to 1e-6, KKT residuals of the returned point below tolerance.
+#include "dense_reference.hpp"
 #include "random_problem.hpp"
-#include "slung/qp/dense_reference.hpp"
 #include "slung/qp/ocp_qp_solver.hpp"
 
 #include <gtest/gtest.h>
@@ -12,6 +12,8 @@ namespace slung::qp {
 namespace {
 
 using test::Bounds;
+using test::DenseReferenceResult;
+using test::solveDenseReference;
 
 struct Case {
   int N, nx, nu;

@@ -1,7 +1,7 @@
 // Warm start / receding horizon, and solve() allocating nothing (counting allocator).
 #include "alloc_counter.hpp"
-#include "qp_problem_json.hpp"
 #include "random_problem.hpp"
+#include "slung/io/qp_problem_json.hpp"
 #include "slung/qp/ocp_qp_solver.hpp"
 
 #include <gtest/gtest.h>
@@ -9,13 +9,13 @@
 namespace slung::qp {
 namespace {
 
-const std::string kProblem = std::string(SLUNG_SOURCE_DIR) + "/tests/qp/data/uav_payload_N100.json";
+const std::string kProblem = std::string(SLUNG_SOURCE_DIR) + "/data/qp/uav_payload_N100.json";
 
 TEST(Allocation, SolveAndWarmSolveAllocateNothing) {
   // The reference problem splits into 3 independent chains, the random one is coupled. After
   // prepare() (decomposed) or with decompose = false, no solve allocates — the first included.
   for (const bool decompose : {true, false}) {
-    for (const OcpQp& qp : {json::loadProblem(kProblem),
+    for (const OcpQp& qp : {io::loadQpProblem(kProblem),
                             test::randomProblem(10, 5, 2, test::Bounds::mixed, 1)}) {
       OcpQpSettings set;
       set.decompose = decompose;
@@ -40,7 +40,7 @@ TEST(Allocation, SolveAndWarmSolveAllocateNothing) {
 TEST(WarmStart, RecedingHorizonConvergesInFewIterations) {
   // Closed loop on the nominal model: apply u_0, shift, warm start. The warm solves must reach
   // the same optimum as cold solves, in fewer iterations.
-  OcpQp qp = json::loadProblem(kProblem);
+  OcpQp qp = io::loadQpProblem(kProblem);
   OcpQpSolver solver(qp.dims);
   OcpQpSolution warm(qp.dims), cold(qp.dims);
   ASSERT_EQ(solver.solve(qp, warm).status, SolveStatus::solved);
@@ -90,7 +90,7 @@ TEST(WarmStart, FailedWarmStartRestartsColdWithoutAllocating) {
   // multipliers on tiny slacks (not converged within 20 iterations, where cold needs 11-12).
   // Without the restart solveWarm reports the failure; with it (the default) the solve is
   // repeated cold and reaches the cold optimum, allocating nothing.
-  const OcpQp qp = json::loadProblem(kProblem);
+  const OcpQp qp = io::loadQpProblem(kProblem);
   struct Bad {
     double lam, t;
     SolveStatus warm_status;

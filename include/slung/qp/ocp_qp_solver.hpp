@@ -44,16 +44,15 @@ struct OcpQpSettings {
   double tol_ineq = 1e-8;      ///< bound residual (max-norm), > 0
   double tol_comp = 1e-8;      ///< mean complementarity lam·t (the barrier mu), > 0
   /// Initial barrier for a cold start: slacks and multipliers start at t·lam = mu0 (≈ HPIPM's
-  /// mu0). On the reference MPC problem 1e3 takes 12 iterations, 1e2 16; > 0.
+  /// mu0; docs/qp.md gives the iteration counts it leads to); > 0.
   double mu0 = 1e3;
-  /// Warm start: multipliers and slacks closer than this to 0 are pushed to it; > 0. On the
-  /// reference receding-horizon loop 1e-5 takes 3.5 iterations per step, 1e-4 4.2.
+  /// Warm start: multipliers and slacks closer than this to 0 are pushed to it; > 0. Smaller
+  /// keeps more of the previous point, larger gives the IPM more room (docs/qp.md).
   double warm_start_min = 1e-5;
   /// Smallest fraction of the way to the boundary of t, lam > 0 a step takes; (0, 1). The
   /// fraction used is max(this, 1 − mu) (IPOPT's rule), so the last iterations are not held to
-  /// a 200× reduction each: on the reference problem cold 12 → 11 iterations, the receding
-  /// loop 3.48 → 2.24 per step. Should the larger fraction break the next factorisation, the
-  /// solve steps back to this one and keeps it.
+  /// a 1/(1 − this) reduction each. Should the larger fraction break the next factorisation,
+  /// the solve steps back to this one and keeps it.
   double fraction_to_boundary = 0.995;
   double min_step = 1e-10;     ///< step length below this → step_failure; (0, 1)
   double reg = 1e-12;          ///< added to the reduced input Hessians' diagonal; ≥ 0

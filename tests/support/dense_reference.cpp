@@ -1,13 +1,15 @@
 // Dense reference solver (see dense_reference.hpp): full KKT matrix, plain path following.
-#include "slung/qp/dense_reference.hpp"
+#include "dense_reference.hpp"
 
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
-namespace slung::qp {
+namespace slung::qp::test {
+
 namespace {
 
 // One inequality row a·y ≥ d over the stacked variable y, with its origin (for the output).
@@ -28,52 +30,73 @@ struct Layout {
   int n() const { return N * (nu + nx) + 2 * ns; }
 };
 
-}  // namespace
+// The QP in the stacked variable y: min ½ yᵀHy + gᵀy + c0 s.t. E y = e, G y ≥ h.
+struct DenseQp {
+  Layout L;
+  Eigen::MatrixXd H, E, G;
+  Eigen::VectorXd g, e, h;
+  double c0 = 0.0;
+  std::vector<Row> rows;  // the rows of G, h with their origin
+};
 
-DenseReferenceResult solveDenseReference(const OcpQp& qp, OcpQpSolution& sol, double tol,
-                                         int max_iterations) {
-  const auto& d = qp.dims;
+// A primal-dual point of DenseQp.
+struct DensePoint {
+  Eigen::VectorXd y, pi, t, lam;
+};
+
+Layout layoutOf(const OcpQpDims& d) {
   Layout L{d.N, d.nx, d.nu, 0, {}};
   L.soff.assign(static_cast<std::size_t>(d.N + 2), 0);
   for (int k = 0; k <= d.N; ++k) L.soff[k + 1] = L.soff[k] + d.nsAt(k);
   L.ns = L.soff[d.N + 1];
-  const int n = L.n(), m = d.N * d.nx;
+  return L;
+}
 
-  // Cost ½ yᵀHy + gᵀy (x_0 terms become linear/constant).
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
-  double c0 = qp.constant;
+// Cost ½ yᵀHy + gᵀy + c0 (the x_0 terms become linear and constant).
+void addCost(const OcpQp& qp, DenseQp& P) {
+  const auto& d = qp.dims;
+  const Layout& L = P.L;
+  P.c0 = qp.constant;
   for (int k = 0; k <= d.N; ++k) {
     const auto& s = qp.stage[k];
     if (k == 0) {
-      c0 += 0.5 * qp.x0.dot(s.Q * qp.x0) + s.q.dot(qp.x0);
-      H.block(L.u(0), L.u(0), d.nu, d.nu) += s.R;
-      g.segment(L.u(0), d.nu) += s.r + s.S * qp.x0;
+      P.c0 += 0.5 * qp.x0.dot(s.Q * qp.x0) + s.q.dot(qp.x0);
+      P.H.block(L.u(0), L.u(0), d.nu, d.nu) += s.R;
+      P.g.segment(L.u(0), d.nu) += s.r + s.S * qp.x0;
     } else {
-      H.block(L.x(k), L.x(k), d.nx, d.nx) += s.Q;
-      g.segment(L.x(k), d.nx) += s.q;
+      P.H.block(L.x(k), L.x(k), d.nx, d.nx) += s.Q;
+      P.g.segment(L.x(k), d.nx) += s.q;
       if (k < d.N) {
-        H.block(L.u(k), L.u(k), d.nu, d.nu) += s.R;
-        H.block(L.u(k), L.x(k), d.nu, d.nx) += s.S;
-        H.block(L.x(k), L.u(k), d.nx, d.nu) += s.S.transpose();
-        g.segment(L.u(k), d.nu) += s.r;
+        P.H.block(L.u(k), L.u(k), d.nu, d.nu) += s.R;
+        P.H.block(L.u(k), L.x(k), d.nu, d.nx) += s.S;
+        P.H.block(L.x(k), L.u(k), d.nx, d.nu) += s.S.transpose();
+        P.g.segment(L.u(k), d.nu) += s.r;
       }
     }
   }
-  // Dynamics E y = e:  A x_k + B u_k − x_{k+1} = −b_k (x_0 moved to the right-hand side).
-  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(m, n);
-  Eigen::VectorXd e = Eigen::VectorXd::Zero(m);
+}
+
+// Dynamics E y = e:  A x_k + B u_k − x_{k+1} = −b_k (x_0 moved to the right-hand side).
+void addDynamics(const OcpQp& qp, DenseQp& P) {
+  const auto& d = qp.dims;
+  const Layout& L = P.L;
   for (int k = 0; k < d.N; ++k) {
     const auto& s = qp.stage[k];
     const int r = k * d.nx;
-    E.block(r, L.u(k), d.nx, d.nu) = s.B;
-    E.block(r, L.x(k + 1), d.nx, d.nx) = -Eigen::MatrixXd::Identity(d.nx, d.nx);
-    e.segment(r, d.nx) = -s.b;
-    if (k == 0) e.segment(r, d.nx) -= s.A * qp.x0;
-    else E.block(r, L.x(k), d.nx, d.nx) = s.A;
+    P.E.block(r, L.u(k), d.nx, d.nu) = s.B;
+    P.E.block(r, L.x(k + 1), d.nx, d.nx) = -Eigen::MatrixXd::Identity(d.nx, d.nx);
+    P.e.segment(r, d.nx) = -s.b;
+    if (k == 0) P.e.segment(r, d.nx) -= s.A * qp.x0;
+    else P.E.block(r, L.x(k), d.nx, d.nx) = s.A;
   }
-  // Inequality rows.
-  std::vector<Row> rows;
+}
+
+// Inequality rows G y ≥ h: each finite bound, and s ≥ 0 for each soft slack (whose cost goes
+// into H, g).
+void addBoundRows(const OcpQp& qp, DenseQp& P) {
+  const auto& d = qp.dims;
+  const Layout& L = P.L;
+  auto& rows = P.rows;
   for (int k = 0; k <= d.N; ++k) {
     const auto& s = qp.stage[k];
     const int nbu = d.nbu[k], nbx = d.nbx[k], nsu = d.nsu[k];
@@ -91,10 +114,10 @@ DenseReferenceResult solveDenseReference(const OcpQp& qp, OcpQpSolution& sol, do
         var = (js < nsu ? L.u(k) : L.x(k)) + sb.idx[jj];
         lo = sb.lower[jj];
         up = sb.upper[jj];
-        H(L.sl(si), L.sl(si)) += sb.Zl[jj];
-        H(L.su(si), L.su(si)) += sb.Zu[jj];
-        g[L.sl(si)] += sb.zl[jj];
-        g[L.su(si)] += sb.zu[jj];
+        P.H(L.sl(si), L.sl(si)) += sb.Zl[jj];
+        P.H(L.su(si), L.su(si)) += sb.Zu[jj];
+        P.g[L.sl(si)] += sb.zl[jj];
+        P.g[L.su(si)] += sb.zu[jj];
         rows.push_back({{{L.sl(si), 1.0}}, 0.0, k, js, Row::slack_l});
         rows.push_back({{{L.su(si), 1.0}}, 0.0, k, js, Row::slack_u});
       }
@@ -111,16 +134,39 @@ DenseReferenceResult solveDenseReference(const OcpQp& qp, OcpQpSolution& sol, do
     }
   }
   const int p = static_cast<int>(rows.size());
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(p, n);
-  Eigen::VectorXd h(p);
+  P.G = Eigen::MatrixXd::Zero(p, L.n());
+  P.h.resize(p);
   for (int i = 0; i < p; ++i) {
-    for (const auto& [v, a] : rows[i].a) G(i, v) += a;
-    h[i] = rows[i].d;
+    for (const auto& [v, a] : rows[i].a) P.G(i, v) += a;
+    P.h[i] = rows[i].d;
   }
+}
 
-  // Path following: Newton on the perturbed KKT conditions, σ = 0.1, fraction to boundary 0.99.
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(n), pi = Eigen::VectorXd::Zero(m);
-  Eigen::VectorXd t = (G * y - h).cwiseMax(1.0), lam = Eigen::VectorXd::Ones(p);
+DenseQp denseProblem(const OcpQp& qp) {
+  DenseQp P;
+  P.L = layoutOf(qp.dims);
+  const int n = P.L.n(), m = qp.dims.N * qp.dims.nx;
+  P.H = Eigen::MatrixXd::Zero(n, n);
+  P.g = Eigen::VectorXd::Zero(n);
+  P.E = Eigen::MatrixXd::Zero(m, n);
+  P.e = Eigen::VectorXd::Zero(m);
+  addCost(qp, P);
+  addDynamics(qp, P);
+  addBoundRows(qp, P);
+  return P;
+}
+
+// Path following: Newton on the perturbed KKT conditions, σ = 0.1, fraction to boundary 0.99.
+DenseReferenceResult pathFollowing(const DenseQp& P, double tol, int max_iterations,
+                                   DensePoint& z) {
+  const Eigen::MatrixXd &H = P.H, &E = P.E, &G = P.G;
+  const Eigen::VectorXd &g = P.g, &e = P.e, &h = P.h;
+  const int n = P.L.n(), m = static_cast<int>(E.rows()), p = static_cast<int>(G.rows());
+  Eigen::VectorXd &y = z.y, &pi = z.pi, &t = z.t, &lam = z.lam;
+  y = Eigen::VectorXd::Zero(n);
+  pi = Eigen::VectorXd::Zero(m);
+  t = (G * y - h).cwiseMax(1.0);
+  lam = Eigen::VectorXd::Ones(p);
   DenseReferenceResult res;
   Eigen::MatrixXd K(n + m, n + m);
   Eigen::VectorXd rhs(n + m);
@@ -146,8 +192,8 @@ DenseReferenceResult solveDenseReference(const OcpQp& qp, OcpQpSolution& sol, do
     K.topRightCorner(n, m) = E.transpose();
     K.bottomLeftCorner(m, n) = E;
     rhs << -(rd + G.transpose() * (rc + lam.cwiseProduct(rp)).cwiseQuotient(t)), -re;
-    const Eigen::VectorXd z = K.partialPivLu().solve(rhs);
-    const Eigen::VectorXd dy = z.head(n), dpi = z.tail(m);
+    const Eigen::VectorXd dz = K.partialPivLu().solve(rhs);
+    const Eigen::VectorXd dy = dz.head(n), dpi = dz.tail(m);
     const Eigen::VectorXd dt = G * dy + rp;
     const Eigen::VectorXd dlam = -(rc + lam.cwiseProduct(dt)).cwiseQuotient(t);
     double a = 1.0;
@@ -160,32 +206,49 @@ DenseReferenceResult solveDenseReference(const OcpQp& qp, OcpQpSolution& sol, do
     t += a * dt;
     lam += a * dlam;
   }
+  res.objective = 0.5 * y.dot(H * y) + g.dot(y) + P.c0;
+  return res;
+}
 
+// The stacked point back into the OCP-QP's solution.
+void writeSolution(const OcpQp& qp, const DenseQp& P, const DensePoint& z, OcpQpSolution& sol) {
+  const auto& d = qp.dims;
+  const Layout& L = P.L;
   sol = OcpQpSolution(d);
   sol.x[0] = qp.x0;
   for (int k = 0; k < d.N; ++k) {
-    sol.u[k] = y.segment(L.u(k), d.nu);
-    sol.x[k + 1] = y.segment(L.x(k + 1), d.nx);
-    sol.pi[k] = pi.segment(k * d.nx, d.nx);
+    sol.u[k] = z.y.segment(L.u(k), d.nu);
+    sol.x[k + 1] = z.y.segment(L.x(k + 1), d.nx);
+    sol.pi[k] = z.pi.segment(k * d.nx, d.nx);
   }
   for (int k = 0; k <= d.N; ++k) {
     for (int j = 0; j < d.nsAt(k); ++j) {
-      sol.sl[k][j] = y[L.sl(L.soff[k] + j)];
-      sol.su[k][j] = y[L.su(L.soff[k] + j)];
+      sol.sl[k][j] = z.y[L.sl(L.soff[k] + j)];
+      sol.su[k][j] = z.y[L.su(L.soff[k] + j)];
     }
     sol.t_lb[k].setConstant(std::numeric_limits<double>::infinity());
     sol.t_ub[k].setConstant(std::numeric_limits<double>::infinity());
   }
-  for (int i = 0; i < p; ++i) {
-    const Row& r = rows[i];
+  for (std::size_t i = 0; i < P.rows.size(); ++i) {
+    const Row& r = P.rows[i];
+    const double lam = z.lam[static_cast<Eigen::Index>(i)], t = z.t[static_cast<Eigen::Index>(i)];
     switch (r.kind) {
-      case Row::lower: sol.lam_lb[r.stage][r.j] = lam[i]; sol.t_lb[r.stage][r.j] = t[i]; break;
-      case Row::upper: sol.lam_ub[r.stage][r.j] = lam[i]; sol.t_ub[r.stage][r.j] = t[i]; break;
-      case Row::slack_l: sol.lam_ls[r.stage][r.j] = lam[i]; sol.t_ls[r.stage][r.j] = t[i]; break;
-      case Row::slack_u: sol.lam_us[r.stage][r.j] = lam[i]; sol.t_us[r.stage][r.j] = t[i]; break;
+      case Row::lower: sol.lam_lb[r.stage][r.j] = lam; sol.t_lb[r.stage][r.j] = t; break;
+      case Row::upper: sol.lam_ub[r.stage][r.j] = lam; sol.t_ub[r.stage][r.j] = t; break;
+      case Row::slack_l: sol.lam_ls[r.stage][r.j] = lam; sol.t_ls[r.stage][r.j] = t; break;
+      case Row::slack_u: sol.lam_us[r.stage][r.j] = lam; sol.t_us[r.stage][r.j] = t; break;
     }
   }
-  res.objective = 0.5 * y.dot(H * y) + g.dot(y) + c0;
+}
+
+}  // namespace
+
+DenseReferenceResult solveDenseReference(const OcpQp& qp, OcpQpSolution& sol, double tol,
+                                         int max_iterations) {
+  const DenseQp P = denseProblem(qp);
+  DensePoint z;
+  const DenseReferenceResult res = pathFollowing(P, tol, max_iterations, z);
+  writeSolution(qp, P, z, sol);
   sol.objective = res.objective;
   return res;
 }
@@ -234,4 +297,4 @@ Eigen::VectorXd condensedUnconstrainedInputs(const OcpQp& qp) {
   return -Hc.ldlt().solve(hc);                                     // ū = −H⁻¹ F x[t]
 }
 
-}  // namespace slung::qp
+}  // namespace slung::qp::test

@@ -1,0 +1,231 @@
+// The predictor-corrector iteration of the IPM core, its step length, and the output.
+#include "ipm_core.hpp"
+#include "ipm_kernels.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace slung::qp::detail {
+
+template <int NX, int NU>
+SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
+                                const OcpQpSettings& set) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  SolveInfo info;
+  if (warm) initWarm(qp, sol, set);
+  else initCold(qp, set);
+
+  SolveStatus status = SolveStatus::max_iterations;
+  bool factorized = false;
+  bool adaptive_tau = true;
+  double overshoot = 0.0;  // step length the last step took beyond τ_min's
+  for (int it = 0;; ++it) {
+    residuals(qp);
+    if (const auto stop = stopStatus(qp, set, it, start)) {
+      status = *stop;
+      break;
+    }
+    if (!factorizeRegularised(qp, set)) {
+      if (overshoot > 0.0) {
+        // The last step went past the fixed fraction to the boundary (τ > τ_min): its W = lam/t
+        // may be what broke the factorisation. Step back to τ_min along the same direction
+        // (still in dx_, du_, ...) and keep τ_min from here on.
+        move(-overshoot);
+        overshoot = 0.0;
+        adaptive_tau = false;
+        continue;
+      }
+      status = SolveStatus::step_failure;
+      break;
+    }
+    factorized = true;
+    const StepLength s = predictorCorrector(qp, set, adaptive_tau);
+    // A collapsed step, or a non-finite one (it would put NaN in the output), ends the solve.
+    if (!(s.alpha >= set.min_step) || !stepFinite()) {
+      status = SolveStatus::step_failure;
+      break;
+    }
+    move(s.alpha);
+    overshoot = s.alpha - s.alpha_min_tau;
+    ++info.iterations;
+  }
+  if (!factorized) {
+    // Converged at the start point: factorise once so K0 belongs to this point.
+    if (!factorize(qp, set.reg)) K_[0].setZero();
+  }
+  info.residuals = {res_stat_, res_eq_, res_ineq_, res_comp_};
+  writeSolution(sol);
+  info.objective = objectiveValue(qp);
+  if (full_) sol.objective = info.objective;
+  info.status = status;
+  info.solve_time = std::chrono::duration<double>(Clock::now() - start).count();
+  return info;
+}
+
+template <int NX, int NU>
+std::optional<SolveStatus> Core<NX, NU>::stopStatus(const OcpQp& qp, const OcpQpSettings& set,
+                                                    int it,
+                                                    std::chrono::steady_clock::time_point start) {
+  // Complementarity is tested on its mean (the barrier parameter mu, as HPIPM's res_mu): one
+  // slowly converging pair would otherwise drive mu, and the Newton system's conditioning,
+  // decades further than the other residuals need.
+  if (res_stat_ <= set.tol_stat && res_eq_ <= set.tol_eq && res_ineq_ <= set.tol_ineq &&
+      mu_avg_ <= set.tol_comp)
+    return SolveStatus::solved;
+  if (it >= set.max_iterations)
+    return infeasibilityCertificate(qp) ? SolveStatus::infeasible : SolveStatus::max_iterations;
+  if (it > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+                    set.time_limit)
+    return SolveStatus::time_limit;
+  if (it > 0 && nrows_ > nsoft_ && infeasibilityCertificate(qp)) return SolveStatus::infeasible;
+  return std::nullopt;
+}
+
+template <int NX, int NU>
+bool Core<NX, NU>::factorizeRegularised(const OcpQp& qp, const OcpQpSettings& set) {
+  // Near convergence W = lam/t spans many decades and round-off can make a reduced input
+  // Hessian lose definiteness: retry once with a stronger regularisation before giving up.
+  return factorize(qp, set.reg) || factorize(qp, std::max(1e-8, 1e3 * set.reg));
+}
+
+template <int NX, int NU>
+typename Core<NX, NU>::StepLength Core<NX, NU>::predictorCorrector(const OcpQp& qp,
+                                                                   const OcpQpSettings& set,
+                                                                   bool adaptive_tau) {
+  // Predictor (affine scaling): r_c = lam∘t.
+  const Eigen::Index nr = nrows_, ns = nsoft_;
+  rcl_.head(nr) = lam_l_.head(nr).cwiseProduct(t_l_.head(nr));
+  rcu_.head(nr) = lam_u_.head(nr).cwiseProduct(t_u_.head(nr));
+  rcsl_.head(ns) = lam_sl_.head(ns).cwiseProduct(s_l_.head(ns));
+  rcsu_.head(ns) = lam_su_.head(ns).cwiseProduct(s_u_.head(ns));
+  step(qp);
+  StepLength len;
+  len.alpha = std::min(1.0, maxStep());
+  len.alpha_min_tau = len.alpha;
+  if (npairs_ == 0) return len;
+  // Corrector: centring target and the second-order correction Δlam_aff∘Δt_aff.
+  const double smu = centringTarget(len.alpha, set);
+  for (int i = 0; i < nrows_; ++i) {
+    rcl_[i] = ml_[i] * (rcl_[i] + dlam_l_[i] * dt_l_[i] - smu);
+    rcu_[i] = mu_[i] * (rcu_[i] + dlam_u_[i] * dt_u_[i] - smu);
+  }
+  for (int i = 0; i < nsoft_; ++i) {
+    rcsl_[i] += dlam_sl_[i] * ds_l_[i] - smu;
+    rcsu_[i] += dlam_su_[i] * ds_u_[i] - smu;
+  }
+  step(qp);
+  // Fraction to the boundary τ = max(τ_min, 1 − mu), as IPOPT's (Wächter & Biegler 2006,
+  // eq. 8): a fixed 0.995 caps every residual's reduction at 200× per iteration once the
+  // full step reaches the boundary of the active rows (t → 0), which it does near the
+  // optimum. Capped below 1 so the blocking slack stays positive.
+  const double amax = maxStep();
+  const double tau = adaptive_tau
+                         ? std::clamp(1.0 - mu_avg_, set.fraction_to_boundary, 1.0 - 1e-10)
+                         : set.fraction_to_boundary;
+  len.alpha = std::min(1.0, tau * amax);
+  len.alpha_min_tau = std::min(1.0, set.fraction_to_boundary * amax);
+  return len;
+}
+
+template <int NX, int NU>
+double Core<NX, NU>::centringTarget(double alpha, const OcpQpSettings& set) const {
+  // Mehrotra's σ = (mu_aff / mu)³, mu_aff the mean complementarity after the affine step.
+  double muaff = 0.0;
+  for (int i = 0; i < nrows_; ++i)
+    muaff += (lam_l_[i] + alpha * dlam_l_[i]) * (t_l_[i] + alpha * dt_l_[i]) +
+             (lam_u_[i] + alpha * dlam_u_[i]) * (t_u_[i] + alpha * dt_u_[i]);
+  for (int i = 0; i < nsoft_; ++i)
+    muaff += (lam_sl_[i] + alpha * dlam_sl_[i]) * (s_l_[i] + alpha * ds_l_[i]) +
+             (lam_su_[i] + alpha * dlam_su_[i]) * (s_u_[i] + alpha * ds_u_[i]);
+  muaff /= npairs_;
+  const double ratio = mu_avg_ > 0 ? std::clamp(muaff / mu_avg_, 0.0, 1.0) : 0.0;
+  // No lower than tol_comp / 10: driving mu further buys nothing, and the W = lam/t of 1e16
+  // and more that it brings amplify round-off into the stationarity residual until it stalls
+  // above tol_stat or the factorisation fails.
+  return std::max(ratio * ratio * ratio * mu_avg_, 0.1 * set.tol_comp);
+}
+
+template <int NX, int NU>
+bool Core<NX, NU>::stepFinite() const {
+  const Eigen::Index nr = nrows_, ns = nsoft_;
+  bool finite = std::isfinite(dlam_l_.head(nr).sum() + dlam_u_.head(nr).sum() +
+                              dt_l_.head(nr).sum() + dt_u_.head(nr).sum() +
+                              ds_l_.head(ns).sum() + ds_u_.head(ns).sum() +
+                              dlam_sl_.head(ns).sum() + dlam_su_.head(ns).sum());
+  for (int k = 0; finite && k < N_; ++k)
+    finite = std::isfinite(du_[k].sum() + dx_[k + 1].sum() + dpi_[k].sum());
+  return finite;
+}
+
+template <int NX, int NU>
+double Core<NX, NU>::maxStep() const {
+  double a = kInf;
+  a = boundaryStep(t_l_, dt_l_, nrows_, a);
+  a = boundaryStep(t_u_, dt_u_, nrows_, a);
+  a = boundaryStep(lam_l_, dlam_l_, nrows_, a);
+  a = boundaryStep(lam_u_, dlam_u_, nrows_, a);
+  a = boundaryStep(s_l_, ds_l_, nsoft_, a);
+  a = boundaryStep(s_u_, ds_u_, nsoft_, a);
+  a = boundaryStep(lam_sl_, dlam_sl_, nsoft_, a);
+  a = boundaryStep(lam_su_, dlam_su_, nsoft_, a);
+  return a;
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::move(double a) {
+  for (int k = 0; k < N_; ++k) {
+    u_[k] += a * du_[k];
+    x_[k + 1] += a * dx_[k + 1];
+    pi_[k] += a * dpi_[k];
+  }
+  const Eigen::Index nr = nrows_, ns = nsoft_;
+  lam_l_.head(nr) += a * dlam_l_.head(nr);
+  lam_u_.head(nr) += a * dlam_u_.head(nr);
+  t_l_.head(nr) += a * dt_l_.head(nr);
+  t_u_.head(nr) += a * dt_u_.head(nr);
+  s_l_.head(ns) += a * ds_l_.head(ns);
+  s_u_.head(ns) += a * ds_u_.head(ns);
+  lam_sl_.head(ns) += a * dlam_sl_.head(ns);
+  lam_su_.head(ns) += a * dlam_su_.head(ns);
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::writeSolution(OcpQpSolution& sol) const {
+  for (int k = 0; k <= N_; ++k)
+    for (int i = 0; i < nx_; ++i) sol.x[k][xs_[i]] = x_[k][i];
+  for (int k = 0; k < N_; ++k) {
+    for (int i = 0; i < nu_; ++i) sol.u[k][us_[i]] = u_[k][i];
+    for (int i = 0; i < nx_; ++i) sol.pi[k][xs_[i]] = pi_[k][i];
+  }
+  for (int k = 0; k <= N_; ++k) {
+    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+      const int j = src_[i];
+      sol.lam_lb[k][j] = lam_l_[i];
+      sol.lam_ub[k][j] = lam_u_[i];
+      sol.t_lb[k][j] = ml_[i] > 0 ? t_l_[i] : kInf;
+      sol.t_ub[k][j] = mu_[i] > 0 ? t_u_[i] : kInf;
+    }
+    for (int i = soff_[k]; i < soff_[k + 1]; ++i) {
+      const int j = ssrc_[i];
+      sol.sl[k][j] = s_l_[i];
+      sol.su[k][j] = s_u_[i];
+      sol.lam_ls[k][j] = lam_sl_[i];
+      sol.lam_us[k][j] = lam_su_[i];
+      sol.t_ls[k][j] = s_l_[i];
+      sol.t_us[k][j] = s_u_[i];
+    }
+  }
+  // This slice's block of K0 (the caller zeroes the coupling blocks of a decomposed problem).
+  for (int j = 0; j < nx_; ++j)
+    for (int i = 0; i < nu_; ++i) sol.K0(us_[i], xs_[j]) = K_[0](i, j);
+}
+
+
+#define SLUNG_INSTANTIATE(NX, NU)                                                          \
+  template SolveInfo Core<NX, NU>::iterate(const OcpQp&, OcpQpSolution&, bool,             \
+                                           const OcpQpSettings&);
+SLUNG_QP_CORE_SIZES(SLUNG_INSTANTIATE)
+#undef SLUNG_INSTANTIATE
+
+}  // namespace slung::qp::detail

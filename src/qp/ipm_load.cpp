@@ -1,0 +1,137 @@
+// Loading the data into an IPM core: the slice gathered into owned buffers, the NaN checks and
+// the bound rows of the slice with their soft-bound weights.
+#include "ipm_core.hpp"
+
+#include <cmath>
+
+namespace slung::qp::detail {
+namespace {
+
+// Column-major blocks, as the user's MatrixXd storage.
+void gather(const Eigen::MatrixXd& M, const std::vector<int>& rows, const std::vector<int>& cols,
+            double* out) {
+  for (std::size_t c = 0; c < cols.size(); ++c)
+    for (std::size_t r = 0; r < rows.size(); ++r) *out++ = M(rows[r], cols[c]);
+}
+
+void gather(const Eigen::VectorXd& v, const std::vector<int>& idx, double* out) {
+  for (std::size_t i = 0; i < idx.size(); ++i) out[i] = v[idx[i]];
+}
+
+bool badIndex(const Eigen::VectorXi& idx, int n) {
+  return idx.size() > 0 && (idx.minCoeff() < 0 || idx.maxCoeff() >= n);
+}
+
+}  // namespace
+
+template <int NX, int NU>
+Load Core<NX, NU>::load(const OcpQp& qp) {
+  if (std::isnan(qp.constant)) return Load::nan;
+  if (!full_) gatherSlice(qp);
+  if (x0v(qp).hasNaN()) return Load::nan;
+  npairs_ = 0;
+  RowCursor c;
+  // Stage by stage, so the first bad stage decides between invalid and nan.
+  for (int k = 0; k <= N_; ++k) {
+    if (stageHasNaN(qp, k)) return Load::nan;
+    if (const Load l = loadStageRows(qp, k, c); l != Load::ok) return l;
+  }
+  off_[N_ + 1] = c.row;
+  soff_[N_ + 1] = c.srow;
+  nrows_ = c.row;
+  nsoft_ = c.srow;
+  return c.infeasible ? Load::infeasible : Load::ok;
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::gatherSlice(const OcpQp& qp) {
+  gather(qp.x0, xs_, gx0_.data());
+  for (int k = 0; k <= N_; ++k) {
+    const auto& s = qp.stage[k];
+    gather(s.Q, xs_, xs_, &gQ_[k * nx_ * nx_]);
+    gather(s.q, xs_, &gq_[k * nx_]);
+    if (k == N_) break;
+    gather(s.A, xs_, xs_, &gA_[k * nx_ * nx_]);
+    gather(s.B, xs_, us_, &gB_[k * nx_ * nu_]);
+    gather(s.S, us_, xs_, &gS_[k * nu_ * nx_]);
+    gather(s.R, us_, us_, &gR_[k * nu_ * nu_]);
+    gather(s.b, xs_, &gb_[k * nx_]);
+    gather(s.r, us_, &gr_[k * nu_]);
+  }
+}
+
+template <int NX, int NU>
+bool Core<NX, NU>::stageHasNaN(const OcpQp& qp, int k) const {
+  if (k < N_ && (A(qp, k).hasNaN() || B(qp, k).hasNaN() || bv(qp, k).hasNaN() ||
+                 S(qp, k).hasNaN() || R(qp, k).hasNaN() || rv(qp, k).hasNaN()))
+    return true;
+  return Q(qp, k).hasNaN() || qv(qp, k).hasNaN();
+}
+
+template <int NX, int NU>
+Load Core<NX, NU>::loadStageRows(const OcpQp& qp, int k, RowCursor& c) {
+  const auto& d = qp.dims;
+  const auto& s = qp.stage[k];
+  const int nu = d.nuAt(k);
+  off_[k] = c.row;
+  soff_[k] = c.srow;
+  c.pos = c.spos = 0;
+  const bool ok = addRows(s.bu.idx, s.bu.lower, s.bu.upper, d.nbu[k], nu, true, nullptr, c) &&
+                  addRows(s.bx.idx, s.bx.lower, s.bx.upper, d.nbx[k], dims_.nx, false, nullptr, c) &&
+                  addRows(s.su.idx, s.su.lower, s.su.upper, d.nsu[k], nu, true, &s.su, c) &&
+                  addRows(s.sx.idx, s.sx.lower, s.sx.upper, d.nsx[k], dims_.nx, false, &s.sx, c);
+  if (ok) return Load::ok;
+  // A false return is a bad index (invalid) or NaN; tell them apart.
+  if (badIndex(s.bu.idx, nu) || badIndex(s.su.idx, nu) || badIndex(s.bx.idx, dims_.nx) ||
+      badIndex(s.sx.idx, dims_.nx))
+    return Load::invalid;
+  return Load::nan;
+}
+
+template <int NX, int NU>
+bool Core<NX, NU>::addRows(const Eigen::VectorXi& idx, const Eigen::VectorXd& lo,
+                           const Eigen::VectorXd& up, int count, int n, bool isU,
+                           const SoftBox* soft, RowCursor& c) {
+  const std::vector<int>& loc = isU ? uloc_ : xloc_;
+  for (int j = 0; j < count; ++j, ++c.pos) {
+    if (idx[j] < 0 || idx[j] >= n) return false;
+    const int comp = loc[idx[j]];
+    if (comp < 0) {  // another slice's row
+      if (soft) ++c.spos;
+      continue;
+    }
+    const int row = c.row;
+    comp_[row] = comp;
+    is_u_[row] = isU ? 1 : 0;
+    src_[row] = c.pos;
+    lb_[row] = lo[j];
+    ub_[row] = up[j];
+    ml_[row] = std::isfinite(lo[j]) ? 1.0 : 0.0;
+    mu_[row] = std::isfinite(up[j]) ? 1.0 : 0.0;
+    npairs_ += static_cast<int>(ml_[row] + mu_[row]);
+    if (soft) {
+      const int srow = c.srow;
+      sidx_[row] = srow;
+      ssrc_[srow] = c.spos++;
+      Zl_[srow] = soft->Zl[j];
+      Zu_[srow] = soft->Zu[j];
+      zl_[srow] = soft->zl[j];
+      zu_[srow] = soft->zu[j];
+      if (!std::isfinite(Zl_[srow] + Zu_[srow] + zl_[srow] + zu_[srow])) return false;
+      npairs_ += 2;
+      ++c.srow;
+    } else {
+      sidx_[row] = -1;
+      if (lo[j] > up[j]) c.infeasible = true;  // an empty box: no point can satisfy it
+    }
+    if (std::isnan(lo[j]) || std::isnan(up[j])) return false;
+    ++c.row;
+  }
+  return true;
+}
+
+#define SLUNG_INSTANTIATE(NX, NU) template Load Core<NX, NU>::load(const OcpQp&);
+SLUNG_QP_CORE_SIZES(SLUNG_INSTANTIATE)
+#undef SLUNG_INSTANTIATE
+
+}  // namespace slung::qp::detail
