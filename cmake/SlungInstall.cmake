@@ -1,5 +1,6 @@
 # Install rules and the exported CMake package: find_package(slung) gives slung::core (Eigen
-# only), slung::io (YAML loading) and slung::mavlink (the MAVLink v2 codec, standard library only).
+# only), slung::io (YAML and QP problem-file loading) and slung::mavlink (the MAVLink v2 codec,
+# standard library only).
 include(CMakePackageConfigHelpers)
 
 set(SLUNG_EXPORTED ${SLUNG_CORE_TARGETS} slung_core slung_io slung_mavlink)
@@ -26,6 +27,7 @@ install(DIRECTORY plans/ DESTINATION ${CMAKE_INSTALL_DATADIR}/slung/plans)
 install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/slung/scripts
   FILES_MATCHING PATTERN "*.py" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ
   GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+install(DIRECTORY data/qp/ DESTINATION ${CMAKE_INSTALL_DATADIR}/slung/qp)
 if(TARGET slung)
   install(TARGETS slung RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

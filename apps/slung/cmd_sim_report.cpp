@@ -110,7 +110,7 @@ json lastJsonLine(const fs::path& log) {
 // installed share/slung.
 fs::path findRoot() {
   std::vector<fs::path> candidates;
-  if (const std::string exe = slung::app::selfExecutable(); !exe.empty()) {
+  if (const std::string exe = slung::app::executablePath(); !exe.empty()) {
     const fs::path bin = fs::path(exe).parent_path();
     candidates.push_back(bin / "../..");
     candidates.push_back(bin / "../share/slung");
@@ -414,7 +414,7 @@ int runReport(const ReportOptions& opt) {
   const fs::path out = opt.out.empty() ? root / "docs" : fs::path(opt.out);
   const fs::path work = opt.work;
   const fs::path figures = out / "figures";
-  const std::string self = slung::app::selfExecutable();
+  const std::string self = slung::app::executablePath();
   if (self.empty()) throw std::runtime_error("slung report: cannot find its own executable (/proc/self/exe)");
   for (const auto& d : {out, figures, work / "scenarios", work / "compare", work / "plans", work / "bench"})
     fs::create_directories(d);

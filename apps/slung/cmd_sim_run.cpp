@@ -65,18 +65,11 @@ int serve(const slung::sim::Scenario& s, const std::string& url, const std::stri
   return r.physics_warnings > 0 ? 2 : 0;
 }
 
-// Path of this executable (to find scenarios/ and scripts/ of an installed or built tree).
-std::string selfExe() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : p.string();
-}
-
 int runSim(const SimOptions& opt) {
   namespace fs = std::filesystem;
   std::string path = opt.scenario;
   if (path.empty()) {
-    path = slung::sim::findDefaultScenario(selfExe());
+    path = slung::sim::findDefaultScenario(slung::app::executablePath());
     if (path.empty()) throw std::runtime_error("no scenario given and scenarios/mpc_figure8.yaml was not found");
   }
   const slung::sim::ScenarioFile file = slung::sim::loadScenario(path);
@@ -104,7 +97,7 @@ int runSim(const SimOptions& opt) {
   slung::sim::writeRunFiles(out, result);
   if (opt.plots) {
     const std::string why = slung::sim::makePlots(out, s.name + " (" + result.controller + ")",
-                                                  selfExe());
+                                                  slung::app::executablePath());
     if (!why.empty()) std::cerr << "slung sim: warning: no plots: " << why << "\n";
   }
   slung::sim::printMetricsTable(std::cout, result.metrics, "metrics (" + s.name + ", " + result.controller + "):");

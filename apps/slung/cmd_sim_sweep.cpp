@@ -38,12 +38,6 @@ std::atomic<int> g_interrupts{0};
 static_assert(std::atomic<int>::is_always_lock_free);
 extern "C" void onInterrupt(int) { g_interrupts.fetch_add(1); }
 
-std::string selfExe() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : p.string();
-}
-
 void listCases(const slung::sweep::SweepPlan& plan) {
   for (const auto& c : plan.cases) {
     std::cout << "  " << slung::sweep::caseName(plan.sweep, c.id) << "  " << plan.sweep.groups[c.group].name;
@@ -102,7 +96,7 @@ int runSweepCommand(const SweepOptions& opt) {
   writeSweepFiles(out, plan, records, summary, command);
   std::string plot_note;
   if (opt.plots && summary.finished > 0) {
-    const std::string why = makeSweepPlots(out, selfExe());
+    const std::string why = makeSweepPlots(out, slung::app::executablePath());
     if (!why.empty()) std::cerr << "slung sweep: warning: no plots: " << why << "\n";
     else plot_note = ", plots";
   }

@@ -1,5 +1,7 @@
 #include "scripts.hpp"
 
+#include "command.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -15,15 +17,9 @@ std::string shellQuote(const std::string& s) {
 }
 }  // namespace
 
-std::string selfExecutable() {
-  std::error_code ec;
-  const auto p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : p.string();
-}
-
 std::string findScript(const std::string& name) {
   std::vector<fs::path> candidates;
-  if (const std::string exe = selfExecutable(); !exe.empty()) {
+  if (const std::string exe = executablePath(); !exe.empty()) {
     const fs::path bin = fs::path(exe).parent_path();
     candidates.push_back(bin / "../../scripts" / name);
     candidates.push_back(bin / "../share/slung/scripts" / name);

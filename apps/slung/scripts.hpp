@@ -6,9 +6,6 @@
 
 namespace slung::app {
 
-/// Path of the running executable ("" if /proc/self/exe cannot be read).
-std::string selfExecutable();
-
 /// scripts/NAME of this build or installation: `<bin>/../../scripts` (build tree),
 /// `<bin>/../share/slung/scripts` (installed), then the source tree; "" if none exists.
 std::string findScript(const std::string& name);
