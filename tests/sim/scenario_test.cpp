@@ -157,6 +157,8 @@ TEST(Scenario, AtRestInTheMeanWind) {
   EXPECT_THAT(errorOf("vehicle: ../config/f450.yaml\nreference: {type: figure8}\n"
                       "initial: {at_rest: true, payload_angles: [0, 0]}\n"),
               HasSubstr("at_rest: cannot be true with initial.payload_angles"));
+}
+
 TEST(Scenario, RotorsSaturateAtTheVehiclesThrustCapacity) {
   const auto capacity = [](const Scenario& s) {
     return static_cast<double>(s.plant.rotors().size()) * s.plant.rotorMaxThrust();

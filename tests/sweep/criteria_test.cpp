@@ -227,10 +227,12 @@ TEST(Feasibility, TimedMovesFiguresAndThrust) {
   // Without the speed ramp the figure starts at full speed: an infinite acceleration.
   const sim::Scenario abrupt = scenarioFrom("duration: 70\nreference: {type: figure8, centre: [0, 0, 5], period: 30}\n");
   EXPECT_THAT(feasibility(abrupt, limits(abrupt)).why, HasSubstr("accelerates"));
-  // 1.8 kg hovers on 38 N but cannot hold 0.3 rad of tilt; 2 kg cannot hover.
+  // 1.8 kg hovers on 38 N but cannot hold 0.3 rad of tilt. A told 2 kg is refused by the loader
+  // (the vehicle's thrust capacity); a true 2.08 kg behind a told 1.6 kg cannot hover.
   const sim::Scenario heavy = scenarioFrom(std::string(kStep) + "payload_mass: 1.8\n");
   EXPECT_THAT(feasibility(heavy, limits(heavy)).why, HasSubstr("holding tilt_max"));
-  const sim::Scenario heavier = scenarioFrom(std::string(kHover) + "payload_mass: 2.0\n");
+  const sim::Scenario heavier =
+      scenarioFrom(std::string(kHover) + "payload_mass: 1.6\nplant: {payload_mass_scale: 1.3}\n");
   EXPECT_THAT(feasibility(heavier, limits(heavier)).why, HasSubstr("hover needs"));
   const sim::Scenario light = scenarioFrom(std::string(kHover) + "payload_mass: 1.8\n");
   EXPECT_TRUE(feasibility(light, limits(light)).reference);  // hovering needs no tilt
