@@ -21,6 +21,7 @@ namespace iu = model::iu;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMoveEps = 1e-6;  // [m] a segment shorter than this is a hold
+constexpr double kPathDiff = 0.05;  // [s] central-difference step for the path's v and a
 
 double wrapAngle(double a) {
   a = std::remainder(a, 2.0 * std::numbers::pi);
@@ -140,6 +141,7 @@ TrajectoryGenerator::TrajectoryGenerator(const model::VehicleParams& vehicle,
   traj_.reserve(n + 1);
   waypoints_.reserve(static_cast<std::size_t>(s_.max_waypoints));
   arrival_.reserve(static_cast<std::size_t>(s_.max_waypoints));
+  legs_.reserve(static_cast<std::size_t>(s_.max_waypoints));
 }
 
 double TrajectoryGenerator::thrustMax() const noexcept {
@@ -218,6 +220,7 @@ bool TrajectoryGenerator::setWaypoints(std::span<const Waypoint> waypoints, doub
   }
   waypoints_.assign(waypoints.begin(), waypoints.end());
   arrival_.resize(waypoints_.size());
+  legs_.resize(waypoints_.size());
   for (std::size_t i = 0; i < waypoints_.size(); ++i) arrival_[i] = waypoints_[i].t;
   anchored_ = false;  // the next plan anchors the pre-waypoint target and re-times
   have_prev_ = false;
@@ -242,29 +245,143 @@ bool TrajectoryGenerator::setSettings(const TrajectoryGeneratorSettings& setting
 }
 
 void TrajectoryGenerator::retime(double t_start) noexcept {
-  const double a_h = s_.retime_accel * vehicle_.gravity * std::tan(s_.tilt_max);
-  const double a_z = s_.retime_accel * (thrustMax() - vehicle_.hoverThrust()) / vehicle_.totalMass();
-  const double settle = s_.retime_settle * model::pendulumPeriod(vehicle_);
+  const double a_full = vehicle_.gravity * std::tan(s_.tilt_max);
+  const double az_full = std::max(thrustMax() - vehicle_.hoverThrust(), 1e-3) / vehicle_.totalMass();
+  const double t_l = model::pendulumPeriod(vehicle_);
+  const std::size_t n = waypoints_.size();
   Eigen::Vector3d prev = anchor_;
-  double t_prev = t_start;
-  bool from_rest = true;  // the first segment starts where the UAV is (assumed at rest)
-  for (std::size_t i = 0; i < waypoints_.size(); ++i) {
-    const Eigen::Vector3d d = waypoints_[i].position - prev;
-    const double dh = d.head<2>().norm(), dz = std::abs(d.z());
-    double t_min = 0.0;
-    if (dh + dz > kMoveEps) {
-      if (from_rest) {
-        t_min = std::max(restToRestTime(dh, s_.speed_max, a_h), restToRestTime(dz, s_.vz_nominal, a_z)) +
-                settle;
+  double t_prev = t_start, yaw_prev = anchor_yaw_;
+  for (std::size_t i = 0; i < n; ++i) {
+    PathLeg& g = legs_[i];
+    g.p0 = prev;
+    g.p1 = waypoints_[i].position;
+    g.t0 = t_prev;
+    g.yaw0 = yaw_prev;
+    g.yaw_change = wrapAngle(waypoints_[i].yaw - yaw_prev);
+    g.d = (g.p1 - g.p0).norm();
+    g.smooth = false;
+    prev = g.p1;
+    yaw_prev = waypoints_[i].yaw;
+    t_prev = 0.0;  // set below
+  }
+  // Rest at both ends (the first leg and one after a hold start from rest; the last leg and
+  // one before a hold end at rest): a smoothed rest-to-rest profile. Else the leg passes
+  // through at constant speed.
+  for (std::size_t i = 0; i < n; ++i) {
+    PathLeg& g = legs_[i];
+    const bool moves = g.d > kMoveEps;
+    const bool rest_before = i == 0 || legs_[i - 1].d <= kMoveEps;
+    const bool rest_after = i + 1 == n || legs_[i + 1].d <= kMoveEps;
+    g.t0 = i == 0 ? t_start : arrival_[i - 1];
+    const double asked = waypoints_[i].t - g.t0;
+    const double t_yaw = std::abs(g.yaw_change) / s_.yaw_rate_max;
+    double duration = std::max(asked, t_yaw);
+    if (moves) {
+      // Limits along the leg's direction: horizontal speed and acceleration, vertical ones.
+      const Eigen::Vector3d e = (g.p1 - g.p0) / g.d;
+      const double eh = e.head<2>().norm(), ez = std::abs(e.z());
+      g.v_lim = std::min(eh > 1e-9 ? s_.speed_max / eh : kInf, ez > 1e-9 ? s_.vz_nominal / ez : kInf);
+      const double a_lim = std::min(eh > 1e-9 ? a_full / eh : kInf, ez > 1e-9 ? az_full / ez : kInf);
+      g.smooth = rest_before && rest_after;
+      if (g.smooth) {
+        // On time when the limits allow it (T_b shrinks to fit), else the nominal transfer:
+        // retime_accel of the limit and a box of retime_settle pendulum periods.
+        const double t_min = restToRestTime(g.d, g.v_lim, a_lim);
+        const double t_nom = restToRestTime(g.d, g.v_lim, s_.retime_accel * a_lim) + s_.retime_settle * t_l;
+        if (!(asked + 1e-9 >= t_min)) duration = std::max(t_nom, t_yaw);
+        g.t_box = std::clamp(duration - t_min, 0.0, t_l);
+        fitTrapezoid(g, duration - g.t_box);
       } else {
-        t_min = std::max(dh / s_.speed_max, dz / s_.vz_nominal);
+        const double t_min = std::max(g.d / g.v_lim, rest_before ? restToRestTime(g.d, g.v_lim, a_lim) : 0.0);
+        duration = std::max(duration, t_min);
       }
     }
-    arrival_[i] = std::max(waypoints_[i].t, t_prev + t_min);
-    from_rest = dh + dz <= kMoveEps;  // after a hold the next move starts from rest
-    prev = waypoints_[i].position;
-    t_prev = arrival_[i];
+    arrival_[i] = g.t0 + std::max(duration, 0.0);
+    g.t1 = arrival_[i];
   }
+}
+
+void TrajectoryGenerator::fitTrapezoid(PathLeg& g, double T) noexcept {
+  // The lowest acceleration that covers d in T with |v| <= v_lim: a triangle when its peak
+  // speed 2d/T is within the limit, else cruise at v_lim.
+  T = std::max(T, 1e-6);
+  if (2.0 * g.d / T <= g.v_lim) {
+    g.tau = 0.5 * T;
+    g.acc = 4.0 * g.d / (T * T);
+  } else {
+    g.tau = std::max(T - g.d / g.v_lim, 1e-6);
+    g.acc = g.v_lim / g.tau;
+  }
+  g.t_trap = T;
+}
+
+namespace {
+// Trapezoidal speed profile from 0 to d (acceleration a for tau, cruise, deceleration for tau,
+// total T) at time s: distance p and its time integral P.
+void trapezoid(double a, double tau, double T, double d, double s, double& p, double& P) noexcept {
+  const double V = a * tau;
+  const double p_tau = 0.5 * a * tau * tau, P_tau = a * tau * tau * tau / 6.0;
+  const double t2 = T - tau;
+  const double p_t2 = p_tau + V * (t2 - tau), P_t2 = P_tau + p_tau * (t2 - tau) + 0.5 * V * (t2 - tau) * (t2 - tau);
+  const double P_T = P_t2 + d * tau - a * tau * tau * tau / 6.0;
+  if (s <= 0.0) {
+    p = P = 0.0;
+  } else if (s <= tau) {
+    p = 0.5 * a * s * s;
+    P = a * s * s * s / 6.0;
+  } else if (s <= t2) {
+    p = p_tau + V * (s - tau);
+    P = P_tau + p_tau * (s - tau) + 0.5 * V * (s - tau) * (s - tau);
+  } else if (s <= T) {
+    const double r = T - s;
+    p = d - 0.5 * a * r * r;
+    P = P_t2 + d * (s - t2) - a / 6.0 * (tau * tau * tau - r * r * r);
+  } else {
+    p = d;
+    P = P_T + d * (s - T);
+  }
+  (void)p_t2;
+}
+}  // namespace
+
+double TrajectoryGenerator::legProgress(const PathLeg& g, double t) const noexcept {
+  // Distance along the leg at t [m]: the trapezoid averaged over a box of t_box (a moving
+  // average: it keeps the distance and the timing, bounds the acceleration's rate, and for
+  // t_box = T_l leaves no swing at the end, the box filter's zero at the pendulum frequency).
+  const double s = t - g.t0;
+  if (s <= 0.0) return 0.0;
+  if (s >= g.t1 - g.t0) return g.d;
+  if (!g.smooth) return g.d * s / (g.t1 - g.t0);
+  double p1, P1;
+  trapezoid(g.acc, g.tau, g.t_trap, g.d, s, p1, P1);
+  if (g.t_box <= 1e-9) return p1;
+  double p0, P0;
+  trapezoid(g.acc, g.tau, g.t_trap, g.d, s - g.t_box, p0, P0);
+  return std::clamp((P1 - P0) / g.t_box, 0.0, g.d);
+}
+
+Eigen::Vector3d TrajectoryGenerator::pathPosition(double t) const noexcept {
+  // The timed path: the anchor before the first leg, then leg by leg, the last waypoint after.
+  if (waypoints_.empty()) return anchor_;
+  const std::size_t n = waypoints_.size();
+  if (t <= legs_[0].t0) return anchor_;
+  const auto it = std::lower_bound(arrival_.begin(), arrival_.begin() + static_cast<long>(n), t);
+  if (it == arrival_.begin() + static_cast<long>(n)) return waypoints_.back().position;
+  const PathLeg& g = legs_[static_cast<std::size_t>(it - arrival_.begin())];
+  if (g.d <= kMoveEps) return g.p1;
+  return g.p0 + (g.p1 - g.p0) * (legProgress(g, t) / g.d);
+}
+
+double TrajectoryGenerator::pathYaw(double t) const noexcept {
+  if (waypoints_.empty()) return anchor_yaw_;
+  const std::size_t n = waypoints_.size();
+  if (t <= legs_[0].t0) return anchor_yaw_;
+  const auto it = std::lower_bound(arrival_.begin(), arrival_.begin() + static_cast<long>(n), t);
+  if (it == arrival_.begin() + static_cast<long>(n)) return waypoints_.back().yaw;
+  const PathLeg& g = legs_[static_cast<std::size_t>(it - arrival_.begin())];
+  const double span = g.t1 - g.t0;
+  const double f = span > 1e-9 ? std::clamp((t - g.t0) / span, 0.0, 1.0) : 1.0;
+  return g.yaw0 + f * g.yaw_change;
 }
 
 int TrajectoryGenerator::waypointIndexAt(double t) const noexcept {
@@ -304,21 +421,22 @@ void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d
   const int n = s_.horizon;
   if (dt != current_dt_) discretiseModel(dt);
   const model::Input u_h = model::hoverInput(vehicle_);
-  // Stage costs: ½(x − x̄_k)ᵀQ(x − x̄_k) + ½(u − u_h)ᵀR(u − u_h); x̄_k = (target position, 0…).
-  // The position the cost tracks is the step target seen through a rate limit (speed_max per
-  // axis) starting at x0: a far target (30 m) then pulls no harder than the speed limit allows,
-  // so the multipliers of the soft limits stay small enough for the exact penalty.
-  int wi = waypointIndexAt(t);
-  Eigen::Vector3d p = p0;
-  const double max_move = s_.speed_max * dt;
+  // Stage costs: ½(x − x̄_k)ᵀQ(x − x̄_k) + ½(u − u_h)ᵀR(u − u_h). x̄_k is the timed path at t_k
+  // (position, velocity) with the cable and the tilt at the angle a steady acceleration holds
+  // them (θ_l = θ = a_x/g, φ_l = φ = −a_y/g): a state the hover model can follow, so the plan
+  // tracks the path at every knot instead of trading position against swing.
+  (void)p0;
+  const double h = kPathDiff, g = vehicle_.gravity;
   for (int k = 0; k <= n; ++k) {
     auto& st = qp_.stage[static_cast<std::size_t>(k)];
     const double tk = t + k * dt;
-    while (wi + 1 < static_cast<int>(waypoints_.size()) &&
-           waypoints_[static_cast<std::size_t>(wi + 1)].t <= tk)
-      ++wi;
-    const Eigen::Vector3d goal = wi < 0 ? anchor_ : waypoints_[static_cast<std::size_t>(wi)].position;
-    if (k > 0) p += (goal - p).cwiseMax(-max_move).cwiseMin(max_move);
+    const Eigen::Vector3d pm = pathPosition(tk - h), pc = pathPosition(tk), pp = pathPosition(tk + h);
+    const Eigen::Vector3d v = (pp - pm) / (2.0 * h), acc = (pp - 2.0 * pc + pm) / (h * h);
+    model::State xr = model::State::Zero();
+    xr.head<3>() = pc;
+    xr.segment<3>(ix::VX) = v;
+    xr(ix::THETA_L) = xr(ix::THETA) = acc.x() / g;
+    xr(ix::PHI_L) = xr(ix::PHI) = -acc.y() / g;
     st.Q.setZero();
     if (k < n) {
       st.Q.diagonal() = s_.q_diag;
@@ -328,8 +446,7 @@ void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d
       st.Q.diagonal().segment<5>(ix::VX).array() += s_.terminal_rate_weight;
       st.Q.diagonal().segment<2>(ix::THETA).array() += s_.terminal_rate_weight;
     }
-    st.q.setZero();
-    st.q.head<3>() = -(st.Q.diagonal().head<3>().asDiagonal() * p);
+    st.q.noalias() = -(st.Q.diagonal().asDiagonal() * xr);
   }
   // Arrival costs ½·w_a·|p(x_k) − p_i|² at the knot nearest each (re-timed) arrival time.
   if (s_.arrival_weight > 0.0) {
@@ -350,18 +467,13 @@ void TrajectoryGenerator::writeTrajectory(double t, double dt, double yaw0) noex
   traj_.dt = dt;
   traj_.count = n + 1;
   double yaw = yaw0;
-  int wi = waypointIndexAt(t);
   const double max_step = s_.yaw_rate_max * dt;
   for (int k = 0; k <= n; ++k) {
     const auto i = static_cast<std::size_t>(k);
     traj_.x[i] = sol_.x[i];
     traj_.u[i] = sol_.u[std::min(i, static_cast<std::size_t>(n - 1))];
     if (k > 0) {
-      const double tk = t + k * dt;
-      while (wi + 1 < static_cast<int>(waypoints_.size()) &&
-             waypoints_[static_cast<std::size_t>(wi + 1)].t <= tk)
-        ++wi;
-      const double goal = wi < 0 ? anchor_yaw_ : waypoints_[static_cast<std::size_t>(wi)].yaw;
+      const double goal = pathYaw(t + k * dt);
       yaw += std::clamp(wrapAngle(goal - yaw), -max_step, max_step);
     }
     traj_.yaw[i] = yaw;

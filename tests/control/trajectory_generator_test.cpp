@@ -91,13 +91,18 @@ TEST(TrajectoryGenerator, PreviewLowersPeakSwingAndTilt) {
   const Peaks a = peaks(now.trajectory()), b = peaks(ahead.trajectory());
   EXPECT_LT(b.swing, 0.6 * a.swing) << "preview " << b.swing << " vs none " << a.swing;
   EXPECT_LT(b.tilt, a.tilt);
-  // With preview the plan is near the target around the announced time: within 0.6 m at 7.5 s
-  // (the quadratic tracking cost trades arrival against tilt) and within 0.1 m 1 s later.
-  EXPECT_LT((positionAt(ahead.trajectory(), 7.5) - Eigen::Vector3d(2, 0, 2)).norm(), 0.6);
-  EXPECT_LT((positionAt(ahead.trajectory(), 8.5) - Eigen::Vector3d(2, 0, 2)).norm(), 0.1);
-  // ...and it started moving before the step (anticipation), not before 3 s.
-  EXPECT_GT(positionAt(ahead.trajectory(), 6.5).x(), 0.1);
-  EXPECT_LT(std::abs(positionAt(ahead.trajectory(), 3.0).x()), 0.15);
+  // A waypoint is where the UAV should be at its time: with preview the plan is there at
+  // 7.5 s (within the 0.1 m settling tolerance), having moved all along the 7.5 s it was given.
+  EXPECT_LT((positionAt(ahead.trajectory(), 7.5) - Eigen::Vector3d(2, 0, 2)).norm(), 0.1);
+  EXPECT_LT((positionAt(ahead.trajectory(), 8.5) - Eigen::Vector3d(2, 0, 2)).norm(), 0.05);
+  EXPECT_GT(positionAt(ahead.trajectory(), 3.75).x(), 0.5);
+  EXPECT_LT(positionAt(ahead.trajectory(), 3.75).x(), 1.5);
+  // Monotone: no backing off before the move, no overshoot beyond 2 cm at the end.
+  const auto& tr = ahead.trajectory();
+  for (int k = 1; k < tr.count; ++k) {
+    EXPECT_GE(tr.x[k](ix::X), tr.x[k - 1](ix::X) - 0.005) << "t = " << tr.t0 + k * tr.dt;
+    EXPECT_LT(tr.x[k](ix::X), 2.02) << "t = " << tr.t0 + k * tr.dt;
+  }
 }
 
 TEST(TrajectoryGenerator, ThirtyMetreStepRespectsSoftLimitsAndIsSwayFree) {

@@ -188,6 +188,19 @@ class TrajectoryGenerator {
   const model::VehicleParams& vehicle() const { return vehicle_; }
 
  private:
+  /// One leg of the timed path, from the previous waypoint (or the anchor) at t0 to waypoint i
+  /// at its arrival t1: a smoothed rest-to-rest profile, or constant speed through.
+  struct PathLeg {
+    Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), p1 = Eigen::Vector3d::Zero();
+    double t0 = 0.0, t1 = 0.0, d = 0.0;   // [s], [s], [m]
+    double yaw0 = 0.0, yaw_change = 0.0;  // [rad]
+    bool smooth = false;                  // rest-to-rest: trapezoid averaged over t_box
+    double v_lim = 0.0, acc = 0.0, tau = 0.0, t_trap = 0.0, t_box = 0.0;
+  };
+  void fitTrapezoid(PathLeg& g, double T) noexcept;
+  double legProgress(const PathLeg& g, double t) const noexcept;
+  Eigen::Vector3d pathPosition(double t) const noexcept;
+  double pathYaw(double t) const noexcept;
   void applyLimits();
   /// Hard thrust limit [N]: thrust_max_ratio·M_t·g, at most the rotors' capacity maxThrust().
   double thrustMax() const noexcept;
@@ -210,6 +223,7 @@ class TrajectoryGenerator {
   ReferenceTrajectory traj_;
   std::vector<Waypoint> waypoints_;
   std::vector<double> arrival_;
+  std::vector<PathLeg> legs_;
   Eigen::Vector3d anchor_ = Eigen::Vector3d::Zero();
   double anchor_yaw_ = 0.0;
   bool anchored_ = false;
