@@ -24,7 +24,7 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e) {
 
 estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
                                                     const estimation::EstimatorSettings& base) {
-  e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "specific_force_start_delay", "specific_force_max_tilt", "position_latency", "estimate_force",
+  e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "specific_force_std_z", "specific_force_start_delay", "specific_force_max_tilt", "position_latency", "estimate_force",
                "force_std", "estimate_attitude_bias", "attitude_bias_std", "initial_std", "max_gap",
                "dt_reuse_tolerance", "discretization", "detect_kicks", "kick_threshold", "kick_window",
                "kick_confirm", "kick_holdoff", "kick_max_jump", "kick_max_tilt", "kick_max_speed", "hover_speed",
@@ -34,6 +34,7 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
   readVector(e, "position_std", s.position_std);
   readVector(e, "attitude_std", s.attitude_std);
   readVector(e, "specific_force_std", s.specific_force_std);
+  e.read("specific_force_std_z", s.specific_force_std_z);
   e.read("specific_force_start_delay", s.specific_force_start_delay);
   e.read("specific_force_max_tilt", s.specific_force_max_tilt);
   e.read("position_latency", s.position_latency);

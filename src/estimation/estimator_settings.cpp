@@ -33,6 +33,7 @@ std::vector<SettingsError> validate(const EstimatorSettings& s) {
   checkEach(e, "position_std", s.position_std, true, "m");
   checkEach(e, "attitude_std", s.attitude_std, true, "rad");
   checkEach(e, "specific_force_std", s.specific_force_std, true, "m/s^2");
+  check(e, "specific_force_std_z", s.specific_force_std_z, s.specific_force_std_z > 0, "> 0", "m/s^2");
   check(e, "specific_force_start_delay", s.specific_force_start_delay, s.specific_force_start_delay >= 0, ">= 0", "s");
   check(e, "specific_force_max_tilt", s.specific_force_max_tilt, s.specific_force_max_tilt > 0, "> 0", "rad");
   check(e, "position_latency", s.position_latency,

@@ -94,11 +94,15 @@ SwingEstimator::SwingEstimator(const model::VehicleParams& params, const Estimat
   // Accelerometer: the UAV's horizontal acceleration rows of the augmented model (the specific
   // force is a − g_W, whose horizontal part is a's). The attitude noise enters through the
   // rotation into W as g·δθ.
-  Hf_ = aug.A.middleRows<2>(ix::VX);
-  Df_ = aug.B.middleRows<2>(ix::VX);
-  cf_ = aug.c.segment<2>(ix::VX);
-  r_specific_force_ = settings.specific_force_std.cwiseAbs2() +
-                      (params.gravity * settings.attitude_std).cwiseAbs2();
+  // Vertically the same: a_z = (F − M_t·g + f_z − d·ż)/M_t of the lumped hover model (the cable
+  // is taut, the payload moves with the UAV), so the reading gives the thrust actually delivered
+  // — a saturated mixer, a thrust curve, a mass error — through f_z, within a few samples.
+  Hf_ = aug.A.middleRows<3>(ix::VX);
+  Df_ = aug.B.middleRows<3>(ix::VX);
+  cf_ = aug.c.segment<3>(ix::VX);
+  r_specific_force_.head<2>() = settings.specific_force_std.cwiseAbs2() +
+                                (params.gravity * settings.attitude_std).cwiseAbs2();
+  r_specific_force_(2) = settings.specific_force_std_z * settings.specific_force_std_z;
   r_position_ = settings.position_std.cwiseAbs2();
   r_position_hover_ = r_position_;
   r_position_hover_.head<2>() *= settings.hover_position_scale * settings.hover_position_scale;
@@ -384,24 +388,29 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   specific_force_seen_ = true;
   t_specific_force_ = t;
   if (!ready()) return count(s);
-  if (t - t_ready_ < settings_.specific_force_start_delay ||
-      std::max(std::abs(z_(ix::THETA)), std::abs(z_(ix::PHI))) > settings_.specific_force_max_tilt)
-    return count(s);
+  const double tilt = std::max(std::abs(z_(ix::THETA)), std::abs(z_(ix::PHI)));
+  if (tilt > settings_.specific_force_max_tilt) return count(s);
   // R = Rz(ψ)·Ry(θ)·Rx(φ) (controller.hpp): body → W.
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                              Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
                              Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
                                 .toRotationMatrix();
-  // Horizontal axes only: the swing shows there; vertically the reading is mostly thrust/mass
-  // error and motor lag (a 50 % mass error fused on z cost 0.45 m of altitude, measured).
-  const Eigen::Vector2d y = (R * f_body).head<2>();
-  Eigen::Vector2d predicted = Hf_ * z_ + Df_ * u_ + cf_;
+  // The acceleration in W: specific force plus gravity (0, 0, −g).
+  Eigen::Vector3d y = R * f_body;
+  y.z() -= params_.gravity;
+  Eigen::Vector3d predicted = Hf_ * z_ + Df_ * u_ + cf_;
   // The hover model tilts the hover thrust; the thrust actually held tilts by the same angle.
   const double thrust_ratio = u_(iu::F) / params_.hoverThrust() - 1.0;
   predicted(0) += thrust_ratio * Hf_(0, ix::THETA) * z_(ix::THETA);
   predicted(1) += thrust_ratio * Hf_(1, ix::PHI) * z_(ix::PHI);
-  const Eigen::Vector2d innovation = y - predicted;
-  if (!fuse<2>(innovation, Hf_, r_specific_force_) || !covarianceHealthy()) {
+  const Eigen::Vector3d innovation = y - predicted;
+  // Horizontally only from specific_force_start_delay after ready: at the start the covariance
+  // is large and a sample taken in a hard manoeuvre would throw the swing estimate far
+  // (measured: 0.7 rad). Vertically from the start: the vertical channel has no swing in it.
+  const bool horizontal = t - t_ready_ >= settings_.specific_force_start_delay;
+  const bool fused = horizontal ? fuse<3>(innovation, Hf_, r_specific_force_)
+                                : fuse<1>(innovation.tail<1>(), Hf_.bottomRows<1>(), r_specific_force_.tail<1>());
+  if (!fused || !covarianceHealthy()) {
     return count(resetCovariance());
   }
   t_specific_force_fused_ = t;

@@ -35,8 +35,11 @@ struct EstimatorSettings {
   /// Accelerometer (specific force) noise per horizontal axis of W (x, y) [m/s²], > 0, when
   /// one is fused (updateSpecificForce): sensor noise and vibration after the flight
   /// controller's filtering. The attitude noise's share, g·attitude_std through the rotation
-  /// into W, is added. (The vertical axis is not fused: it reads mostly mass/thrust error.)
+  /// into W, is added.
   Eigen::Vector2d specific_force_std = Eigen::Vector2d::Constant(0.2);
+  /// ... and on the vertical axis [m/s²], > 0: above the horizontal value for the rotors' lag
+  /// behind the commanded thrust (the filter predicts with the command) and the vibration.
+  double specific_force_std_z = 0.5;
   /// The accelerometer is fused from this long after the filter became ready [s], ≥ 0: at the
   /// start the covariance is large, and a sample taken in a hard manoeuvre (the hover model's
   /// acceleration is off there) would throw the swing estimate far (measured: 0.7 rad).

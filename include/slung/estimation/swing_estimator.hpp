@@ -200,10 +200,10 @@ class SwingEstimator {
   Eigen::Matrix<double, 3, kNumStates> Hp_ = Eigen::Matrix<double, 3, kNumStates>::Zero();
   Eigen::Matrix<double, 2, kNumStates> Ha_ = Eigen::Matrix<double, 2, kNumStates>::Zero();
   // Accelerometer, horizontal axes: y_f = Hf z + Df u + cf (+ the held thrust's tilt term).
-  Eigen::Matrix<double, 2, kNumStates> Hf_ = Eigen::Matrix<double, 2, kNumStates>::Zero();
-  Eigen::Matrix<double, 2, model::iu::N> Df_ = Eigen::Matrix<double, 2, model::iu::N>::Zero();
-  Eigen::Vector2d cf_ = Eigen::Vector2d::Zero();
-  Eigen::Vector2d r_specific_force_ = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 3, kNumStates> Hf_ = Eigen::Matrix<double, 3, kNumStates>::Zero();
+  Eigen::Matrix<double, 3, model::iu::N> Df_ = Eigen::Matrix<double, 3, model::iu::N>::Zero();
+  Eigen::Vector3d cf_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d r_specific_force_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d r_position_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d r_position_hover_ = Eigen::Vector3d::Zero();
   Eigen::Vector2d r_attitude_ = Eigen::Vector2d::Zero();

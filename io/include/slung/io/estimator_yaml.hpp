@@ -19,6 +19,7 @@
 //     dt_reuse_tolerance: 1.0e-6         # [s]
 //     discretization: zoh                # or euler
 //     specific_force_std: [0.2, 0.2]     # accelerometer (x, y) [m/s^2]
+//     specific_force_std_z: 0.5          # accelerometer, vertical [m/s^2]
 //     specific_force_start_delay: 1.0    # [s]
 //     specific_force_max_tilt: 0.6       # [rad]
 //     hover_speed: 0.5                   # [m/s]; hover tuning (estimator_settings.hpp)
