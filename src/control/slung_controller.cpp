@@ -3,6 +3,7 @@
 #include "slung/estimation/heading.hpp"
 #include "slung/model/helpers.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace slung::control {
@@ -37,6 +38,35 @@ void SlungController::setGroundTruth(double t, const model::StateYaw& x) noexcep
   truth_(ix::THETA) = tw(0);
   truth_(ix::PHI) = tw(1);
   truth_fresh_ = truth_.allFinite() && std::isfinite(truth_yaw_);
+}
+
+double SlungController::trust(double std, double trusted, double untrusted) noexcept {
+  if (!(untrusted > trusted)) return std <= trusted ? 1.0 : 0.0;
+  return std::isfinite(std) ? std::clamp((untrusted - std) / (untrusted - trusted), 0.0, 1.0) : 0.0;
+}
+
+void SlungController::trustEstimate(MpcInput& in) noexcept {
+  // While the filter converges its swing and force estimates are mostly the noise of the first
+  // samples (measured: ±0.2 rad of swing, tenths of m/s, and −7 N of vertical force on a
+  // vehicle hovering still),
+  // and a controller acting on them swings the payload itself. Each is shrunk towards its prior
+  // mean (hanging at rest, no force) by how far its standard deviation still is from trusted.
+  const auto& P = estimator_.covariance();
+  const double s_swing = std::sqrt(std::max(P(ix::PHI_L, ix::PHI_L), P(ix::THETA_L, ix::THETA_L)));
+  const double w_swing = trust(s_swing, settings_.swing_std_trusted, settings_.swing_std_untrusted);
+  in.x.segment<2>(ix::PHI_L) *= w_swing;
+  in.x.segment<2>(ix::DPHI_L) *= w_swing;
+  const double s_vel = std::sqrt(std::max({P(ix::VX, ix::VX), P(ix::VY, ix::VY), P(ix::VZ, ix::VZ)}));
+  in.x.segment<3>(ix::VX) *= trust(s_vel, settings_.velocity_std_trusted, settings_.velocity_std_untrusted);
+  const double s_force = std::sqrt(
+      std::max({P(estimation::iz::FX, estimation::iz::FX), P(estimation::iz::FY, estimation::iz::FY),
+                P(estimation::iz::FZ, estimation::iz::FZ)}));
+  const double w_force = settings_.estimator.estimate_force
+                             ? trust(s_force, settings_.force_std_trusted, settings_.force_std_untrusted)
+                             : 1.0;
+  in.disturbance *= w_force;
+  info_.trust_swing = w_swing;
+  info_.trust_force = w_force;
 }
 
 Output SlungController::update(const Measurement& m) noexcept {
@@ -75,6 +105,7 @@ Output SlungController::update(const Measurement& m) noexcept {
   in.x = truth ? truth_ : estimator_.state();
   in.yaw = truth ? truth_yaw_ : estimator_.yaw();
   in.disturbance = estimator_.ready() ? estimator_.disturbanceTerm() : model::State::Zero();
+  if (!truth) trustEstimate(in);
 
   // Where a re-plan starts (settings.replan_from_plan_radius): the current plan at t when the
   // vehicle follows it, else x̂.

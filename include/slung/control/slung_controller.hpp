@@ -52,6 +52,19 @@ struct SlungControllerSettings {
   /// deviation from the plan. 0 (or any value not > 0): always from x̂.
   double replan_from_plan_radius = 0.3;
   double replan_from_plan_swing = 0.1;
+  /// Trust in the filter while it converges (from its covariance): the swing estimate (angles
+  /// and rates) is used in full once its standard deviation is below swing_std_trusted [rad],
+  /// not at all above swing_std_untrusted [rad] (the payload assumed hanging at rest), linearly
+  /// in between; likewise the velocity estimate with velocity_std_* [m/s] (assumed at rest) and
+  /// the force estimate with force_std_* [N] (assumed zero). The defaults sit between the
+  /// filter's initial deviations (0.3 rad, 1 m/s, 2 N) and where it settles with RTK fixes
+  /// (about 0.01 rad, 0.03 m/s and 0.1 N within 2 s). Untrusted ≤ trusted: a hard switch.
+  double swing_std_trusted = 0.03;
+  double swing_std_untrusted = 0.1;
+  double velocity_std_trusted = 0.06;
+  double velocity_std_untrusted = 0.3;
+  double force_std_trusted = 0.3;
+  double force_std_untrusted = 1.0;
 };
 
 /// Diagnostics of the last tick (for logs, metrics and tests).
@@ -61,6 +74,8 @@ struct SlungTickInfo {
   model::State disturbance = model::State::Zero();
   bool has_plan = false;  ///< the generator's plan was tracked (else the hold reference)
   bool measurement_rejected = false;
+  double trust_swing = 1.0;  ///< weight on the filter's swing estimate this tick [0, 1]
+  double trust_force = 1.0;  ///< weight on its force estimate [0, 1]
 };
 
 class SlungController final : public Controller, public GroundTruthInput {
@@ -92,6 +107,9 @@ class SlungController final : public Controller, public GroundTruthInput {
   const SlungControllerSettings& settings() const noexcept { return settings_; }
 
  private:
+  static double trust(double std, double trusted, double untrusted) noexcept;
+  void trustEstimate(MpcInput& in) noexcept;
+
   model::VehicleParams vehicle_;
   SlungControllerSettings settings_;
   estimation::SwingEstimator estimator_;
