@@ -1,6 +1,7 @@
 // The disturbance model is observable from position + attitude; the payload force that the
 // header says was left out is not (together with the UAV force), which is why it was left out.
 #include "linear_truth.hpp"
+#include "test_vehicles.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -38,10 +39,51 @@ Eigen::MatrixXd measurementMatrix(int n, bool bias) {
   return H;
 }
 
+/// A filter that has run one time update of `dt` seconds (its Φ is then the one for dt).
+estimation::SwingEstimator afterOneStep(const model::VehicleParams& p, const estimation::EstimatorSettings& s,
+                                        double dt) {
+  estimation::SwingEstimator kf(p, s);
+  kf.updateAttitude(0.0, 0.0, 0.0, 0.0);
+  kf.updatePosition(0.0, Eigen::Vector3d(0, 0, 2));
+  kf.predict(dt);
+  return kf;
+}
+
+// On the filter's own discrete model Φ and its own measurement matrices (position fix with its
+// latency term, attitude with the bias): the swing, the force and the attitude bias are
+// observable. Φ for 0.2 s, so that its powers are far enough apart for a rank test (a 10 ms Φ is
+// I + 0.01·A to first order); sampling does not lose observability here, since no two modes
+// differ in frequency by a multiple of 2π/0.2 s. On both vehicles (test_vehicles.hpp).
 TEST(Observability, SwingForceAndAttitudeBiasAreObservable) {
-  const model::VehicleParams p;
-  const Eigen::MatrixXd A = test::augmentedModel(p, true).A;
-  EXPECT_EQ(observabilityRank(A, measurementMatrix(NZ, true)), NZ);
+  estimation::EstimatorSettings s;
+  s.estimate_attitude_bias = true;
+  for (const model::VehicleParams& p : {model::VehicleParams{}, test::otherVehicle()}) {
+    SCOPED_TRACE(p.cable_length);
+    const estimation::SwingEstimator kf = afterOneStep(p, s, 0.2);
+    ASSERT_DOUBLE_EQ(kf.lastTransition().dt, 0.2);
+    Eigen::MatrixXd H(5, NZ);
+    H << kf.positionMatrix(), kf.attitudeMatrix();
+    EXPECT_EQ(observabilityRank(kf.lastTransition().A, H), NZ);
+    // Without the attitude sample the tilt and the bias cannot be told apart from a force:
+    // the rank drops (the test can fail).
+    EXPECT_LT(observabilityRank(kf.lastTransition().A, kf.positionMatrix()), NZ);
+  }
+}
+
+// The filter's Φ is the ZOH of the augmented model written out in linear_truth.hpp (hover
+// linearisation + the force columns of the Lagrange equations), on both vehicles: the model the
+// observability above holds for is the one the tests' truth runs on.
+TEST(Observability, FiltersTransitionIsTheAugmentedModelsZoh) {
+  for (const model::VehicleParams& p : {model::VehicleParams{}, test::otherVehicle()}) {
+    SCOPED_TRACE(p.cable_length);
+    const estimation::EstimatorSettings s;
+    ASSERT_TRUE(s.estimate_force);
+    const estimation::SwingEstimator kf = afterOneStep(p, s, 0.01);
+    const auto expected = model::discretize(test::augmentedModel(p, true), 0.01, s.discretization);
+    EXPECT_LT((kf.lastTransition().A - expected.A).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((kf.lastTransition().B - expected.B).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((kf.lastTransition().c - expected.c).cwiseAbs().maxCoeff(), 1e-12);
+  }
 }
 
 TEST(Observability, PayloadForceBesideUavForceIsNot) {

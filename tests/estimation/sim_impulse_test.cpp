@@ -103,14 +103,23 @@ TEST(SimDisturbance, RecoversASteadyWindForce) {
   EXPECT_NEAR(f.y(), 0.0, 0.1);
 }
 
+// The flight controller flies on its attitude estimate, the true attitude rotated by the offset
+// (sim/src/runner.cpp): with +0.04 rad of pitch offset it reads θ_true + 0.04, so it holds the
+// commanded pitch at θ_true = θ_d − 0.04 and the thrust leans back by 0.04 rad — to the filter a
+// force −M_t·g·0.04 along x, which equivalentAttitudeOffset() reads back as +0.04 (the sign
+// matters: a flight controller flying on −0.04 pushes the other way).
 TEST(SimDisturbance, RecoversAnAttitudeOffsetAsItsEquivalentForce) {
-  sim::Scenario s = impulseScenario().scenario;
-  s.sensors.attitude_offset = Eigen::Vector3d(0.0, 0.04, 0.0);  // (φ, θ, ψ): pitch mis-mounted
-  Eigen::Vector2d offset;  // (θ, φ)
-  hoverForceEstimate(s, 20.0, &offset);
-  std::printf("attitude offset (θ, φ) = (0.04, 0): read as (%.4f, %.4f) rad\n", offset(0), offset(1));
-  EXPECT_NEAR(std::abs(offset(0)), 0.04, 0.008);
-  EXPECT_NEAR(offset(1), 0.0, 0.008);
+  for (const double offset_pitch : {0.04, -0.04}) {
+    SCOPED_TRACE(offset_pitch);
+    sim::Scenario s = impulseScenario().scenario;
+    s.sensors.attitude_offset = Eigen::Vector3d(0.0, offset_pitch, 0.0);  // (φ, θ, ψ): pitch mis-mounted
+    Eigen::Vector2d offset;  // (θ, φ)
+    const Eigen::Vector3d f = hoverForceEstimate(s, 20.0, &offset);
+    std::printf("attitude offset (θ, φ) = (%.2f, 0): read as (%.4f, %.4f) rad, force x %.3f N\n",
+                offset_pitch, offset(0), offset(1), f.x());
+    EXPECT_NEAR(offset(0), offset_pitch, 0.008);
+    EXPECT_NEAR(offset(1), 0.0, 0.008);
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // rejected with their status.
 #include "linear_truth.hpp"
 #include "plant_loop.hpp"
+#include "test_vehicles.hpp"
 
 #include <gtest/gtest.h>
 
@@ -66,26 +67,53 @@ TEST(SpecificForce, ShowsTheSwingSoonerThanThePositionAlone) {
   EXPECT_LT(with, 0.05);
 }
 
+// The filter's measurement model is the hover linearisation: at a steady tilt (θ_d = θ/K held,
+// so that θ does not decay over the 10 ms the filter predicts before it fuses) the nonlinear
+// model's specific force and the filter's prediction agree to first order — at 0.05 rad the
+// horizontal acceleration F·sin θ/m_uav differs from the linear M_t·g·θ/m_uav by
+// F·θ³/(6·m_uav) ≈ 3e-4 m/s². The filter starts from its own covariance after its first fixes
+// (not a tiny one that no innovation could move), so a sample moves the swing estimate by its
+// gain times the innovation: a consistent sample must move it by less than a tenth of what a
+// 0.01 m/s² error (1.6 % of the 0.61 m/s² the tilt gives) moves it (measured 1.8–2.3 %; a
+// filter that predicts g·θ instead of M_t·g·θ/m_uav: 12 times as much). On both vehicles.
 TEST(SpecificForce, MatchesTheNonlinearModelAtHoverAndInATiltedAcceleration) {
-  // The filter's measurement model is the hover linearisation: at a steady tilt of 0.05 rad the
-  // nonlinear model's specific force and the filter's prediction agree to first order.
-  const model::VehicleParams p;
-  const model::Dynamics dyn(p);
-  estimation::SwingEstimator kf(p);
-  model::State x = model::State::Zero();
-  x(ix::Z) = 2.0;
-  x(ix::THETA) = 0.05;
-  model::Input u = model::hoverInput(p);
-  model::State xdot;
-  ASSERT_EQ(dyn.derivative(x, u, xdot), model::ModelStatus::Ok);
-  const Eigen::Vector3d f_w = xdot.segment<3>(ix::VX) + Eigen::Vector3d(0, 0, p.gravity);
-  estimation::SwingEstimator::AugState z = estimation::SwingEstimator::AugState::Zero();
-  z.head<ix::N>() = x;
-  kf.setEstimate(0.0, z, estimation::SwingEstimator::Covariance::Identity() * 1e-6, u);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  // A consistent sample moves nothing: the innovation is (nearly) zero.
-  ASSERT_EQ(kf.updateSpecificForce(0.01, R.transpose() * f_w, 0.0, 0.05, 0.0), estimation::EstimatorStatus::Ok);
-  EXPECT_NEAR(kf.payloadAngles()(1), 0.0, 1e-3);
+  estimation::EstimatorSettings s;
+  s.specific_force_start_delay = 0.0;  // fused from the first sample
+  for (const model::VehicleParams& p : {model::VehicleParams{}, test::otherVehicle()}) {
+    for (const double tilt : {0.0, 0.05}) {
+      SCOPED_TRACE(testing::Message() << "l = " << p.cable_length << ", tilt " << tilt);
+      const model::Dynamics dyn(p);
+      model::State x = model::State::Zero();
+      x(ix::Z) = 2.0;
+      x(ix::THETA) = tilt;
+      model::Input u = model::hoverInput(p);
+      u(model::iu::THETA_D) = tilt / p.pitch.gain;  // held: the tilt is steady over the step
+      model::State xdot;
+      ASSERT_EQ(dyn.derivative(x, u, xdot), model::ModelStatus::Ok);
+      const Eigen::Vector3d f_w = xdot.segment<3>(ix::VX) + Eigen::Vector3d(0, 0, p.gravity);
+      estimation::SwingEstimator kf(p, s);
+      kf.updateAttitude(0.0, 0.0, tilt, 0.0);
+      kf.updatePosition(0.0, x.head<3>());
+      ASSERT_TRUE(kf.ready());
+      estimation::SwingEstimator::AugState z = estimation::SwingEstimator::AugState::Zero();
+      z.head<ix::N>() = x;
+      kf.setEstimate(0.0, z, kf.covariance(), u);
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      auto swingMoveBy = [&](const Eigen::Vector3d& f) {
+        estimation::SwingEstimator k = kf;
+        EXPECT_EQ(k.updateSpecificForce(0.01, R.transpose() * f, 0.0, tilt, 0.0), estimation::EstimatorStatus::Ok);
+        estimation::SwingEstimator predicted_only = kf;
+        predicted_only.predict(0.01);
+        return (k.payloadAngles() - predicted_only.payloadAngles()).norm();
+      };
+      const double consistent = swingMoveBy(f_w);
+      const double off = swingMoveBy(f_w + Eigen::Vector3d(0.01, 0.0, 0.0));
+      std::printf("l = %.1f m, tilt %.2f: the consistent sample moves the swing %.2e rad, 0.01 m/s² off %.2e rad\n",
+                  p.cable_length, tilt, consistent, off);
+      EXPECT_GT(off, 1e-4);  // the sample is fused with a useful gain
+      EXPECT_LT(consistent, 0.1 * off);
+    }
+  }
 }
 
 TEST(SpecificForce, BadSamplesGetTheirStatusAndChangeNothing) {

@@ -132,6 +132,13 @@ class SwingEstimator {
 
   const AugState& augmentedState() const noexcept { return z_; }
   const Covariance& covariance() const noexcept { return P_; }
+  /// The discrete model of the last time update, z⁺ = Φ·z + Γ·u + c_d, for its interval .dt
+  /// (tests and analysis: the filter's own Φ; dt = 0 before the first time update).
+  const model::DiscreteLinear<kNumStates, model::iu::N>& lastTransition() const noexcept { return step_; }
+  /// Measurement matrices of a position fix (3 × 17, with the latency's −τ·v) and of an
+  /// attitude sample (2 × 17, with the bias states when estimated).
+  const Eigen::Matrix<double, 3, kNumStates>& positionMatrix() const noexcept { return Hp_; }
+  const Eigen::Matrix<double, 2, kNumStates>& attitudeMatrix() const noexcept { return Ha_; }
   /// Filter time [s] (NaN before the first call).
   double time() const noexcept { return t_; }
   /// True once a position fix and an attitude sample have been fused.
