@@ -2,6 +2,7 @@
 #include "slung/model/discretization.hpp"
 #include "slung/model/helpers.hpp"
 #include "slung/model/prediction_error.hpp"
+#include "test_vehicles.hpp"
 
 #include <gtest/gtest.h>
 
@@ -81,31 +82,38 @@ TEST(Discretization, EulerIsTheThesisFormula) {
   EXPECT_DOUBLE_EQ(d.dt, 0.05);
 }
 
-// ZOH is exact for the linear system with constant input: compare with fine RK4 of ẋ = Ax+Bu+c.
+// ZOH is exact for the linear system with constant input: compare with fine RK4 of ẋ = Ax+Bu+c,
+// on the thesis's vehicle and on the other one (test_vehicles.hpp).
 TEST(Discretization, ZohIsExactForTheLinearModel) {
-  VehicleParams p;
-  p.payload_drag = 0.2;
-  const LinearModel m = hoverLinearization(p);
-  State x0;
-  x0 << 0.1, -0.2, 1.0, 0.1, 0.2, 0.3, -0.1, 0.05, -0.2, 0.4, 0.05, -0.03;
-  const Input u(0.1, -0.05, 25.0);
-  for (double T : {0.01, 0.05, 0.15, 1.0}) {
-    const DiscreteModel d = discretize(m, T, Discretization::ZeroOrderHold);
-    State x = x0;
-    const int n = 2000;
-    const double h = T / n;
-    auto f = [&](const State& s) -> State { return m.A * s + m.B * u + m.c; };
-    for (int k = 0; k < n; ++k) {
-      const State k1 = f(x), k2 = f(x + 0.5 * h * k1), k3 = f(x + 0.5 * h * k2), k4 = f(x + h * k3);
-      x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  VehicleParams thesis;
+  thesis.payload_drag = 0.2;
+  VehicleParams other = test::otherVehicle();
+  other.payload_drag = 0.3;
+  other.pitch = {0.95, 0.13};
+  for (const VehicleParams& p : {thesis, other}) {
+    SCOPED_TRACE(p.cable_length);
+    const LinearModel m = hoverLinearization(p);
+    State x0;
+    x0 << 0.1, -0.2, 1.0, 0.1, 0.2, 0.3, -0.1, 0.05, -0.2, 0.4, 0.05, -0.03;
+    const Input u(0.1, -0.05, 25.0);
+    for (double T : {0.01, 0.05, 0.15, 1.0}) {
+      const DiscreteModel d = discretize(m, T, Discretization::ZeroOrderHold);
+      State x = x0;
+      const int n = 2000;
+      const double h = T / n;
+      auto f = [&](const State& s) -> State { return m.A * s + m.B * u + m.c; };
+      for (int k = 0; k < n; ++k) {
+        const State k1 = f(x), k2 = f(x + 0.5 * h * k1), k3 = f(x + 0.5 * h * k2), k4 = f(x + h * k3);
+        x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      }
+      const State zoh = d.A * x0 + d.B * u + d.c;
+      EXPECT_LT((zoh - x).norm(), 1e-11 * std::max(1.0, x.norm())) << "T = " << T;
     }
-    const State zoh = d.A * x0 + d.B * u + d.c;
-    EXPECT_LT((zoh - x).norm(), 1e-11 * std::max(1.0, x.norm())) << "T = " << T;
+    // Hover input keeps hover: the affine term is carried through.
+    const DiscreteModel d = discretize(m, 0.05);
+    EXPECT_LT((d.A * State::Zero() + d.B * hoverInput(p) + d.c).norm(), 1e-13);
   }
-  // Hover input keeps hover: the affine term is carried through.
-  const DiscreteModel d = discretize(m, 0.05);
-  EXPECT_LT((d.A * State::Zero() + d.B * hoverInput(p) + d.c).norm(), 1e-13);
-  Discretizer<ix::N, iu::N> disc(m);
+  Discretizer<ix::N, iu::N> disc(hoverLinearization(thesis));
   DiscreteModel out;
   EXPECT_FALSE(disc.discretize(0.0, out));
   EXPECT_FALSE(disc.discretize(std::nan(""), out));

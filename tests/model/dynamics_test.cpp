@@ -2,6 +2,7 @@
 // yaw variant, and the singularity/NaN reporting.
 #include "slung/model/dynamics.hpp"
 #include "slung/model/helpers.hpp"
+#include "test_vehicles.hpp"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace slung::model {
@@ -44,97 +46,145 @@ TEST(Dynamics, TiltedHoverIsNot) {
   EXPECT_GT(xdot(ix::DTHETA_L), 0.0);  // the load lags behind: θ_l grows
 }
 
+// The geometry written out here rather than taken from helpers.hpp, so that the checks below do
+// not share a wrong factor with the model: n = Rx(φ_l)·Ry(θ_l)·(0,0,−1), the payload at
+// s + l·n, its velocity v + l·(∂n/∂φ_l·φ̇_l + ∂n/∂θ_l·θ̇_l), thrust along Ry(θ)·Rx(φ)·e_z.
+Eigen::Vector3d cableDir(double phi_l, double theta_l) {
+  return {-std::sin(theta_l), std::sin(phi_l) * std::cos(theta_l), -std::cos(phi_l) * std::cos(theta_l)};
+}
+Eigen::Vector3d loadVelocity(const VehicleParams& p, const State& x) {
+  const double f = x(ix::PHI_L), t = x(ix::THETA_L);
+  const Eigen::Vector3d dn_dphi(0.0, std::cos(f) * std::cos(t), std::sin(f) * std::cos(t));
+  const Eigen::Vector3d dn_dtheta(-std::cos(t), -std::sin(f) * std::sin(t), std::cos(f) * std::sin(t));
+  return x.segment<3>(ix::VX) + p.cable_length * (dn_dphi * x(ix::DPHI_L) + dn_dtheta * x(ix::DTHETA_L));
+}
+Eigen::Vector3d thrustDir(double roll, double pitch) {
+  return {std::sin(pitch) * std::cos(roll), -std::sin(roll), std::cos(pitch) * std::cos(roll)};
+}
+/// ½·m_uav·|v|² + ½·m_l·|v_l|² + g·(m_uav·z + m_l·z_l) [J].
+double energyOf(const VehicleParams& p, const State& x) {
+  const Eigen::Vector3d v_l = loadVelocity(p, x);
+  const double z_l = x(ix::Z) + p.cable_length * cableDir(x(ix::PHI_L), x(ix::THETA_L)).z();
+  return 0.5 * p.uav_mass * x.segment<3>(ix::VX).squaredNorm() + 0.5 * p.payload_mass * v_l.squaredNorm() +
+         p.gravity * (p.uav_mass * x(ix::Z) + p.payload_mass * z_l);
+}
+
 // Newton on each body, independently of the Lagrangian form: the total force accelerates the
-// centre of mass, and the load's net non-cable force minus m_l·a_l lies along the cable.
+// two masses, and the load's net non-cable force minus m_l·a_l lies along the cable. On the
+// thesis's vehicle and on the other one (at l = 1 m a wrong factor of l would not show).
 TEST(Dynamics, SatisfiesNewtonOnBothBodies) {
-  VehicleParams p = f450();
-  p.payload_drag = 0.4;
-  const Dynamics model(p);
-  State x;
-  x << 0.2, -0.1, 2.0, 0.35, -0.6, 0.8, -0.5, 0.3, 1.3, -0.7, 0.15, -0.1;
-  const Input u(0.1, -0.05, 27.0);
-  State xdot;
-  ASSERT_EQ(model.derivative(x, u, xdot), ModelStatus::Ok);
-  // Load acceleration by a central difference of its velocity along the exact derivative.
-  const double h = 1e-6;
-  const State xp = x + h * xdot, xm = x - h * xdot;
-  const Eigen::Vector3d a_l = (payloadVelocity(p, xp) - payloadVelocity(p, xm)) / (2 * h);
-  const Eigen::Vector3d a = xdot.segment<3>(ix::VX);
-  const Eigen::Vector3d gvec(0, 0, -p.gravity);
-  const Eigen::Vector3d drag = -p.payload_drag * payloadVelocity(p, x);
-  const Eigen::Vector3d thrust = u(iu::F) * thrustDirection(x(ix::PHI), x(ix::THETA), 0.0);
-  const Eigen::Vector3d total = p.uav_mass * a + p.payload_mass * a_l - (thrust + p.totalMass() * gvec + drag);
-  EXPECT_LT(total.norm(), 1e-6);
-  const Eigen::Vector3d cable_force = p.payload_mass * (a_l - gvec) - drag;
-  const Eigen::Vector3d n = cableDirection(x(ix::PHI_L), x(ix::THETA_L));
-  EXPECT_LT(cable_force.cross(n).norm(), 1e-6);
-  EXPECT_LT(cable_force.dot(n), 0.0);  // a cable pulls the load towards the UAV
+  VehicleParams other = test::otherVehicle();
+  other.payload_drag = 0.25;
+  VehicleParams thesis = f450();
+  thesis.payload_drag = 0.4;
+  for (const VehicleParams& p : {thesis, other}) {
+    SCOPED_TRACE(p.cable_length);
+    const Dynamics model(p);
+    State x;
+    x << 0.2, -0.1, 2.0, 0.35, -0.6, 0.8, -0.5, 0.3, 1.3, -0.7, 0.15, -0.1;
+    const Input u(0.1, -0.05, 27.0);
+    State xdot;
+    ASSERT_EQ(model.derivative(x, u, xdot), ModelStatus::Ok);
+    // Load acceleration by a central difference of its velocity along the exact derivative.
+    const double h = 1e-6;
+    const State xp = x + h * xdot, xm = x - h * xdot;
+    const Eigen::Vector3d a_l = (loadVelocity(p, xp) - loadVelocity(p, xm)) / (2 * h);
+    const Eigen::Vector3d a = xdot.segment<3>(ix::VX);
+    const Eigen::Vector3d gvec(0, 0, -p.gravity);
+    const Eigen::Vector3d drag = -p.payload_drag * loadVelocity(p, x);
+    const Eigen::Vector3d thrust = u(iu::F) * thrustDir(x(ix::PHI), x(ix::THETA));
+    const Eigen::Vector3d total =
+        p.uav_mass * a + p.payload_mass * a_l - (thrust + (p.uav_mass + p.payload_mass) * gvec + drag);
+    EXPECT_LT(total.norm(), 1e-6);
+    const Eigen::Vector3d cable_force = p.payload_mass * (a_l - gvec) - drag;
+    const Eigen::Vector3d n = cableDir(x(ix::PHI_L), x(ix::THETA_L));
+    EXPECT_LT(cable_force.cross(n).norm(), 1e-6);
+    EXPECT_LT(cable_force.dot(n), 0.0);  // a cable pulls the load towards the UAV
+    // The cable is rigid: the load's acceleration relative to the UAV has no radial component
+    // beyond the centripetal one, (a_l − a)·n = −|v_l − v|²/l.
+    const Eigen::Vector3d v_rel = loadVelocity(p, x) - x.segment<3>(ix::VX);
+    EXPECT_NEAR((a_l - a).dot(n), -v_rel.squaredNorm() / p.cable_length, 1e-5);
+  }
 }
 
 // With d = 0 and thrust 0 the system free-falls and tumbles; with a constant thrust vector the
 // thrust is a conservative force too (potential −F·b·s_uav). RK4 at 1 ms over 20 s: the energy
-// drift of a 4th-order method is ~ (ω·dt)⁴ per period, far below the 1e-7 J tolerance.
+// drift of a 4th-order method is ~ (ω·dt)⁴ per period, far below the 1e-7 J tolerance. The
+// energy is this file's own energyOf(), checked against helpers.hpp's mechanicalEnergy().
 TEST(Dynamics, EnergyIsConservedWithoutDrag) {
-  const VehicleParams p = f450();
-  const Dynamics model(p);
-  const double dt = 1e-3;
-  {  // free fall, thrust 0, load spinning
-    State x = State::Zero();
-    x(ix::THETA_L) = 0.5;
-    x(ix::DPHI_L) = 1.0;
-    x(ix::DTHETA_L) = -0.5;
-    const Input u(0.0, 0.0, 0.0);
-    const double e0 = mechanicalEnergy(p, x);
-    double drift = 0.0;
-    for (int k = 0; k < 5000; ++k) {
-      ASSERT_TRUE(hasResult(model.step(x, u, dt)));
-      drift = std::max(drift, std::abs(mechanicalEnergy(p, x) - e0));
+  for (const VehicleParams& p : {f450(), test::otherVehicle()}) {
+    SCOPED_TRACE(p.cable_length);
+    const Dynamics model(p);
+    const double dt = 1e-3;
+    {  // free fall, thrust 0, load spinning
+      State x = State::Zero();
+      x(ix::THETA_L) = 0.5;
+      x(ix::DPHI_L) = 1.0;
+      x(ix::DTHETA_L) = -0.5;
+      const Input u(0.0, 0.0, 0.0);
+      EXPECT_NEAR(mechanicalEnergy(p, x), energyOf(p, x), 1e-12);
+      const double e0 = energyOf(p, x);
+      double drift = 0.0;
+      for (int k = 0; k < 5000; ++k) {
+        ASSERT_TRUE(hasResult(model.step(x, u, dt)));
+        drift = std::max(drift, std::abs(energyOf(p, x) - e0));
+      }
+      std::printf("l = %.1f m, free fall 5 s: max |ΔE| = %.3e J\n", p.cable_length, drift);
+      EXPECT_LT(drift, 1e-7);
     }
-    std::printf("free fall 5 s: max |ΔE| = %.3e J\n", drift);
-    EXPECT_LT(drift, 1e-7);
-  }
-  {  // hover thrust, UAV level, load swinging at 0.6 rad for ~11 swings
-    State x = State::Zero();
-    x(ix::THETA_L) = 0.6;
-    x(ix::PHI_L) = -0.3;
-    const Input u = hoverInput(p);
-    const Eigen::Vector3d thrust = u(iu::F) * thrustDirection(0.0, 0.0, 0.0);
-    auto energy = [&](const State& s) { return mechanicalEnergy(p, s) - thrust.dot(s.head<3>()); };
-    const double e0 = energy(x);
-    double drift = 0.0;
-    for (int k = 0; k < 20000; ++k) {
-      ASSERT_TRUE(hasResult(model.step(x, u, dt)));
-      drift = std::max(drift, std::abs(energy(x) - e0));
+    {  // hover thrust, UAV level, load swinging at 0.6 rad for ~11 swings (1 m)
+      State x = State::Zero();
+      x(ix::THETA_L) = 0.6;
+      x(ix::PHI_L) = -0.3;
+      const Input u = hoverInput(p);
+      const Eigen::Vector3d thrust = u(iu::F) * thrustDir(0.0, 0.0);
+      auto energy = [&](const State& s) { return energyOf(p, s) - thrust.dot(s.head<3>()); };
+      EXPECT_NEAR(mechanicalEnergy(p, x), energyOf(p, x), 1e-12);
+      const double e0 = energy(x);
+      double drift = 0.0;
+      for (int k = 0; k < 20000; ++k) {
+        ASSERT_TRUE(hasResult(model.step(x, u, dt)));
+        drift = std::max(drift, std::abs(energy(x) - e0));
+      }
+      std::printf("l = %.1f m, swinging 20 s: max |ΔE| = %.3e J (swing energy %.3f J)\n", p.cable_length,
+                  drift, p.payload_mass * p.gravity * p.cable_length * (1 - std::cos(0.6) * std::cos(0.3)));
+      EXPECT_LT(drift, 1e-7);
     }
-    std::printf("swinging 20 s: max |ΔE| = %.3e J (swing energy %.3f J)\n", drift,
-                p.payload_mass * p.gravity * p.cable_length * (1 - std::cos(0.6) * std::cos(0.3)));
-    EXPECT_LT(drift, 1e-7);
   }
 }
 
+// Small swing with the UAV free and level: the linearised load equation of
+// HoverLinearization's derivation, θ̈_l = −M_t·g/(m_uav·l)·θ_l, gives ω² = M_t·g/(m_uav·l):
+// 3.5018 rad/s on the thesis's vehicle (24.525/2), 2.5045 rad/s on the other one
+// (24.525/(1.7·2.3)), worked out by hand.
 TEST(Dynamics, SmallSwingFrequencyMatchesTheory) {
-  const VehicleParams p = f450();
-  const Dynamics model(p);
-  State x = State::Zero();
-  x(ix::THETA_L) = 0.01;
-  const double dt = 1e-3;
-  std::vector<double> crossings;  // downward zero crossings of θ_l, linearly interpolated
-  double t = 0.0;
-  while (crossings.size() < 6 && t < 20.0) {
-    const double before = x(ix::THETA_L);
-    ASSERT_EQ(model.step(x, hoverInput(p), dt), ModelStatus::Ok);
-    t += dt;
-    if (before > 0.0 && x(ix::THETA_L) <= 0.0) {
-      crossings.push_back(t - dt * x(ix::THETA_L) / (x(ix::THETA_L) - before));
+  const std::pair<VehicleParams, double> cases[] = {{f450(), 3.5017852589786},
+                                                    {test::otherVehicle(), 2.5044717040973}};
+  for (const auto& [p, expected] : cases) {
+    SCOPED_TRACE(p.cable_length);
+    const Dynamics model(p);
+    State x = State::Zero();
+    x(ix::THETA_L) = 0.01;
+    const double dt = 1e-3;
+    std::vector<double> crossings;  // downward zero crossings of θ_l, linearly interpolated
+    double t = 0.0;
+    while (crossings.size() < 6 && t < 30.0) {
+      const double before = x(ix::THETA_L);
+      ASSERT_EQ(model.step(x, hoverInput(p), dt), ModelStatus::Ok);
+      t += dt;
+      if (before > 0.0 && x(ix::THETA_L) <= 0.0) {
+        crossings.push_back(t - dt * x(ix::THETA_L) / (x(ix::THETA_L) - before));
+      }
     }
+    ASSERT_EQ(crossings.size(), 6u);
+    const double period = (crossings.back() - crossings.front()) / 5.0;
+    const double omega = 2 * M_PI / period;
+    std::printf("small-swing ω at l = %.1f m: measured %.5f rad/s, expected %.5f, swingFrequency %.5f\n",
+                p.cable_length, omega, expected, swingFrequency(p));
+    // Amplitude 0.01 rad: the nonlinear period shift is ~θ²/16 ≈ 6e-6; interpolation error ~dt².
+    EXPECT_NEAR(omega, expected, 1e-4 * expected);
+    EXPECT_NEAR(swingFrequency(p), expected, 1e-12);
   }
-  ASSERT_EQ(crossings.size(), 6u);
-  const double period = (crossings.back() - crossings.front()) / 5.0;
-  const double omega = 2 * M_PI / period;
-  std::printf("small-swing ω: measured %.5f rad/s, sqrt(M_t·g/(m_uav·l)) = %.5f rad/s\n", omega,
-              swingFrequency(p));
-  // Amplitude 0.01 rad: the nonlinear period shift is ~θ²/16 ≈ 6e-6; interpolation error ~dt².
-  EXPECT_NEAR(omega, swingFrequency(p), 1e-4 * swingFrequency(p));
 }
 
 TEST(Dynamics, YawVariantAgreesAndRotates) {
