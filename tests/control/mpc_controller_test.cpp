@@ -5,13 +5,18 @@
 
 #include "alloc_counter.hpp"
 #include "mpc_test_support.hpp"
+#include "test_vehicles.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <utility>
+#include <vector>
 
 namespace slung::control {
 namespace {
@@ -33,23 +38,73 @@ MpcSettings fastSettings() {
 }
 
 TEST(MpcDare, SolvesRiccatiEquationAndMatchesValueIteration) {
-  const model::VehicleParams v;
-  MpcController mpc(v, fastSettings());
-  const DareResult& d = mpc.lqr();
-  ASSERT_TRUE(d.ok);
-  EXPECT_LT(d.residual, 1e-6 * d.P.cwiseAbs().maxCoeff());
-  // Independent check: plain Riccati recursion from P = Q until it stops changing.
-  const auto& m = mpc.stageModel(1);
-  const MatrixXX Q = mpc.tuning().weights.q.asDiagonal();
-  const MatrixUU R = mpc.tuning().weights.r.asDiagonal();
-  MatrixXX P = Q;
-  for (int i = 0; i < 20000; ++i) {
-    const MatrixUU S = R + m.B.transpose() * P * m.B;
-    const MatrixUX K = -S.lu().solve(m.B.transpose() * P * m.A);
-    P = Q + m.A.transpose() * P * (m.A + m.B * K);
-    P = 0.5 * (P + P.transpose()).eval();
+  for (const model::VehicleParams& v : {model::VehicleParams{}, test::otherVehicle()}) {
+    SCOPED_TRACE(v.cable_length);
+    MpcController mpc(v, fastSettings());
+    const DareResult& d = mpc.lqr();
+    ASSERT_TRUE(d.ok);
+    EXPECT_LT(d.residual, 1e-6 * d.P.cwiseAbs().maxCoeff());
+    // Independent check: plain Riccati recursion from P = Q until it stops changing, on the model
+    // module's hover model at T_d (not the MPC's own copy of it).
+    const model::DiscreteModel m = model::discretize(model::hoverLinearization(v), mpc.step());
+    const MatrixXX Q = mpc.tuning().weights.q.asDiagonal();
+    const MatrixUU R = mpc.tuning().weights.r.asDiagonal();
+    MatrixXX P = Q;
+    for (int i = 0; i < 20000; ++i) {
+      const MatrixUU S = R + m.B.transpose() * P * m.B;
+      const MatrixUX K = -S.lu().solve(m.B.transpose() * P * m.A);
+      P = Q + m.A.transpose() * P * (m.A + m.B * K);
+      P = 0.5 * (P + P.transpose()).eval();
+    }
+    EXPECT_LT((P - d.P).cwiseAbs().maxCoeff(), 1e-6 * P.cwiseAbs().maxCoeff());
   }
-  EXPECT_LT((P - d.P).cwiseAbs().maxCoeff(), 1e-6 * P.cwiseAbs().maxCoeff());
+}
+
+// The prediction model against pieces built here from the model module: the hover
+// linearisation of the vehicle discretised by ZOH at the tick (stage 0) and at T_d (stages ≥ 1),
+// Γ = ∫e^{Aτ}dτ for d̂, and the stage costs scaled by the stage length — in the QP the MPC hands
+// the solver, on the thesis's vehicle and on the other one (test_vehicles.hpp). T_d is the
+// thesis rule clamp(2.5·T_l/N, 20 ms, 150 ms) with T_l = 2π·sqrt(l/g), worked out by hand.
+TEST(MpcFormulation, PredictionIsTheZohHoverModelAtTheTickAndAtTheStep) {
+  const std::pair<model::VehicleParams, double> cases[] = {{model::VehicleParams{}, 0.05015166701776619},
+                                                           {test::otherVehicle(), 0.07605876886145385}};
+  for (const auto& [v, td] : cases) {
+    SCOPED_TRACE(v.cable_length);
+    MpcSettings s;  // N = 100 at 100 Hz
+    s.time_limit = std::numeric_limits<double>::infinity();
+    MpcController mpc(v, s);
+    EXPECT_NEAR(mpc.step(), td, 1e-12);
+    const model::LinearModel lin = model::hoverLinearization(v);
+    const model::DiscreteModel at_tick = model::discretize(lin, s.tick);
+    const model::DiscreteModel at_td = model::discretize(lin, td);
+    model::ContinuousLinear<ix::N, ix::N> dist;  // ẋ = A·x + d̂
+    dist.A = lin.A;
+    dist.B.setIdentity();
+    const auto gamma_tick = model::discretize(dist, s.tick);
+    const auto gamma_td = model::discretize(dist, td);
+    const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(1, 0, 2));
+    MpcInput in;
+    in.reference = &ref;
+    in.x(ix::Z) = 2.0;
+    in.disturbance(ix::VX) = 0.3;
+    in.disturbance(ix::THETA) = -0.02;
+    ASSERT_EQ(mpc.update(in).status, Status::Ok);
+    const qp::OcpQp& qp = mpc.problem();
+    auto maxAbs = [](const Eigen::MatrixXd& a) { return a.cwiseAbs().maxCoeff(); };
+    for (int k : {0, 1, 57, s.horizon - 1}) {
+      SCOPED_TRACE(k);
+      const auto& m = k == 0 ? at_tick : at_td;
+      const auto& g = k == 0 ? gamma_tick : gamma_td;
+      EXPECT_LT(maxAbs(qp.stage[k].A - m.A), 1e-12);
+      EXPECT_LT(maxAbs(qp.stage[k].B - m.B), 1e-12);
+      EXPECT_LT(maxAbs(qp.stage[k].b - (m.c + g.B * in.disturbance)), 1e-12);
+      const double scale = k == 0 ? s.tick / td : 1.0;
+      EXPECT_LT(maxAbs(qp.stage[k].Q - Eigen::MatrixXd(scale * s.tuning.weights.q.asDiagonal())), 1e-9);
+      EXPECT_LT(maxAbs(qp.stage[k].R - Eigen::MatrixXd(scale * s.tuning.weights.r.asDiagonal())), 1e-9);
+    }
+    EXPECT_LT(maxAbs(mpc.stageModel(0).A - at_tick.A), 1e-12);
+    EXPECT_LT(maxAbs(mpc.stageModel(1).A - at_td.A), 1e-12);
+  }
 }
 
 /// Rotors strong enough that the thrust bound never binds either.
@@ -142,46 +197,77 @@ TEST(MpcLimits, ThrustNeverAboveTheRotorsCapacity) {
   EXPECT_NEAR(peak, 38.0, 1e-6);
 }
 
+/// Plain pendulum period 2π·sqrt(l/g) [s], written out (not helpers.hpp's pendulumPeriod).
+double periodOf(const model::VehicleParams& v) { return 2.0 * M_PI * std::sqrt(v.cable_length / v.gravity); }
+
+// On the thesis's vehicle and on the other one (test_vehicles.hpp): the plant is the nonlinear
+// model of that vehicle, the MPC is told the same vehicle; times scale with T_l (2.0 s, 3.0 s).
+// A step from rest to a held target 3.7 m away (no plan: the MPC alone) swings the load hard;
+// "damped" is the thesis's result for the swing (6.4.2, 6.5.1: damped within two natural
+// periods), read as in docs/mpc.md: below 10 % of its peak from 2·T_l after the peak on
+// (measured 1.2 % on the thesis's vehicle, 7.2 % on the other one; an MPC told l = 1 m on the
+// other vehicle leaves 15.6 %).
 TEST(MpcClosedLoop, StepReachesTargetAndDampsSwing) {
-  const model::VehicleParams v;
-  MpcController mpc(v, fastSettings());
-  const model::Dynamics plant(v);
-  const Eigen::Vector3d target(3.0, -2.0, 1.0);
-  const ReferenceTrajectory ref = holdReference(v, target);
-  model::StateYaw x = model::StateYaw::Zero();
-  double swing_late = 0.0;
-  const auto s = runLoop(mpc, plant, ref, x, 12.0, model::StateYaw::Zero(), model::State::Zero(),
-                         [&](double t, const model::StateYaw& xs) {
-                           if (t > 8.0)
-                             swing_late = std::max(swing_late,
-                                                   model::swing(xs(ix::PHI_L), xs(ix::THETA_L)));
-                         });
-  EXPECT_EQ(s.nonfinite, 0);
-  EXPECT_EQ(s.ok, s.ticks);
-  EXPECT_LT((s.x_end.head<3>() - target).norm(), 0.03);
-  EXPECT_GT(s.swing_peak, 0.02);  // the step does swing the load ...
-  EXPECT_LT(swing_late, 0.01);    // ... and the swing is damped
-  EXPECT_LE(s.max_tilt_cmd, 0.5 + 1e-12);
+  for (const model::VehicleParams& v : {model::VehicleParams{}, test::otherVehicle()}) {
+    SCOPED_TRACE(v.cable_length);
+    MpcController mpc(v, fastSettings());
+    const model::Dynamics plant(v);
+    const Eigen::Vector3d target(3.0, -2.0, 1.0);
+    const ReferenceTrajectory ref = holdReference(v, target);
+    const double tl = periodOf(v);
+    model::StateYaw x = model::StateYaw::Zero();
+    std::vector<std::pair<double, double>> swing;  // (t, swing)
+    const auto s = runLoop(mpc, plant, ref, x, 6.0 * tl, model::StateYaw::Zero(), model::State::Zero(),
+                           [&](double t, const model::StateYaw& xs) {
+                             swing.emplace_back(t, model::swing(xs(ix::PHI_L), xs(ix::THETA_L)));
+                           });
+    const auto peak = *std::max_element(swing.begin(), swing.end(),
+                                        [](const auto& a, const auto& b) { return a.second < b.second; });
+    double late = 0.0;
+    for (const auto& [t, sw] : swing)
+      if (t >= peak.first + 2.0 * tl) late = std::max(late, sw);
+    std::printf("l = %.1f m: swing peak %.3f rad at %.2f s, from 2 T_l later %.4f rad (%.1f %%), final error %.4f m\n",
+                v.cable_length, peak.second, peak.first, late, 100.0 * late / peak.second,
+                (s.x_end.head<3>() - target).norm());
+    EXPECT_EQ(s.nonfinite, 0);
+    EXPECT_EQ(s.ok, s.ticks);
+    EXPECT_LT((s.x_end.head<3>() - target).norm(), 0.03);
+    EXPECT_GT(peak.second, 0.02);        // the step does swing the load ...
+    EXPECT_LT(late, 0.1 * peak.second);  // ... and the swing is damped
+    EXPECT_LE(s.max_tilt_cmd, 0.5 + 1e-12);
+  }
 }
 
+// The thesis's result (6.4.2, 6.5.1: a knock on the load damped within two natural periods),
+// read as in docs/mpc.md: after an impulse on the load the swing is below 10 % of its peak from
+// 2·T_l on (measured 1.9 % on the thesis's vehicle, 7.1 % on the other one; an MPC told
+// l = 1 m on the other vehicle leaves 20 %).
 TEST(MpcClosedLoop, PayloadImpulseDampedWithinTwoPeriods) {
-  const model::VehicleParams v;
-  MpcController mpc(v, fastSettings());
-  const model::Dynamics plant(v);
-  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d::Zero());
-  model::StateYaw x = model::StateYaw::Zero();
-  x(ix::DTHETA_L) = 1.5;  // an impulse on the load: 1.5 m/s at the payload
-  x(ix::DPHI_L) = -0.8;
-  const double tl = model::pendulumPeriod(v);
-  double after = 0.0;
-  const auto s = runLoop(mpc, plant, ref, x, 2.5 * tl, model::StateYaw::Zero(),
-                         model::State::Zero(), [&](double t, const model::StateYaw& xs) {
-                           if (t >= 2.0 * tl)
-                             after = std::max(after, model::swing(xs(ix::PHI_L), xs(ix::THETA_L)));
-                         });
-  EXPECT_EQ(s.nonfinite, 0);
-  EXPECT_GT(s.swing_peak, 0.2);
-  EXPECT_LT(after, 0.1 * s.swing_peak) << "peak " << s.swing_peak;
+  for (const model::VehicleParams& v : {model::VehicleParams{}, test::otherVehicle()}) {
+    SCOPED_TRACE(v.cable_length);
+    MpcController mpc(v, fastSettings());
+    const model::Dynamics plant(v);
+    const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d::Zero());
+    model::StateYaw x = model::StateYaw::Zero();
+    // An impulse on the load: 1.5 m/s and 0.8 m/s at the payload, whatever the cable length.
+    x(ix::DTHETA_L) = 1.5 / v.cable_length;
+    x(ix::DPHI_L) = -0.8 / v.cable_length;
+    const double tl = periodOf(v);
+    double after = 0.0;
+    const auto s = runLoop(mpc, plant, ref, x, 2.5 * tl, model::StateYaw::Zero(),
+                           model::State::Zero(), [&](double t, const model::StateYaw& xs) {
+                             if (t >= 2.0 * tl)
+                               after = std::max(after, model::swing(xs(ix::PHI_L), xs(ix::THETA_L)));
+                           });
+    EXPECT_EQ(s.nonfinite, 0);
+    // The kick does swing the load: at least half the amplitude |θ̇₀|/ω it would reach with the
+    // UAV free, ω = sqrt(M_t·g/(m_uav·l)) (0.49 and 0.30 rad; measured peaks 0.46 and 0.34).
+    const double omega = std::sqrt(v.totalMass() * v.gravity / (v.uav_mass * v.cable_length));
+    EXPECT_GT(s.swing_peak, 0.5 * std::hypot(x(ix::DTHETA_L), x(ix::DPHI_L)) / omega);
+    EXPECT_LT(after, 0.1 * s.swing_peak) << "peak " << s.swing_peak;
+    std::printf("l = %.1f m: impulse swing peak %.3f rad, after 2 T_l %.4f rad (%.1f %%)\n", v.cable_length,
+                s.swing_peak, after, 100.0 * after / s.swing_peak);
+  }
 }
 
 TEST(MpcClosedLoop, FreeHeadingTracksInWorldFrame) {

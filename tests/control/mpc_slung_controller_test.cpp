@@ -3,6 +3,7 @@
 #include "slung/control/slung_controller.hpp"
 
 #include "alloc_counter.hpp"
+#include "test_vehicles.hpp"
 
 #include "slung/model/dynamics.hpp"
 #include "slung/model/helpers.hpp"
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -31,6 +33,11 @@ SlungControllerSettings simSettings(bool truth = false) {
 struct FlightLog {
   model::StateYaw x = model::StateYaw::Zero();
   double swing_peak = 0.0, swing_late = 0.0, est_err_late = 0.0;
+  /// Largest |x_used − truth| over the ticks, in ground-truth mode (truth: the 12 states with the
+  /// world-aligned tilt the MPC takes, which equals the body tilt at ψ = 0).
+  double used_vs_truth = 0.0;
+  /// Largest |x_used| swing angle over the ticks: the MPC did see a swinging load.
+  double used_swing_peak = 0.0;
   int nonfinite = 0, not_ok = 0;
 };
 
@@ -48,6 +55,10 @@ FlightLog fly(SlungController& c, const model::VehicleParams& v, model::StateYaw
     m.position = x.head<3>();
     m.attitude = Eigen::Vector3d(x(ix::PHI), x(ix::THETA), x(ix::PSI));
     const Output o = c.update(m);
+    if (c.wantsGroundTruth() && std::abs(x(ix::PSI)) < 1e-9) {
+      r.used_vs_truth = std::max(r.used_vs_truth, (c.lastTick().x_used - x.head<ix::N>()).cwiseAbs().maxCoeff());
+      r.used_swing_peak = std::max(r.used_swing_peak, model::swing(c.lastTick().x_used));
+    }
     const Command& cmd = o.command;
     if (!(std::isfinite(cmd.roll) && std::isfinite(cmd.pitch) && std::isfinite(cmd.thrust) &&
           std::isfinite(cmd.yaw)))
@@ -86,6 +97,29 @@ TEST(SlungController, StepWithFilterAndGeneratorReachesTargetSwingDamped) {
   EXPECT_TRUE(c.lastTick().has_plan);
 }
 
+// The same flight on the other vehicle (test_vehicles.hpp: 1.7 kg + 0.8 kg on 2.3 m): filter,
+// generator and MPC are all told that vehicle and the plant is its nonlinear model, so a wrong
+// factor of l or of a mass anywhere in the stack shows as swing or as a missed target. The step
+// takes longer on the longer cable (T_l 3.0 s instead of 2.0 s): the late window starts later.
+TEST(SlungController, StepOnAnotherVehicleReachesTargetSwingDamped) {
+  const model::VehicleParams v = test::otherVehicle();
+  SlungController c(v, simSettings());
+  const std::vector<Waypoint> wps = {{1.0, Eigen::Vector3d(4, -2, 2), 0.5}};
+  ASSERT_TRUE(c.setWaypoints(wps)) << c.lastError();
+  model::StateYaw x = model::StateYaw::Zero();
+  x(ix::Z) = 2.0;
+  const FlightLog r = fly(c, v, x, 18.0, 15.0);
+  std::printf("other vehicle: final error %.4f m, swing peak %.3f late %.4f rad, estimate error late %.4f rad\n",
+              (r.x.head<3>() - Eigen::Vector3d(4, -2, 2)).norm(), r.swing_peak, r.swing_late, r.est_err_late);
+  EXPECT_EQ(r.nonfinite, 0);
+  EXPECT_EQ(r.not_ok, 0);
+  EXPECT_LT((r.x.head<3>() - Eigen::Vector3d(4, -2, 2)).norm(), 0.05);
+  EXPECT_NEAR(r.x(ix::PSI), 0.5, 0.01);
+  EXPECT_GT(r.swing_peak, 0.01);
+  EXPECT_LT(r.swing_late, 0.01);
+  EXPECT_LT(r.est_err_late, 0.01);
+}
+
 TEST(SlungController, GroundTruthModeFliesOnTheTruth) {
   const model::VehicleParams v;
   SlungController c(v, simSettings(true));
@@ -99,8 +133,11 @@ TEST(SlungController, GroundTruthModeFliesOnTheTruth) {
   EXPECT_EQ(r.nonfinite, 0);
   EXPECT_LT((r.x.head<3>() - Eigen::Vector3d(-3, 1, 1)).norm(), 0.05);
   EXPECT_LT(r.swing_late, 0.01);
-  // The state the MPC got is the truth (world-aligned tilt at ψ = 0 equals the body tilt).
-  EXPECT_NEAR(c.lastTick().x_used(ix::THETA_L), r.x(ix::THETA_L), 0.05);
+  // The state the MPC got, on every tick, is the truth handed over before it (world-aligned
+  // tilt at ψ = 0 equals the body tilt; ψ stays 0 here): any estimate, even a good one, differs
+  // by more than rounding — and the load did swing, so a near-zero state would not pass either.
+  EXPECT_LT(r.used_vs_truth, 1e-12);
+  EXPECT_GT(r.used_swing_peak, 0.05);
 }
 
 TEST(SlungController, BadWaypointsRejectedWithReason) {

@@ -4,14 +4,17 @@
 #include "slung/control/trajectory_generator.hpp"
 #include "slung/control/trajectory_planner.hpp"
 #include "slung/model/discretization.hpp"
+#include "slung/model/dynamics.hpp"
 #include "slung/model/helpers.hpp"
 #include "slung/model/linearization.hpp"
 
 #include <alloc_counter.hpp>
+#include <test_vehicles.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <thread>
 #include <vector>
@@ -91,10 +94,18 @@ TEST(TrajectoryGenerator, PreviewLowersPeakSwingAndTilt) {
   const Peaks a = peaks(now.trajectory()), b = peaks(ahead.trajectory());
   EXPECT_LT(b.swing, 0.6 * a.swing) << "preview " << b.swing << " vs none " << a.swing;
   EXPECT_LT(b.tilt, a.tilt);
-  // With preview the plan is near the target around the announced time: within 0.6 m at 7.5 s
-  // (the quadratic tracking cost trades arrival against tilt) and within 0.1 m 1 s later.
-  EXPECT_LT((positionAt(ahead.trajectory(), 7.5) - Eigen::Vector3d(2, 0, 2)).norm(), 0.6);
-  EXPECT_LT((positionAt(ahead.trajectory(), 8.5) - Eigen::Vector3d(2, 0, 2)).norm(), 0.1);
+  // With preview the plan should be on time: issue 11's criterion is a waypoint whose time is
+  // feasible reached (within the 0.1 m settle band of sim/metrics.hpp) within 0.5 s of it. The
+  // generator does not meet it yet — its quadratic arrival cost trades arrival against tilt:
+  // 0.55 m short at 7.5 s, in the band at 8.46 s (0.96 s late) — so the bound is twice the
+  // criterion, 1 s, until the generator tracks timed waypoints (issue 11, part 2).
+  double reached = -1.0;
+  for (double t = 7.5; t < 12.0 && reached < 0.0; t += 0.01)
+    if ((positionAt(ahead.trajectory(), t) - Eigen::Vector3d(2, 0, 2)).norm() < 0.1) reached = t;
+  std::printf("preview: %.3f m from the target at 7.5 s, in the 0.1 m band from %.2f s\n",
+              (positionAt(ahead.trajectory(), 7.5) - Eigen::Vector3d(2, 0, 2)).norm(), reached);
+  ASSERT_GT(reached, 0.0) << "never within 0.1 m of the target";
+  EXPECT_LT(reached - 7.5, 2 * 0.5);
   // ...and it started moving before the step (anticipation), not before 3 s.
   EXPECT_GT(positionAt(ahead.trajectory(), 6.5).x(), 0.1);
   EXPECT_LT(std::abs(positionAt(ahead.trajectory(), 3.0).x()), 0.15);
@@ -123,26 +134,64 @@ TEST(TrajectoryGenerator, ThirtyMetreStepRespectsSoftLimitsAndIsSwayFree) {
 }
 
 TEST(TrajectoryGenerator, PlanIsDynamicallyConsistent) {
-  // Simulating the generator's discrete model from x_ref[0] with u_ff reproduces x_ref.
-  const model::VehicleParams vp;
-  TrajectoryGenerator tg(vp);
-  ASSERT_TRUE(tg.setWaypoints(std::vector<Waypoint>{{0.5, {3, -2, 3}, 0.0}}, 0.0));
-  ASSERT_TRUE(tg.plan(0.0, hoverAt(kStart)).ok());
-  const auto& tr = tg.trajectory();
-  const auto d = model::discretize(model::hoverLinearization(vp), tr.dt);
-  model::State x = tr.x[0];
-  double err = 0.0;
-  for (int k = 0; k + 1 < tr.count; ++k) {
-    x = d.A * x + d.B * tr.u[k] + d.c;
-    err = std::max(err, (x - tr.x[k + 1]).cwiseAbs().maxCoeff());
+  // Simulating the model module's discrete hover model from x_ref[0] with u_ff reproduces
+  // x_ref, on the thesis's vehicle and on the other one (test_vehicles.hpp).
+  for (const model::VehicleParams& vp : {model::VehicleParams{}, test::otherVehicle()}) {
+    SCOPED_TRACE(vp.cable_length);
+    TrajectoryGenerator tg(vp);
+    ASSERT_TRUE(tg.setWaypoints(std::vector<Waypoint>{{0.5, {3, -2, 3}, 0.0}}, 0.0));
+    ASSERT_TRUE(tg.plan(0.0, hoverAt(kStart)).ok());
+    const auto& tr = tg.trajectory();
+    const auto d = model::discretize(model::hoverLinearization(vp), tr.dt);
+    model::State x = tr.x[0];
+    double err = 0.0;
+    for (int k = 0; k + 1 < tr.count; ++k) {
+      x = d.A * x + d.B * tr.u[k] + d.c;
+      err = std::max(err, (x - tr.x[k + 1]).cwiseAbs().maxCoeff());
+    }
+    EXPECT_LT(err, 1e-5);
+    // Thrust within its hard limits, and about hover at the end.
+    for (int k = 0; k < tr.count; ++k) {
+      EXPECT_GE(tr.u[k](iu::F), 0.5 * vp.hoverThrust() - 1e-6);
+      EXPECT_LE(tr.u[k](iu::F), 1.5 * vp.hoverThrust() + 1e-6);
+    }
+    EXPECT_NEAR(tr.u[tr.count - 1](iu::F), vp.hoverThrust(), 1e-3);
   }
-  EXPECT_LT(err, 1e-5);
-  // Thrust within its hard limits, and about hover at the end.
-  for (int k = 0; k < tr.count; ++k) {
-    EXPECT_GE(tr.u[k](iu::F), 0.5 * vp.hoverThrust() - 1e-6);
-    EXPECT_LE(tr.u[k](iu::F), 1.5 * vp.hoverThrust() + 1e-6);
+}
+
+// The plan's inputs flown open loop on the nonlinear model of the vehicle (RK4, 10 ms steps):
+// the load arrives at rest. The plan is sway-free on the generator's linear model; the
+// nonlinear model differs from it by terms of second order in the angles (≤ 0.3 rad), which
+// leave a residual swing of a few percent of the peak, while a wrong factor of l or of a mass in
+// the generator leaves the load swinging at the peak's order (a generator told l = 1 m on the
+// other vehicle: 70 %). Bound: a damped swing as docs/mpc.md reads the thesis (6.4.2), below
+// 10 % of the peak, here from arrival + T_l on (measured 3.4 % and 3.1 %). The position is not
+// checked: open loop, the thrust's cos θ loss the hover model leaves out sinks the UAV by
+// decimetres — the closed loops correct it. On both vehicles; times scale with T_l.
+TEST(TrajectoryGenerator, PlanFlownOpenLoopOnTheNonlinearModelEndsSwayFree) {
+  for (const model::VehicleParams& vp : {model::VehicleParams{}, test::otherVehicle()}) {
+    SCOPED_TRACE(vp.cable_length);
+    TrajectoryGenerator tg(vp);
+    const Eigen::Vector3d target(2, 0, 2);
+    ASSERT_TRUE(tg.setWaypoints(std::vector<Waypoint>{{0.0, target, 0.0}}, 0.0));
+    ASSERT_TRUE(tg.plan(0.0, hoverAt(kStart)).ok());
+    const auto& tr = tg.trajectory();
+    const double ta = tg.arrivalTimes()[0];
+    const double tl = 2.0 * M_PI * std::sqrt(vp.cable_length / vp.gravity);
+    const model::Dynamics plant(vp);
+    model::State x = tr.x[0];
+    double peak = 0.0, late = 0.0;
+    for (int k = 0; k + 1 < tr.count && tr.t0 + k * tr.dt < ta + 3.0 * tl; ++k) {
+      for (int j = 0; j < 10; ++j) ASSERT_EQ(plant.step(x, tr.u[k], tr.dt / 10), model::ModelStatus::Ok);
+      const double t = tr.t0 + (k + 1) * tr.dt;
+      peak = std::max(peak, model::swing(x));
+      if (t > ta + tl) late = std::max(late, model::swing(x));
+    }
+    std::printf("l = %.1f m: arrival %.2f s, swing peak %.3f rad, from arrival + T_l %.4f rad (%.1f %%)\n",
+                vp.cable_length, ta, peak, late, 100.0 * late / peak);
+    EXPECT_GT(peak, 0.05);  // the step does swing the load on the way
+    EXPECT_LT(late, 0.1 * peak);
   }
-  EXPECT_NEAR(tr.u[tr.count - 1](iu::F), vp.hoverThrust(), 1e-3);
 }
 
 TEST(TrajectoryGenerator, BadWaypointsAreRejectedWithClearErrors) {

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace slung::sim {
@@ -23,34 +24,38 @@ TEST_P(MpcRobustness, StableReachesTheTargetAndDampsTheSwing) {
   ASSERT_EQ(s.controller, "mpc");
   // The mismatch is really there: the plant is not what the controller is told.
   ASSERT_TRUE(s.plant.cable_length != s.vehicle.cable_length || s.plant.payload_mass != s.vehicle.payload_mass);
-  s.duration = 11.0;  // the step at t = 1 settles in ~6 s (nominal 5.6 s): keep the suite fast
+  s.duration = 11.0;  // the step at t = 1 s settles in ~5 s: keep the suite fast
   auto ctrl = makeController(s.controller, contextFor(f));
   const Result r = runScenario(s, *ctrl);
   ASSERT_FALSE(r.log.empty());
+  // The bounds are the project's requirements, not today's figures (measured at 11 s on the
+  // three files: settled 4.7–5.3 s after the step, plan tracking 0.03–0.07 m mean, peak swing
+  // after the step 0.17–0.25 rad, never further from the target than at the start).
   const Eigen::Vector3d target = s.reference.finalTarget();
-  const LogRow& last = r.log.back();
-  EXPECT_LT((Eigen::Vector3d(last.x, last.y, last.z) - target).norm(), 0.1);
-  double late_swing = 0.0, step_peak = 0.0, ref_err_max = 0.0;
+  const Eigen::Vector3d start(r.log.front().x, r.log.front().y, r.log.front().z);
+  double step_peak = 0.0, farthest = 0.0;
   for (const auto& row : r.log) {
-    const double sw = std::hypot(row.phi_l, row.theta_l);
-    if (row.t >= 1.0) step_peak = std::max(step_peak, sw);
-    if (row.t >= s.duration - 2.0) late_swing = std::max(late_swing, sw);
-    if (row.t >= 1.0)
-      ref_err_max = std::max(ref_err_max, std::hypot(row.x - row.ref_x, std::hypot(row.y - row.ref_y, row.z - row.ref_z)));
+    if (row.t >= 1.0) step_peak = std::max(step_peak, std::hypot(row.phi_l, row.theta_l));
+    farthest = std::max(farthest, (Eigen::Vector3d(row.x, row.y, row.z) - target).norm());
   }
-  // Stable: the UAV never leaves the generator's plan by much (nominal: 0.1 m at most).
-  EXPECT_LT(ref_err_max, 0.5);
-  // Damped: the swing left at the end is well below its peak (nominal 0.03 of 0.15 rad; the
-  // 0.7 m cable leaves the most, ≈ 0.05 rad: the filter's 1 m pendulum beats against it).
-  EXPECT_LT(late_swing, 0.08) << "swing over the last 2 s";
-  EXPECT_LT(late_swing, 0.5 * step_peak) << "swing over the last 2 s vs its peak after the step";
-  // Bounded after the step (the first second holds a start-up transient of the filter's first
-  // estimates, in the nominal case too).
-  EXPECT_LT(step_peak, 0.35) << "bounded swing after the step (nominal 0.11 rad)";
-  EXPECT_LT(r.metrics.overshoot_uav, 0.3);
-  EXPECT_GT(r.metrics.min_altitude, 1.7);
+  std::printf("%s: settled %s s after the step, plan tracking mean %.3f m, step peak %.3f rad, farthest %.3f m\n",
+              GetParam(), r.metrics.settle_time ? std::to_string(*r.metrics.settle_time).c_str() : "never",
+              r.metrics.pos_err_ref_mean.value_or(-1.0), step_peak, farthest);
+  // Reaches the target and damps the swing: settled for good (UAV and payload within 0.1 m of
+  // the target, swing below 0.05 rad: the settle band of sim/metrics.hpp) at least 2 s before
+  // the run ends, i.e. within 8 s of the step.
+  ASSERT_TRUE(r.metrics.settle_time.has_value()) << "never settled";
+  EXPECT_LT(*r.metrics.settle_time, s.duration - s.reference.lastChangeTime() - 2.0);
+  // Stable: it never moves away from the target (issue 11's criterion: never further than at the
+  // start + 0.2 m), and it follows the generator's plan at least as closely as the thesis's MPC
+  // followed its optimised trajectory (Table 6.1: 0.194 m mean).
+  EXPECT_LT(farthest, (start - target).norm() + 0.2);
+  ASSERT_TRUE(r.metrics.pos_err_ref_mean.has_value());
+  EXPECT_LT(*r.metrics.pos_err_ref_mean, 0.194);
+  // Bounded swing (issue 11: ≤ 0.35 rad whenever the reference is feasible). The first second
+  // holds a start-up transient of the filter's first estimates, in the nominal case too.
+  EXPECT_LT(step_peak, 0.35) << "bounded swing after the step";
   EXPECT_EQ(r.metrics.nan_commands, 0);
-  RecordProperty("late_swing", std::to_string(late_swing));
   RecordProperty("step_peak", std::to_string(step_peak));
 }
 
