@@ -98,8 +98,9 @@ autopilot:
   position_rate_hz: 50      # requested with MAV_CMD_SET_MESSAGE_INTERVAL (0: leave as is)
   attitude_rate_hz: 100
   imu_rate_hz: 100          # HIGHRES_IMU (0: none)
-  position_timeout: 0.5     # position older than this -> hover fallback [s]
-  attitude_timeout: 0.1     # attitude older than this -> hover fallback [s]
+  position_timeout: 0.5     # position older than this -> hover fallback [s] (autopilot's stamps)
+  attitude_timeout: 0.1     # attitude older than this -> hover fallback [s] (autopilot's stamps)
+  link_timeout: 0.3         # no telemetry at all for this long -> hover fallback [s]
   fallback_time: 0.5        # hover fallback this long, then streaming stops [s]
   setpoint_warmup: 1.0      # set-points streamed before asking for the mode [s] (PX4: >= 1)
 thrust_model:

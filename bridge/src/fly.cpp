@@ -7,6 +7,7 @@
 #include "slung/bridge/time_sync.hpp"
 #include "slung/control/slung_controller.hpp"
 #include "slung/io/estimator_yaml.hpp"
+#include "slung/io/flight_log.hpp"
 #include "slung/io/mpc_yaml.hpp"
 #include "slung/io/vehicle_yaml.hpp"
 #include "slung/io/yaml_reader.hpp"
@@ -20,6 +21,7 @@
 #include <fstream>
 #include <limits>
 #include <ostream>
+#include <stdexcept>
 #include <thread>
 
 namespace slung::bridge {
@@ -29,38 +31,24 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The fly log: sim's log.csv columns first (same names, same order), then the link's.
-const char* const kSimColumns[] = {
-    "t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "p", "q", "r", "payload_x", "payload_y",
-    "payload_z", "payload_vx", "payload_vy", "payload_vz", "phi_l", "theta_l", "dphi_l", "dtheta_l",
-    "cable_tension", "cable_taut", "meas_x", "meas_y", "meas_z", "meas_roll", "meas_pitch", "meas_yaw",
-    "meas_position_valid", "meas_attitude_valid", "est_phi_l", "est_theta_l", "target_x", "target_y",
-    "target_z", "ref_x", "ref_y", "ref_z", "cmd_roll", "cmd_pitch", "cmd_yaw", "cmd_thrust", "status",
-    "status_name", "solve_time_us", "plan_solve_time_ms", "wind_x", "wind_y", "wind_z", "rotor0", "rotor1",
-    "rotor2", "rotor3"};
+// The fly log: io::logColumns() (sim's log.csv), then the link's.
 const char* const kLinkColumns[] = {
     "phase", "in_control", "custom_mode", "armed", "thrust_norm", "hover_throttle", "position_age",
-    "attitude_age", "imu_age", "loop_latency_ms", "rx_frames", "rx_malformed", "rx_foreign",
+    "attitude_age", "imu_age", "link_silence", "loop_latency_ms", "rx_frames", "rx_malformed", "rx_foreign",
     "rx_out_of_order", "tx_frames", "time_offset"};
 
-enum class Phase { Waiting, Streaming, InControl, Fallback, Done };
-const char* phaseName(Phase p) {
-  switch (p) {
-    case Phase::Waiting: return "waiting";
-    case Phase::Streaming: return "streaming";
-    case Phase::InControl: return "in_control";
-    case Phase::Fallback: return "fallback";
-    case Phase::Done: return "done";
-  }
-  return "?";
-}
+using Phase = FlyPhase;
 
 struct Sample {
-  double local = -1.0;    // [s] on slung's clock: the stamp mapped, else the receive time
-  double received = -1.0; // [s]
+  double local = -1.0;    // [s] on slung's clock: the stamp mapped by the time sync
+  double received = -1.0; // [s] on slung's clock
   double stamp = -1.0;    // [s] autopilot clock
   bool fresh = false;
 };
+
+/// Takes a stamp into `s` unless it is not newer (out of order: false). A stamp more than 1 s
+/// older than the last is an autopilot reboot and is taken.
+bool newer(const Sample& s, double stamp) noexcept { return stamp > s.stamp || stamp < s.stamp - 1.0; }
 
 /// The autopilot's side of the conversation: what it told us last.
 struct Telemetry {
@@ -69,6 +57,8 @@ struct Telemetry {
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // q_ENU←FLU
   Eigen::Vector3d rates = Eigen::Vector3d::Zero();                // FLU [rad/s]
   Eigen::Vector3d specific_force = Eigen::Vector3d::Zero();       // FLU [m/s²]
+  double remote_latest = -1.0;  // [s] autopilot clock: the newest stamp of any stream
+  double last_telemetry = -1.0; // [s] slung's clock: arrival of the last stamped telemetry
   double heartbeat = -1.0;  // local time of the last HEARTBEAT
   std::uint32_t custom_mode = 0;
   bool armed = false;
@@ -89,9 +79,11 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-class Session {
+}  // namespace
+
+class FlySession::Impl {
  public:
-  Session(const FlyOptions& o)
+  Impl(const FlyOptions& o, std::unique_ptr<Link> link, std::function<double()> clock)
       : opt_(o),
         vehicle_(io::loadVehicleParams(o.vehicle_file)),
         bridge_(loadBridgeSettings(o.vehicle_file)),
@@ -99,28 +91,41 @@ class Session {
         thrust_(bridge_.thrust, vehicle_.hoverThrust()),
         hover_(thrust_),
         enc_(ap_.own_system_id, ap_.own_component_id) {
-    control::SlungControllerSettings s;  // threaded planner, 8 ms QP budget: real time
+    control::SlungControllerSettings s;  // the vehicle file's MPC stack, the planner as asked
     s = io::loadMpcStackSettings(o.vehicle_file, s);
     const io::YamlFile file = io::openVehicleFile(o.vehicle_file);
     if (const auto e = file.root().optionalMap("estimator")) s.estimator = io::readEstimatorSettings(*e);
-    s.planner.mode = control::PlannerMode::Threaded;
+    s.planner.mode = o.planner;
     controller_ = std::make_unique<control::SlungController>(vehicle_, s);
     if (!o.mission_file.empty()) mission_ = loadMission(o.mission_file);
-    link_ = openLink(o.connect);
+    if (!(std::isfinite(o.rate_hz) && o.rate_hz >= 10.0 && o.rate_hz <= 1000.0)) {
+      throw std::invalid_argument("fly rate " + std::to_string(o.rate_hz) + " Hz is out of range: must be in [10, 1000] Hz");
+    }
+    period_ = 1.0 / o.rate_hz;
+    link_ = std::move(link);
+    clock_ = std::move(clock);
     log_.open(o.log_path);
     if (!log_) throw std::runtime_error("cannot write the fly log '" + o.log_path + "'");
-    bool first = true;
-    for (const char* c : kSimColumns) { log_ << (first ? "" : ",") << c; first = false; }
+    io::writeLogHeader(log_);
     for (const char* c : kLinkColumns) log_ << "," << c;
     log_ << "\n";
     latencies_.reserve(1 << 20);
+    active_.reserve(mission_.size() + 1);
+    live_.reserve(1);
     if (ap_.type == AutopilotType::Px4) guid_ok_ = true;  // only ArduPilot needs GUID_OPTIONS
+    say("connecting to " + link_->describe() + " (" + (ap_.type == AutopilotType::Px4 ? "PX4" : "ArduPilot") +
+        ", system " + std::to_string(ap_.system_id) + ")");
   }
 
-  FlySummary run();
+  void drain();
+  bool tick();
+  FlySummary finish();
+  Phase phase() const { return phase_; }
+  bool waitReadable(double timeout_s) { return link_->waitReadable(timeout_s); }
+  double period() const { return period_; }
 
  private:
-  double now() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  double now() const { return clock_(); }
   template <class M>
   void send(const M& msg) {
     std::array<std::uint8_t, mav::kMaxFrameLength> buf{};
@@ -135,14 +140,17 @@ class Session {
     c.target_component = ap_.component_id;
     send(c);
   }
-  void drain();
   void onFrame(const mav::Frame& f);
+  /// [s] by which the autopilot's newest telemetry is newer than this stream's last sample.
+  double streamAge(const Sample& x) const { return x.stamp >= 0 ? tel_.remote_latest - x.stamp : kNaN; }
+  void telemetry(Sample& sample, double stamp, double t);
+  void takeOver(double t);
   void housekeeping(double t);
   void requestMode(std::uint32_t custom_mode);
   void sendSetpoint(const control::Command& c, double t);
   void logRow(double t, const control::Measurement& m, const control::Output& out, const control::Command& sent,
               double latency_ms);
-  void handBack(FlySummary& s);
+  void handBack();
   void say(const std::string& line) {
     if (opt_.out) *opt_.out << "slung fly: " << line << "\n" << std::flush;
   }
@@ -164,10 +172,15 @@ class Session {
   std::unique_ptr<Link> link_;
   std::unique_ptr<control::SlungController> controller_;
   std::vector<control::Waypoint> mission_;
+  std::vector<control::Waypoint> active_;  // the reference flown: mission or live target [slung's clock]
   std::ofstream log_;
+  std::function<double()> clock_;
+  double period_ = 0.01;
+  FlySummary s_;
+  control::Command sent_{};
+  double last_tick_ = -1.0;
   TimeSync sync_;
   Telemetry tel_;
-  Clock::time_point t0_ = Clock::now();
   Phase phase_ = Phase::Waiting;
   double stream_start_ = -1.0, takeover_t_ = -1.0, fallback_start_ = -1.0;
   double last_heartbeat_sent_ = -10.0, last_timesync_ = -10.0, last_mode_request_ = -10.0,
@@ -185,7 +198,7 @@ class Session {
   bool live_pending_ = false;
 };
 
-void Session::drain() {
+void FlySession::Impl::drain() {
   std::array<std::uint8_t, 2048> buf{};
   for (int i = 0; i < 256; ++i) {  // bounded: a flood cannot starve the control tick
     bool datagram = false;
@@ -196,7 +209,7 @@ void Session::drain() {
   }
 }
 
-void Session::onFrame(const mav::Frame& f) {
+void FlySession::Impl::onFrame(const mav::Frame& f) {
   const double t = now();
   // Live set-points come from anyone (a ground station, another companion process) addressed to us.
   if (f.msgid == mav::SetPositionTargetLocalNed::kId) {
@@ -213,6 +226,7 @@ void Session::onFrame(const mav::Frame& f) {
     live_.clear();
     const double yaw = (sp.type_mask & kIgnoreYaw) || !std::isfinite(sp.yaw) ? eulerFromQuaternion(tel_.attitude).z()
                                                                               : yawEnuFromNed(sp.yaw);
+    // Reached in 1 s at the earliest: the generator plans the sway-free way there.
     live_.push_back({t + 1.0, p, yaw});
     live_pending_ = true;
     return;
@@ -240,51 +254,61 @@ void Session::onFrame(const mav::Frame& f) {
       mav::LocalPositionNed lp;
       mav::decode(f, lp);
       const double stamp = lp.time_boot_ms * 1e-3;
-      if (stamp <= tel_.pos.stamp) { ++tel_.out_of_order; break; }
+      if (!newer(tel_.pos, stamp)) { ++tel_.out_of_order; break; }
       const Eigen::Vector3d p = enuFromNed(Eigen::Vector3d(lp.x, lp.y, lp.z));
       if (!p.allFinite()) break;
-      sync_.addStamp(stamp, t);
       tel_.position = p;
       tel_.velocity = enuFromNed(Eigen::Vector3d(lp.vx, lp.vy, lp.vz));
-      tel_.pos = {sync_.toLocal(stamp), t, stamp, true};
+      telemetry(tel_.pos, stamp, t);
       break;
     }
     case mav::Odometry::kId: {
       if (ap_.position_source != PositionSource::Odometry) break;
       mav::Odometry od;
       mav::decode(f, od);
-      if (od.frame_id != mav::mav_frame::kLocalNed && od.frame_id != 18 /* LOCAL_FRD */) break;
+      // The pose must be in a north-east-down frame: LOCAL_NED, or the older ESTIM_NED (18).
+      if (od.frame_id != mav::mav_frame::kLocalNed && od.frame_id != 18) break;
       const double stamp = static_cast<double>(od.time_usec) * 1e-6;
-      if (stamp <= tel_.pos.stamp) { ++tel_.out_of_order; break; }
+      if (!newer(tel_.pos, stamp)) { ++tel_.out_of_order; break; }
       const Eigen::Vector3d p = enuFromNed(Eigen::Vector3d(od.x, od.y, od.z));
       if (!p.allFinite()) break;
-      sync_.addStamp(stamp, t);
       tel_.position = p;
-      tel_.pos = {sync_.toLocal(stamp), t, stamp, true};
+      // ODOMETRY's velocity is in its child frame: body FRD (PX4's default) or the local frame.
+      const Eigen::Vector3d v(od.vx, od.vy, od.vz);
+      if (od.child_frame_id == mav::mav_frame::kLocalNed) {
+        tel_.velocity = enuFromNed(v);
+      } else {
+        const Eigen::Quaterniond q(od.q[0], od.q[1], od.q[2], od.q[3]);
+        tel_.velocity = q.coeffs().allFinite() && std::abs(q.norm() - 1.0) < 0.01
+                            ? enuFromNed(q.normalized() * v)
+                            : Eigen::Vector3d(kNaN, kNaN, kNaN);
+      }
+      if (!tel_.velocity.allFinite()) tel_.velocity.setZero();
+      telemetry(tel_.pos, stamp, t);
       break;
     }
     case mav::AttitudeQuaternion::kId: {
       mav::AttitudeQuaternion aq;
       mav::decode(f, aq);
       const double stamp = aq.time_boot_ms * 1e-3;
-      if (stamp <= tel_.att.stamp) { ++tel_.out_of_order; break; }
+      if (!newer(tel_.att, stamp)) { ++tel_.out_of_order; break; }
       Eigen::Quaterniond q(aq.q1, aq.q2, aq.q3, aq.q4);
       if (!q.coeffs().allFinite() || std::abs(q.norm() - 1.0) > 0.01) break;
-      sync_.addStamp(stamp, t);
       tel_.attitude = enuFluFromNedFrd(q.normalized());
       tel_.rates = fluFromFrd(Eigen::Vector3d(aq.rollspeed, aq.pitchspeed, aq.yawspeed));
-      tel_.att = {sync_.toLocal(stamp), t, stamp, true};
+      if (!tel_.rates.allFinite()) tel_.rates.setZero();
+      telemetry(tel_.att, stamp, t);
       break;
     }
     case mav::HighresImu::kId: {
       mav::HighresImu imu;
       mav::decode(f, imu);
       const double stamp = static_cast<double>(imu.time_usec) * 1e-6;
-      if (stamp <= tel_.imu.stamp) { ++tel_.out_of_order; break; }
+      if (!newer(tel_.imu, stamp)) { ++tel_.out_of_order; break; }
       const Eigen::Vector3d a = fluFromFrd(Eigen::Vector3d(imu.xacc, imu.yacc, imu.zacc));
       if (!a.allFinite() || (imu.fields_updated & 7) == 0) break;
       tel_.specific_force = a;
-      tel_.imu = {sync_.toLocal(stamp), t, stamp, true};
+      telemetry(tel_.imu, stamp, t);
       break;
     }
     case mav::Timesync::kId: {
@@ -334,7 +358,15 @@ void Session::onFrame(const mav::Frame& f) {
   }
 }
 
-void Session::housekeeping(double t) {
+void FlySession::Impl::telemetry(Sample& sample, double stamp, double t) {
+  if (stamp < tel_.remote_latest - 1.0) tel_.remote_latest = -1.0;  // the autopilot rebooted
+  sync_.addStamp(stamp, t);
+  sample = {sync_.toLocal(stamp), t, stamp, true};
+  tel_.remote_latest = std::max(tel_.remote_latest, stamp);
+  tel_.last_telemetry = t;
+}
+
+void FlySession::Impl::housekeeping(double t) {
   if (t - last_heartbeat_sent_ >= 1.0) {
     last_heartbeat_sent_ = t;
     mav::Heartbeat hb;
@@ -378,7 +410,7 @@ void Session::housekeeping(double t) {
   }
 }
 
-void Session::requestMode(std::uint32_t custom_mode) {
+void FlySession::Impl::requestMode(std::uint32_t custom_mode) {
   if (ap_.type == AutopilotType::Px4) {
     command(mav::mav_cmd::kDoSetMode, 1.0f, static_cast<float>((custom_mode >> 16) & 0xFF),
             static_cast<float>((custom_mode >> 24) & 0xFF));
@@ -387,7 +419,7 @@ void Session::requestMode(std::uint32_t custom_mode) {
   }
 }
 
-void Session::sendSetpoint(const control::Command& c, double t) {
+void FlySession::Impl::sendSetpoint(const control::Command& c, double t) {
   const Eigen::Quaterniond q_enu = quaternionFromEuler(Eigen::Vector3d(c.roll, c.pitch, c.yaw));
   const Eigen::Quaterniond q = nedFrdFromEnuFlu(q_enu);
   double u = thrust_.normalised(c.thrust);
@@ -407,47 +439,56 @@ void Session::sendSetpoint(const control::Command& c, double t) {
   send(sp);
 }
 
-void Session::logRow(double t, const control::Measurement& m, const control::Output& out,
-                     const control::Command& sent, double latency_ms) {
-  const Eigen::Vector3d rpy = eulerFromQuaternion(tel_.attitude);
-  const Eigen::Vector3d target = mission_.empty() || takeover_t_ < 0.0 ? out.reference_position : [&] {
-    // The requested target: the mission's waypoints interpolated in time (holding the ends).
-    const double tm = t - takeover_t_;
-    if (tm <= mission_.front().t) return mission_.front().position;
-    for (std::size_t i = 1; i < mission_.size(); ++i) {
-      if (tm <= mission_[i].t) {
-        const double a = (tm - mission_[i - 1].t) / (mission_[i].t - mission_[i - 1].t);
-        return Eigen::Vector3d((1 - a) * mission_[i - 1].position + a * mission_[i].position);
-      }
+/// The active reference interpolated at t (holding the ends); the controller's own when none.
+Eigen::Vector3d targetAt(const std::vector<control::Waypoint>& wps, double t, const Eigen::Vector3d& fallback) {
+  if (wps.empty()) return fallback;
+  if (t <= wps.front().t) return wps.front().position;
+  for (std::size_t i = 1; i < wps.size(); ++i) {
+    if (t <= wps[i].t) {
+      const double a = (t - wps[i - 1].t) / (wps[i].t - wps[i - 1].t);
+      return (1 - a) * wps[i - 1].position + a * wps[i].position;
     }
-    return mission_.back().position;
-  }();
-  const double vals[] = {
-      t, tel_.position.x(), tel_.position.y(), tel_.position.z(), tel_.velocity.x(), tel_.velocity.y(),
-      tel_.velocity.z(), rpy.x(), rpy.y(), rpy.z(), tel_.rates.x(), tel_.rates.y(), tel_.rates.z(), kNaN, kNaN,
-      kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, m.position.x(), m.position.y(), m.position.z(),
-      m.attitude.x(), m.attitude.y(), m.attitude.z(), m.position_valid ? 1.0 : 0.0, m.attitude_valid ? 1.0 : 0.0,
-      out.payload_angles_estimate.x(), out.payload_angles_estimate.y(), target.x(), target.y(), target.z(),
-      out.reference_position.x(), out.reference_position.y(), out.reference_position.z(), sent.roll, sent.pitch,
-      sent.yaw, sent.thrust};
-  bool first = true;
-  for (const double v : vals) {
-    if (!first) log_ << ',';
-    first = false;
-    write(log_, v);
   }
+  return wps.back().position;
+}
+
+void FlySession::Impl::logRow(double t, const control::Measurement& m, const control::Output& out,
+                              const control::Command& sent, double latency_ms) {
+  // sim's columns: the autopilot's estimate where the simulator logs the truth; what no
+  // autopilot measures (payload, cable, wind, rotors) is NaN.
+  io::LogRow r;
+  const Eigen::Vector3d rpy = eulerFromQuaternion(tel_.attitude);
+  r.t = t;
+  r.x = tel_.position.x(); r.y = tel_.position.y(); r.z = tel_.position.z();
+  r.vx = tel_.velocity.x(); r.vy = tel_.velocity.y(); r.vz = tel_.velocity.z();
+  r.roll = rpy.x(); r.pitch = rpy.y(); r.yaw = rpy.z();
+  r.p = tel_.rates.x(); r.q = tel_.rates.y(); r.r = tel_.rates.z();
+  r.payload_x = r.payload_y = r.payload_z = r.payload_vx = r.payload_vy = r.payload_vz = kNaN;
+  r.phi_l = r.theta_l = r.dphi_l = r.dtheta_l = r.cable_tension = r.cable_taut = kNaN;
+  r.meas_x = m.position.x(); r.meas_y = m.position.y(); r.meas_z = m.position.z();
+  r.meas_roll = m.attitude.x(); r.meas_pitch = m.attitude.y(); r.meas_yaw = m.attitude.z();
+  r.meas_position_valid = m.position_valid ? 1.0 : 0.0;
+  r.meas_attitude_valid = m.attitude_valid ? 1.0 : 0.0;
+  r.est_phi_l = out.payload_angles_estimate.x(); r.est_theta_l = out.payload_angles_estimate.y();
+  const Eigen::Vector3d target = targetAt(active_, t, out.reference_position);
+  r.target_x = target.x(); r.target_y = target.y(); r.target_z = target.z();
+  r.ref_x = out.reference_position.x(); r.ref_y = out.reference_position.y(); r.ref_z = out.reference_position.z();
+  r.cmd_roll = sent.roll; r.cmd_pitch = sent.pitch; r.cmd_yaw = sent.yaw; r.cmd_thrust = sent.thrust;
   const control::Status status = phase_ == Phase::Fallback ? control::Status::HoverFallback : out.status;
-  log_ << ',' << static_cast<int>(status) << ',' << control::toString(status) << ',';
-  write(log_, out.solve_time_us);
-  log_ << ',';
-  write(log_, out.plan_solve_time_ms);
-  log_ << ",nan,nan,nan,nan,nan,nan,nan," << phaseName(phase_) << ',' << (phase_ == Phase::InControl ? 1 : 0) << ','
-       << tel_.custom_mode << ',' << (tel_.armed ? 1 : 0) << ',';
+  r.status = static_cast<double>(static_cast<int>(status));
+  r.solve_time_us = out.solve_time_us;
+  r.plan_solve_time_ms = out.plan_solve_time_ms;
+  r.wind_x = r.wind_y = r.wind_z = kNaN;
+  r.rotor0 = r.rotor1 = r.rotor2 = r.rotor3 = kNaN;
+  io::writeLogRow(log_, r);
+  log_ << ',' << toString(phase_) << ',' << (phase_ == Phase::InControl ? 1 : 0) << ',' << tel_.custom_mode << ','
+       << (tel_.armed ? 1 : 0);
   const double tail[] = {thrust_norm_,
                          thrust_.hoverThrottle(),
-                         tel_.pos.local >= 0 ? t - tel_.pos.local : kNaN,
-                         tel_.att.local >= 0 ? t - tel_.att.local : kNaN,
-                         tel_.imu.local >= 0 ? t - tel_.imu.local : kNaN,
+                         streamAge(tel_.pos),
+                         streamAge(tel_.att),
+                         streamAge(tel_.imu),
+                         tel_.last_telemetry >= 0 ? t - tel_.last_telemetry : kNaN,
                          latency_ms,
                          static_cast<double>(parser_.stats().frames),
                          static_cast<double>(parser_.stats().malformed()),
@@ -455,26 +496,19 @@ void Session::logRow(double t, const control::Measurement& m, const control::Out
                          static_cast<double>(tel_.out_of_order),
                          static_cast<double>(tx_),
                          sync_.valid() ? sync_.offset() : kNaN};
-  first = true;
   for (const double v : tail) {
-    if (!first) log_ << ',';
-    first = false;
+    log_ << ',';
     write(log_, v);
   }
   log_ << '\n';
 }
 
-void Session::handBack(FlySummary& s) {
-  if (!s.took_over || !have_previous_mode_) return;
-  // Streaming has stopped; ask for the mode the vehicle flew in before, for up to 1.5 s.
-  const double start = now();
-  double last = -1.0;
-  while (now() - start < 1.5) {
-    const double t = now();
-    if (t - last >= 0.5) {
-      last = t;
-      requestMode(previous_mode_);
-    }
+void FlySession::Impl::handBack() {
+  if (!s_.took_over || !have_previous_mode_) return;
+  // Streaming has stopped; ask for the mode the vehicle flew in before, for up to 1.5 s (30
+  // waits of 50 ms, so a clock that stands still cannot hold it up).
+  for (int i = 0; i < 30; ++i) {
+    if (i % 10 == 0) requestMode(previous_mode_);
     link_->waitReadable(0.05);
     drain();
     if (tel_.custom_mode == previous_mode_) {
@@ -486,171 +520,196 @@ void Session::handBack(FlySummary& s) {
       modeName(ap_.type, tel_.custom_mode) + " (its offboard-loss failsafe acts without set-points)");
 }
 
-FlySummary Session::run() {
-  FlySummary s;
-  const double period = 1.0 / opt_.rate_hz;
-  t0_ = Clock::now();
-  auto next = t0_;
-  control::Command sent{};
-  say("connecting to " + link_->describe() + " (" + (ap_.type == AutopilotType::Px4 ? "PX4" : "ArduPilot") +
-      ", system " + std::to_string(ap_.system_id) + ")");
-  while (true) {
-    // Receive until the tick is due (every frame is stamped on arrival).
-    while (Clock::now() < next) {
-      link_->waitReadable(std::chrono::duration<double>(next - Clock::now()).count());
-      drain();
+void FlySession::Impl::takeOver(double t) {
+  phase_ = Phase::InControl;
+  had_mode_ = true;
+  takeover_t_ = t;
+  s_.took_over = true;
+  say("in control (" + modeName(ap_.type, tel_.custom_mode) + ")");
+  statustext(mav::mav_severity::kNotice, "in control");
+  if (!mission_.empty()) {
+    std::vector<control::Waypoint> wps = mission_;
+    for (auto& w : wps) w.t += t + period_;  // from the next tick on
+    if (controller_->setWaypoints(wps)) {
+      active_ = wps;
+    } else {
+      say("mission rejected: " + controller_->lastError());
     }
-    drain();
-    const double t = now();
-    ++s.ticks;
-    if (opt_.stop != nullptr && opt_.stop->load()) {
-      s.end = FlyEnd::Stopped;
-      s.reason = "stopped by a signal";
+  }
+}
+
+bool FlySession::Impl::tick() {
+  if (phase_ == Phase::Done) return false;
+  drain();
+  const double t = now();
+  const double period = period_;
+  FlySummary& s = s_;
+  ++s.ticks;
+  if (last_tick_ >= 0.0 && t - last_tick_ > 2.0 * period) ++s.overruns;  // a tick or more skipped
+  last_tick_ = t;
+  if (opt_.stop != nullptr && opt_.stop->load()) {
+    s.end = FlyEnd::Stopped;
+    s.reason = "stopped by a signal";
+    phase_ = Phase::Done;
+    return false;
+  }
+  housekeeping(t);
+
+  control::Measurement m;
+  m.t = t;
+  m.position = tel_.position;
+  m.position_valid = tel_.pos.fresh;
+  m.attitude = eulerFromQuaternion(tel_.attitude);
+  m.attitude_valid = tel_.att.fresh;
+  m.specific_force = tel_.specific_force;
+  m.specific_force_valid = tel_.imu.fresh;
+  const bool att_fresh = tel_.att.fresh;
+  const bool imu_fresh = tel_.imu.fresh;
+  tel_.pos.fresh = tel_.att.fresh = tel_.imu.fresh = false;
+  if (live_pending_ && phase_ == Phase::InControl) {
+    live_pending_ = false;
+    if (controller_->setWaypoints(live_)) {
+      active_ = live_;
+      say("live position target: x " + std::to_string(live_.front().position.x()) + ", y " +
+          std::to_string(live_.front().position.y()) + ", z " + std::to_string(live_.front().position.z()) +
+          " m (ENU)");
+    } else {
+      say("live position target rejected: " + controller_->lastError());
+    }
+  }
+  const control::Output out = controller_->update(m);
+  ++s.status_counts[static_cast<int>(out.status)];
+
+  // Ages on the autopilot's clock (a stream that stopped while others went on), and the link's
+  // silence on ours (nothing at all arrives).
+  const double pos_age = tel_.pos.stamp >= 0 ? streamAge(tel_.pos) : 1e9;
+  const double att_age = tel_.att.stamp >= 0 ? streamAge(tel_.att) : 1e9;
+  const double silence = tel_.last_telemetry >= 0 ? t - tel_.last_telemetry : 1e9;
+  const bool silent = silence > ap_.link_timeout;
+  const bool stale = pos_age > ap_.position_timeout || att_age > ap_.attitude_timeout || silent;
+  const char* what = silent ? "telemetry (the link went silent)" : pos_age > ap_.position_timeout ? "position" : "attitude";
+  const bool in_mode = tel_.have_heartbeat && isMode(ap_.type, ap_.mode, tel_.custom_mode);
+
+  switch (phase_) {
+    case Phase::Waiting:
+      if (guid_reported_ && !guid_ok_) {
+        // ArduPilot would read the thrust as a climb rate: never stream, never take over.
+        s.end = FlyEnd::Refused;
+        s.reason = "ArduPilot's GUID_OPTIONS lacks bit 3 (8): slung does not fly without it";
+      } else if (tel_.have_heartbeat && !stale && guid_ok_ && out.status != control::Status::NotInitialised) {
+        phase_ = Phase::Streaming;
+        stream_start_ = t;
+        say("telemetry up (time from " +
+            std::string(sync_.source() == TimeSync::Source::Timesync ? "TIMESYNC" : "message stamps") +
+            "); streaming set-points, vehicle in " + modeName(ap_.type, tel_.custom_mode) +
+            (tel_.armed ? ", armed" : ", disarmed"));
+        if (ap_.takeover == Takeover::Wait) {
+          say("waiting for the pilot to select " + modeName(ap_.type, customModeOf(ap_.type, ap_.mode)));
+        }
+      } else if (t > opt_.connect_timeout) {
+        s.end = FlyEnd::NoAutopilot;
+        s.reason = tel_.have_heartbeat ? "no position and attitude from the autopilot within " +
+                                             std::to_string(static_cast<int>(opt_.connect_timeout)) + " s"
+                                       : "no HEARTBEAT from system " + std::to_string(ap_.system_id) +
+                                             " within " + std::to_string(static_cast<int>(opt_.connect_timeout)) + " s";
+      }
       break;
-    }
-    housekeeping(t);
-
-    control::Measurement m;
-    m.t = t;
-    m.position = tel_.position;
-    m.position_valid = tel_.pos.fresh;
-    m.attitude = eulerFromQuaternion(tel_.attitude);
-    m.attitude_valid = tel_.att.fresh;
-    m.specific_force = tel_.specific_force;
-    m.specific_force_valid = tel_.imu.fresh;
-    const bool att_fresh = tel_.att.fresh;
-    const bool imu_fresh = tel_.imu.fresh;
-    tel_.pos.fresh = tel_.att.fresh = tel_.imu.fresh = false;
-    if (live_pending_ && phase_ == Phase::InControl) {
-      live_pending_ = false;
-      if (!controller_->setWaypoints(live_)) say("live position target rejected: " + controller_->lastError());
-    }
-    const control::Output out = controller_->update(m);
-    ++s.status_counts[static_cast<int>(out.status)];
-
-    const double pos_age = tel_.pos.local >= 0 ? t - tel_.pos.local : 1e9;
-    const double att_age = tel_.att.local >= 0 ? t - tel_.att.local : 1e9;
-    const bool stale = pos_age > ap_.position_timeout || att_age > ap_.attitude_timeout;
-    const bool in_mode = tel_.have_heartbeat && isMode(ap_.type, ap_.mode, tel_.custom_mode);
-
-    switch (phase_) {
-      case Phase::Waiting:
-        if (guid_reported_ && !guid_ok_) {
-          // ArduPilot would read the thrust as a climb rate: never stream, never take over.
-          s.end = FlyEnd::Refused;
-          s.reason = "ArduPilot's GUID_OPTIONS lacks bit 3 (8): slung does not fly without it";
-        } else if (tel_.have_heartbeat && !stale && guid_ok_ && out.status != control::Status::NotInitialised) {
-          phase_ = Phase::Streaming;
-          stream_start_ = t;
-          say("telemetry up (time from " +
-              std::string(sync_.source() == TimeSync::Source::Timesync ? "TIMESYNC" : "message stamps") +
-              "); streaming set-points, vehicle in " + modeName(ap_.type, tel_.custom_mode) +
-              (tel_.armed ? ", armed" : ", disarmed"));
-        } else if (t > opt_.connect_timeout) {
-          s.end = FlyEnd::NoAutopilot;
-          s.reason = tel_.have_heartbeat ? "no position and attitude from the autopilot within " +
-                                               std::to_string(static_cast<int>(opt_.connect_timeout)) + " s"
-                                         : "no HEARTBEAT from system " + std::to_string(ap_.system_id) +
-                                               " within " + std::to_string(static_cast<int>(opt_.connect_timeout)) + " s";
-        }
+    case Phase::Streaming:
+      if (stale) {
+        phase_ = Phase::Fallback;
+        fallback_start_ = t;
+        say(std::string("stale ") + what + " before the take-over: hover fallback");
         break;
-      case Phase::Streaming:
-        if (stale) {
-          phase_ = Phase::Fallback;
-          fallback_start_ = t;
-          break;
-        }
-        if (in_mode) {
-          phase_ = Phase::InControl;
-          had_mode_ = true;
-          takeover_t_ = t;
-          s.took_over = true;
-          say("in control (" + modeName(ap_.type, tel_.custom_mode) + ")");
-          statustext(mav::mav_severity::kNotice, "in control");
-          if (!mission_.empty()) {
-            std::vector<control::Waypoint> wps = mission_;
-            for (auto& w : wps) w.t += t + period;  // from the next tick on
-            if (!controller_->setWaypoints(wps)) say("mission rejected: " + controller_->lastError());
-          }
-          break;
-        }
-        if (t - stream_start_ >= ap_.setpoint_warmup && ap_.takeover == Takeover::Request && guid_ok_ &&
-            (tel_.armed || opt_.arm) && t - last_mode_request_ >= 1.0) {
-          last_mode_request_ = t;
-          requestMode(customModeOf(ap_.type, ap_.mode));
-        }
-        if (!tel_.armed && !opt_.arm && t - stream_start_ > 0 && std::fmod(t - stream_start_, 5.0) < period) {
-          say("the vehicle is disarmed: slung waits (arm it, or give --arm)");
-        }
-        break;
-      case Phase::InControl:
-        if (!in_mode) {
-          s.end = FlyEnd::ModeChanged;
-          s.reason = "the vehicle left " + modeName(ap_.type, customModeOf(ap_.type, ap_.mode)) + " for " +
-                     modeName(ap_.type, tel_.custom_mode) + " (pilot or failsafe): slung stopped";
-          have_previous_mode_ = false;  // the pilot chose the mode: leave it
-        } else if (stale) {
-          phase_ = Phase::Fallback;
-          fallback_start_ = t;
-          say(std::string("stale ") + (pos_age > ap_.position_timeout ? "position" : "attitude") +
-              ": hover fallback");
-          statustext(mav::mav_severity::kWarning, "stale measurements: hover fallback");
-        } else if (opt_.arm && !tel_.armed && t - last_arm_request_ >= 1.0) {
-          last_arm_request_ = t;
-          command(mav::mav_cmd::kComponentArmDisarm, 1.0f);
-        } else if (opt_.duration > 0.0 && t - takeover_t_ >= opt_.duration) {
-          s.end = FlyEnd::Duration;
-          char buf[64];
-          std::snprintf(buf, sizeof buf, "flew the requested %.1f s", opt_.duration);
-          s.reason = buf;
-        }
-        break;
-      case Phase::Fallback:
-        if (t - fallback_start_ >= ap_.fallback_time) {
-          s.end = FlyEnd::StaleMeasurements;
-          s.reason = std::string("the ") + (pos_age > ap_.position_timeout ? "position" : "attitude") +
-                     " went stale: hover fallback, then streaming stopped so the autopilot's failsafe acts";
-        }
-        break;
-      case Phase::Done: break;
-    }
-    if (!s.reason.empty()) break;
-
-    double latency_ms = kNaN;
-    if (phase_ == Phase::Streaming || phase_ == Phase::InControl || phase_ == Phase::Fallback) {
-      if (phase_ == Phase::Fallback) {
-        // Level, at the last heading, holding the weight: the safe command while data is missing.
-        sent = control::Command{0.0, 0.0, m.attitude.z(), vehicle_.hoverThrust()};
-      } else {
-        sent = out.command;
       }
-      sendSetpoint(sent, t);
-      if (att_fresh) {
-        latency_ms = 1e3 * (now() - tel_.att.received);
-        if (latencies_.size() < latencies_.capacity()) latencies_.push_back(latency_ms);
+      if (in_mode && tel_.armed) {
+        takeOver(t);
+        break;
       }
-    }
-    if (phase_ == Phase::InControl) {
-      ++s.ticks_in_control;
-      if (imu_fresh) {
-        const Eigen::Vector3d f_world = tel_.attitude * tel_.specific_force;
-        const Eigen::Matrix3d R = tel_.attitude.toRotationMatrix();
-        hover_.update(thrust_norm_, R(2, 2), f_world.z() - vehicle_.gravity, vehicle_.gravity, period);
+      if (in_mode && opt_.arm && t - last_arm_request_ >= 1.0) {
+        // In the mode, disarmed, and told to arm: arm (PX4 and ArduPilot take the mode first).
+        last_arm_request_ = t;
+        say("arming (--arm)");
+        command(mav::mav_cmd::kComponentArmDisarm, 1.0f);
       }
-    }
-    logRow(t, m, out, sent, latency_ms);
+      if (!in_mode && t - stream_start_ >= ap_.setpoint_warmup && ap_.takeover == Takeover::Request && guid_ok_ &&
+          (tel_.armed || opt_.arm) && t - last_mode_request_ >= 1.0) {
+        last_mode_request_ = t;
+        requestMode(customModeOf(ap_.type, ap_.mode));
+      }
+      if (!tel_.armed && !opt_.arm && t - stream_start_ > 0 && std::fmod(t - stream_start_, 5.0) < period) {
+        say("the vehicle is disarmed: slung waits (arm it, or give --arm)");
+      }
+      break;
+    case Phase::InControl:
+      if (!in_mode || !tel_.armed) {
+        s.end = FlyEnd::ModeChanged;
+        s.reason = !in_mode ? "the vehicle left " + modeName(ap_.type, customModeOf(ap_.type, ap_.mode)) + " for " +
+                                  modeName(ap_.type, tel_.custom_mode) + " (pilot or failsafe): slung stopped"
+                            : std::string("the vehicle disarmed: slung stopped");
+        have_previous_mode_ = false;  // the pilot chose the mode: leave it
+      } else if (stale) {
+        phase_ = Phase::Fallback;
+        fallback_start_ = t;
+        say(std::string("stale ") + what + ": hover fallback");
+        statustext(mav::mav_severity::kWarning, "stale measurements: hover fallback");
+      } else if (opt_.duration > 0.0 && t - takeover_t_ >= opt_.duration) {
+        s.end = FlyEnd::Duration;
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "flew the requested %.1f s", opt_.duration);
+        s.reason = buf;
+      }
+      break;
+    case Phase::Fallback:
+      if (t - fallback_start_ >= ap_.fallback_time) {
+        s.end = FlyEnd::StaleMeasurements;
+        s.reason = std::string("the ") + what +
+                   " went stale: hover fallback, then streaming stopped so the autopilot's failsafe acts";
+      }
+      break;
+    case Phase::Done: break;
+  }
+  if (!s.reason.empty()) {
+    phase_ = Phase::Done;
+    return false;
+  }
 
-    next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
-    if (Clock::now() > next + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period))) {
-      ++s.overruns;
-      next = Clock::now();
+  double latency_ms = kNaN;
+  if (phase_ == Phase::Streaming || phase_ == Phase::InControl || phase_ == Phase::Fallback) {
+    if (phase_ == Phase::Fallback) {
+      // Level, at the last heading, holding the weight: the safe command while data is missing.
+      sent_ = control::Command{0.0, 0.0, m.attitude.z(), vehicle_.hoverThrust()};
+    } else {
+      sent_ = out.command;
     }
+    sendSetpoint(sent_, t);
+    if (att_fresh) {
+      latency_ms = 1e3 * (now() - tel_.att.received);
+      if (latencies_.size() < latencies_.capacity()) latencies_.push_back(latency_ms);
+    }
+  }
+  if (phase_ == Phase::InControl) {
+    ++s.ticks_in_control;
+    if (imu_fresh) {
+      const Eigen::Vector3d f_world = tel_.attitude * tel_.specific_force;
+      const Eigen::Matrix3d R = tel_.attitude.toRotationMatrix();
+      hover_.update(thrust_norm_, R(2, 2), f_world.z() - vehicle_.gravity, vehicle_.gravity, period);
+    }
+  }
+  logRow(t, m, out, sent_, latency_ms);
+  return true;
+}
+
+FlySummary FlySession::Impl::finish() {
+  FlySummary& s = s_;
+  if (phase_ != Phase::Done) {
+    s.end = FlyEnd::Stopped;
+    s.reason = "stopped";
   }
   phase_ = Phase::Done;
   if (s.took_over) s.flown = now() - takeover_t_;
   say(s.reason);
   // Stale measurements: no mode request, the autopilot's offboard-loss failsafe is the hand-back.
-  if (s.end == FlyEnd::Stopped || s.end == FlyEnd::Duration) handBack(s);
+  if (s.end == FlyEnd::Stopped || s.end == FlyEnd::Duration) handBack();
   log_.flush();
   s.latency_samples = static_cast<long>(latencies_.size());
   if (!latencies_.empty()) {
@@ -668,12 +727,36 @@ FlySummary Session::run() {
   return s;
 }
 
-}  // namespace
+const char* toString(FlyPhase p) noexcept {
+  switch (p) {
+    case FlyPhase::Waiting: return "waiting";
+    case FlyPhase::Streaming: return "streaming";
+    case FlyPhase::InControl: return "in_control";
+    case FlyPhase::Fallback: return "fallback";
+    case FlyPhase::Done: return "done";
+  }
+  return "?";
+}
+
+FlySession::FlySession(const FlyOptions& options, std::unique_ptr<Link> link, std::function<double()> clock)
+    : impl_(std::make_unique<Impl>(options, std::move(link), std::move(clock))) {}
+FlySession::~FlySession() = default;
+void FlySession::receive() noexcept { impl_->drain(); }
+bool FlySession::waitReadable(double timeout_s) noexcept { return impl_->waitReadable(timeout_s); }
+bool FlySession::tick() noexcept { return impl_->tick(); }
+FlySummary FlySession::finish() { return impl_->finish(); }
+FlyPhase FlySession::phase() const noexcept { return impl_->phase(); }
+double FlySession::period() const noexcept { return impl_->period(); }
+
+const std::vector<std::string>& flyLinkColumns() {
+  static const std::vector<std::string> names(std::begin(kLinkColumns), std::end(kLinkColumns));
+  return names;
+}
 
 const std::vector<std::string>& flyLogColumns() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> n(std::begin(kSimColumns), std::end(kSimColumns));
-    n.insert(n.end(), std::begin(kLinkColumns), std::end(kLinkColumns));
+    std::vector<std::string> n = io::logColumns();
+    n.insert(n.end(), flyLinkColumns().begin(), flyLinkColumns().end());
     return n;
   }();
   return names;
@@ -710,8 +793,24 @@ std::vector<control::Waypoint> loadMission(const std::string& path) {
 }
 
 FlySummary runFly(const FlyOptions& options) {
-  Session session(options);
-  return session.run();
+  const Clock::time_point t0 = Clock::now();
+  FlySession session(options, openLink(options.connect),
+                     [t0] { return std::chrono::duration<double>(Clock::now() - t0).count(); });
+  const Clock::duration period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(session.period()));
+  Clock::time_point next = Clock::now();
+  while (true) {
+    // Receive until the tick is due (every frame is stamped on arrival).
+    while (Clock::now() < next) {
+      session.receive();
+      const double left = std::chrono::duration<double>(next - Clock::now()).count();
+      if (left > 0.0) session.waitReadable(left);
+    }
+    if (!session.tick()) break;
+    next += period;
+    if (Clock::now() > next + period) next = Clock::now();  // late: start afresh (tick() counts it)
+  }
+  return session.finish();
 }
 
 void printFlySummary(std::ostream& out, const FlySummary& s) {

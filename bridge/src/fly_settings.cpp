@@ -25,6 +25,7 @@ std::string validationError(const AutopilotSettings& s) {
   if (!in(s.imu_rate_hz, 0.0, 1000.0)) return range("imu_rate_hz", s.imu_rate_hz, "in [0, 1000] Hz");
   if (!in(s.position_timeout, 0.01, 5.0)) return range("position_timeout", s.position_timeout, "in [0.01, 5] s");
   if (!in(s.attitude_timeout, 0.01, 5.0)) return range("attitude_timeout", s.attitude_timeout, "in [0.01, 5] s");
+  if (!in(s.link_timeout, 0.05, 5.0)) return range("link_timeout", s.link_timeout, "in [0.05, 5] s");
   if (!in(s.fallback_time, 0.0, 10.0)) return range("fallback_time", s.fallback_time, "in [0, 10] s");
   if (!in(s.setpoint_warmup, 0.0, 60.0)) return range("setpoint_warmup", s.setpoint_warmup, "in [0, 60] s");
   if (s.type == AutopilotType::Px4 && s.setpoint_warmup < 1.0) {

@@ -35,7 +35,7 @@ VehicleFileBridge loadBridgeSettings(const std::string& vehicle_file) {
   const io::YamlMap a = root.map("autopilot");
   a.allowOnly({"type", "mode", "takeover", "position_source", "system_id", "component_id", "own_system_id",
                "own_component_id", "position_rate_hz", "attitude_rate_hz", "imu_rate_hz", "position_timeout",
-               "attitude_timeout", "fallback_time", "setpoint_warmup", "angle_boost_compensation"});
+               "attitude_timeout", "link_timeout", "fallback_time", "setpoint_warmup", "angle_boost_compensation"});
   AutopilotSettings& s = out.autopilot;
   s.type = readChoice(a, "type", s.type, {{"px4", AutopilotType::Px4}, {"ardupilot", AutopilotType::ArduPilot}});
   if (!a.has("type")) a.fail("type", "is required: px4 or ardupilot");
@@ -56,6 +56,7 @@ VehicleFileBridge loadBridgeSettings(const std::string& vehicle_file) {
   a.read("imu_rate_hz", s.imu_rate_hz);
   a.read("position_timeout", s.position_timeout);
   a.read("attitude_timeout", s.attitude_timeout);
+  a.read("link_timeout", s.link_timeout);
   a.read("fallback_time", s.fallback_time);
   a.read("setpoint_warmup", s.setpoint_warmup);
   a.read("angle_boost_compensation", s.angle_boost_compensation);

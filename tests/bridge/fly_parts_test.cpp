@@ -5,6 +5,7 @@
 #include "slung/bridge/thrust_model.hpp"
 #include "slung/bridge/time_sync.hpp"
 #include "slung/io/yaml_reader.hpp"
+#include "temp_file.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -79,12 +80,6 @@ TEST(TimeSync, StampsGiveTheLeastDelayedOffsetAndTimesyncWins) {
   EXPECT_NEAR(ts.offset(), 5.0, 1e-12);
 }
 
-std::string writeFile(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / (name + "-" + std::to_string(::getpid()) + ".yaml");
-  std::ofstream(p) << text;
-  return p.string();
-}
-
 const char* kVehicle = R"(vehicle:
   uav_mass: 2.0
   payload_mass: 0.5
@@ -99,35 +94,32 @@ const char* kVehicle = R"(vehicle:
 )";
 
 TEST(FlySettings, ReadsTheSectionsAndRejectsBadValuesAtTheirLine) {
-  const std::string ok = writeFile("fly-ok", std::string(kVehicle) +
+  const test::TempFile ok("vehicle.yaml", std::string(kVehicle) +
       "autopilot:\n  type: ardupilot\n  position_timeout: 0.3\nthrust_model:\n  hover_throttle: 0.4\n");
-  const VehicleFileBridge b = loadBridgeSettings(ok);
+  const VehicleFileBridge b = loadBridgeSettings(ok.path());
   EXPECT_EQ(b.autopilot.type, AutopilotType::ArduPilot);
   EXPECT_EQ(b.autopilot.mode, OffboardMode::GuidedNoGps);
   EXPECT_EQ(b.autopilot.position_timeout, 0.3);
   EXPECT_EQ(b.thrust.hover_throttle, 0.4);
-  std::filesystem::remove(ok);
 
-  const std::string bad = writeFile("fly-bad", std::string(kVehicle) +
+  const test::TempFile bad("vehicle.yaml", std::string(kVehicle) +
       "autopilot:\n  type: px4\n  attitude_timeout: 9\nthrust_model:\n  hover_throttle: 0.4\n");
   try {
-    loadBridgeSettings(bad);
+    loadBridgeSettings(bad.path());
     FAIL() << "accepted attitude_timeout 9";
   } catch (const io::YamlError& e) {
     EXPECT_EQ(e.line(), 14) << e.what();
     EXPECT_NE(std::string(e.what()).find("attitude_timeout = 9 is out of range"), std::string::npos) << e.what();
   }
-  std::filesystem::remove(bad);
 
-  const std::string wrong = writeFile("fly-wrong", std::string(kVehicle) +
+  const test::TempFile wrong("vehicle.yaml", std::string(kVehicle) +
       "autopilot:\n  type: px5\nthrust_model:\n  hover_throttle: 0.4\n");
   try {
-    loadBridgeSettings(wrong);
+    loadBridgeSettings(wrong.path());
     FAIL() << "accepted type px5";
   } catch (const io::YamlError& e) {
     EXPECT_NE(std::string(e.what()).find("'px5' is not allowed: use px4, ardupilot"), std::string::npos) << e.what();
   }
-  std::filesystem::remove(wrong);
 }
 
 TEST(FlySettings, ModesAndNames) {
@@ -139,20 +131,18 @@ TEST(FlySettings, ModesAndNames) {
 }
 
 TEST(Mission, PointsAndErrors) {
-  const std::string ok = writeFile("mission-ok", "points:\n  - {t: 0, position: [0, 0, 2]}\n  - {t: 3, position: [5, 0, 2], yaw: 1}\n");
-  const auto wps = loadMission(ok);
+  const test::TempFile ok("mission.yaml", "points:\n  - {t: 0, position: [0, 0, 2]}\n  - {t: 3, position: [5, 0, 2], yaw: 1}\n");
+  const auto wps = loadMission(ok.path());
   ASSERT_EQ(wps.size(), 2u);
   EXPECT_EQ(wps[1].position.x(), 5.0);
   EXPECT_EQ(wps[1].yaw, 1.0);
-  std::filesystem::remove(ok);
-  const std::string bad = writeFile("mission-bad", "points:\n  - {t: 2, position: [0, 0, 2]}\n  - {t: 1, position: [5, 0, 2]}\n");
+  const test::TempFile bad("mission.yaml", "points:\n  - {t: 2, position: [0, 0, 2]}\n  - {t: 1, position: [5, 0, 2]}\n");
   try {
-    loadMission(bad);
+    loadMission(bad.path());
     FAIL();
   } catch (const io::YamlError& e) {
     EXPECT_EQ(e.line(), 3) << e.what();
   }
-  std::filesystem::remove(bad);
 }
 
 }  // namespace

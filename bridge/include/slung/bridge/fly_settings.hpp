@@ -28,8 +28,12 @@ struct AutopilotSettings {
   double position_rate_hz = 50.0;  ///< requested with SET_MESSAGE_INTERVAL (0: leave as it is)
   double attitude_rate_hz = 100.0;
   double imu_rate_hz = 100.0;      ///< HIGHRES_IMU (0: none; the filter works without it)
-  double position_timeout = 0.5;   ///< position older than this → hover fallback [s]
-  double attitude_timeout = 0.1;   ///< attitude older than this → hover fallback [s]
+  /// Position older than this (on the autopilot's stamps, against its newest telemetry) →
+  /// hover fallback [s].
+  double position_timeout = 0.5;
+  double attitude_timeout = 0.1;   ///< likewise for the attitude [s]
+  /// No stamped telemetry at all for this long on slung's clock → hover fallback [s].
+  double link_timeout = 0.3;
   /// Hover fallback this long, then slung stops streaming and the autopilot's failsafe takes
   /// over (PX4 COM_OF_LOSS_T, ArduPilot GUID_TIMEOUT) [s].
   double fallback_time = 0.5;

@@ -1,4 +1,4 @@
-#include "slung/sim/log.hpp"
+#include "slung/io/flight_log.hpp"
 
 #include "slung/control/controller.hpp"
 
@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <utility>
 
-namespace slung::sim {
+namespace slung::io {
 namespace {
 
 struct Column {
@@ -57,20 +57,28 @@ const std::vector<std::string>& logColumns() {
   return names;
 }
 
-void writeLogCsv(std::ostream& out, const std::vector<LogRow>& rows) {
+void writeLogHeader(std::ostream& out) {
   const auto& names = logColumns();
   for (std::size_t i = 0; i < names.size(); ++i) out << (i ? "," : "") << names[i];
+}
+
+void writeLogRow(std::ostream& out, const LogRow& row) {
+  bool first = true;
+  for (const auto& c : kColumns) {
+    if (!first) out << ',';
+    first = false;
+    writeNumber(out, row.*c.member);
+    if (c.member == &LogRow::status) {
+      out << ',' << control::toString(static_cast<control::Status>(static_cast<int>(row.status)));
+    }
+  }
+}
+
+void writeLogCsv(std::ostream& out, const std::vector<LogRow>& rows) {
+  writeLogHeader(out);
   out << '\n';
   for (const auto& row : rows) {
-    bool first = true;
-    for (const auto& c : kColumns) {
-      if (!first) out << ',';
-      first = false;
-      writeNumber(out, row.*c.member);
-      if (c.member == &LogRow::status) {
-        out << ',' << control::toString(static_cast<control::Status>(static_cast<int>(row.status)));
-      }
-    }
+    writeLogRow(out, row);
     out << '\n';
   }
 }
@@ -135,4 +143,4 @@ CsvTable readCsv(const std::string& path) {
   return table;
 }
 
-}  // namespace slung::sim
+}  // namespace slung::io
