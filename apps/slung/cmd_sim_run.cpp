@@ -32,6 +32,11 @@ struct SimOptions {
   double render_every = 1.0;
   bool plots = true;
   std::string serve_mavlink;
+  std::string autopilot = "px4";
+  int guid_options = 8;
+  bool disarmed = false;
+  double pilot_mode_at = -1.0;
+  std::vector<double> gcs_target;
 };
 
 std::atomic<bool> g_stop{false};
@@ -39,7 +44,7 @@ void onSignal(int) { g_stop.store(true); }
 
 /// The scenario's plant as a PX4 vehicle over MAVLink, in real time, until its duration ends or
 /// a signal stops it; writes DIR/log.csv (truth) and DIR/metrics.json (from the take-over on).
-int serve(const slung::sim::Scenario& s, const std::string& url, const std::string& out) {
+int serve(const slung::sim::Scenario& s, const SimOptions& opt, const std::string& out) {
   namespace fs = std::filesystem;
   struct sigaction sa {};
   sa.sa_handler = onSignal;
@@ -47,14 +52,24 @@ int serve(const slung::sim::Scenario& s, const std::string& url, const std::stri
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   slung::bridge::SimVehicleOptions o;
-  o.url = url;
+  o.url = opt.serve_mavlink;
+  o.autopilot = opt.autopilot == "ardupilot" ? slung::bridge::AutopilotType::ArduPilot : slung::bridge::AutopilotType::Px4;
+  o.guid_options = opt.guid_options;
+  o.armed = !opt.disarmed;
+  if (opt.pilot_mode_at >= 0.0) o.pilot_mode_at = opt.pilot_mode_at;
+  if (!opt.gcs_target.empty()) {
+    o.gcs_target = slung::bridge::GcsTarget{opt.gcs_target[0],
+                                            Eigen::Vector3d(opt.gcs_target[1], opt.gcs_target[2], opt.gcs_target[3])};
+  }
   o.stop = &g_stop;
   o.out = &std::cout;
-  std::cout << "slung sim: " << s.name << " served as a PX4 vehicle, " << s.duration << " s in real time\n";
+  std::cout << "slung sim: " << s.name << " served as " << (opt.autopilot == "ardupilot" ? "an ArduCopter" : "a PX4")
+            << " vehicle, " << s.duration << " s in real time\n";
   const slung::bridge::SimVehicleResult r = slung::bridge::serveMavlink(s, o);
   fs::create_directories(out);
   slung::sim::writeLogCsv((fs::path(out) / "log.csv").string(), r.log);
-  std::cout << "set-points: " << r.setpoints << " flown, " << r.ignored_setpoints << " ignored\n";
+  std::cout << "set-points: " << r.setpoints << " flown, " << r.ignored_setpoints << " ignored; " << r.mode_requests
+            << " mode requests, " << r.arm_requests << " arm requests\n";
   if (r.metrics) {
     std::ofstream((fs::path(out) / "metrics.json").string()) << slung::sim::metricsJson(*r.metrics) << "\n";
     slung::sim::printMetricsTable(std::cout, *r.metrics, "metrics from the take-over (" + s.name + ", over MAVLink):");
@@ -75,7 +90,7 @@ int runSim(const SimOptions& opt) {
   const slung::sim::ScenarioFile file = slung::sim::loadScenario(path);
   const slung::sim::Scenario& s = file.scenario;
   const std::string out = opt.out.empty() ? (fs::path("out") / s.name).string() : opt.out;
-  if (!opt.serve_mavlink.empty()) return serve(s, opt.serve_mavlink, out);
+  if (!opt.serve_mavlink.empty()) return serve(s, opt, out);
 
   std::cout << "slung sim: " << s.name << " (" << path << "), controller " << s.controller
             << ", " << s.duration << " s simulated\n";
@@ -121,8 +136,22 @@ const bool registered = slung::app::registerCommand(
            ->check(CLI::Range(0.01, 3600.0));
        sub.add_flag("!--no-plots", opt->plots, "skip the PNG plots");
        sub.add_option("--serve-mavlink", opt->serve_mavlink,
-                      "udp://127.0.0.1:PORT: serve the plant as a PX4 vehicle in real time (PORT 0: any free port) "
-                      "instead of flying the scenario's controller");
+                      "udp://127.0.0.1:PORT or pty://: serve the plant as a PX4 (or ArduCopter) vehicle in real "
+                      "time instead of flying the scenario's controller (PORT 0: any free port; pty://: a serial "
+                      "port on a new pseudo-terminal, named on the first line)");
+       sub.add_option("--autopilot", opt->autopilot, "with --serve-mavlink: px4 (default) or ardupilot")
+           ->check(CLI::IsMember({"px4", "ardupilot"}));
+       sub.add_option("--guid-options", opt->guid_options,
+                      "with --serve-mavlink --autopilot ardupilot: GUID_OPTIONS (default 8: thrust read as thrust)")
+           ->check(CLI::Range(0, 65535));
+       sub.add_flag("--disarmed", opt->disarmed, "with --serve-mavlink: start disarmed, standing still until armed");
+       sub.add_option("--pilot-mode-at", opt->pilot_mode_at,
+                      "with --serve-mavlink: the pilot selects OFFBOARD / GUIDED_NOGPS at this time [s]")
+           ->check(CLI::Range(0.0, 86400.0));
+       sub.add_option("--gcs-target", opt->gcs_target,
+                      "with --serve-mavlink: T,X,Y,Z: T s after the take-over a ground station sends slung "
+                      "SET_POSITION_TARGET_LOCAL_NED to (X, Y, Z) m ENU")
+           ->expected(4)->delimiter(',');
        return [opt] { return runSim(*opt); };
      },
      10});

@@ -10,11 +10,15 @@
 #include "slung/sim/plant.hpp"
 #include "slung/sim/sensors.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <ostream>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 namespace slung::bridge {
@@ -24,17 +28,28 @@ namespace {
 constexpr std::uint32_t kPosctl = 3u << 16;
 constexpr std::uint32_t kOffboard = 6u << 16;
 constexpr std::uint32_t kLoiter = (4u << 16) | (3u << 24);
+// ArduCopter's mode numbers.
+constexpr std::uint32_t kApAltHold = 2, kApGuided = 4, kApLoiter = 5, kApBrake = 17, kApGuidedNoGps = 20;
+constexpr std::uint8_t kGcsSystem = 255, kGcsComponent = 190;
 
 class Vehicle {
  public:
   Vehicle(const sim::Scenario& s, const SimVehicleOptions& o)
       : s_(s), o_(o), plant_(s.plant), inner_(s.inner_loop, s.plant), sensors_(s.sensors, s.seed),
         wind_(s.wind, s.seed * 0x9E3779B97F4A7C15ULL + 3),
-        hold_(std::make_unique<control::Se3Controller>(s.vehicle)), enc_(1, 1) {
+        hold_(std::make_unique<control::Se3Controller>(s.vehicle)), enc_(1, 1),
+        gcs_(kGcsSystem, kGcsComponent), ap_(o.autopilot == AutopilotType::ArduPilot), armed_(o.armed) {
     std::string url = o.url;
     if (url.rfind("udp://", 0) == 0) url = "udpin://" + url.substr(6);  // we serve: listen there
+    if (url.rfind("udpin://", 0) != 0 && url != "pty://") {
+      throw std::runtime_error("--serve-mavlink '" + o.url + "': use udp://127.0.0.1:PORT or pty://");
+    }
+    if (o.guid_options < 0 || o.guid_options > 0xFFFF) {
+      throw std::invalid_argument("GUID_OPTIONS " + std::to_string(o.guid_options) + " is out of range: [0, 65535]");
+    }
     link_ = openLink(url);
     f_max_ = 4.0 * s.plant.rotorMaxThrust();
+    mode_ = ap_ ? kApLoiter : kPosctl;
   }
 
   SimVehicleResult run();
@@ -63,22 +78,29 @@ class Vehicle {
     mav::setText(st.text, t);
     send(st);
   }
+  bool slungMode(std::uint32_t m) const { return ap_ ? (m == kApGuided || m == kApGuidedNoGps) : m == kOffboard; }
+  bool inSlungMode() const { return slungMode(mode_); }
+  std::string name(std::uint32_t m) const { return modeName(ap_ ? AutopilotType::ArduPilot : AutopilotType::Px4, m); }
+  /// PX4's rule: set-points at > 2 Hz for ≥ 1 s before OFFBOARD.
+  bool streaming(double t) const { return t - last_setpoint_ < 0.5 && last_setpoint_ - streak_start_ >= 1.0; }
   void setMode(std::uint32_t mode, double t, const sim::TruthState& truth) {
-    if (mode != kOffboard && mode_ == kOffboard) {
+    if (!slungMode(mode) && inSlungMode()) {
       // A fresh position loop holding here: the old one's shaped reference still sits where the
       // vehicle was before the take-over.
       hold_ = std::make_unique<control::Se3Controller>(s_.vehicle);
       hold_->setWaypoints(std::vector<control::Waypoint>{{t, truth.uav_position, truth.uav_attitude.z()}});
-    } else if (mode != kOffboard) {
+    } else if (!slungMode(mode)) {
       hold_->setWaypoints(std::vector<control::Waypoint>{{t, truth.uav_position, truth.uav_attitude.z()}});
     }
-    if (mode == kOffboard && !result_.offboard_at) result_.offboard_at = t;
+    if (slungMode(mode) && !result_.offboard_at) result_.offboard_at = t;
     mode_ = mode;
+    guided_holding_ = false;
     last_heartbeat_ = -1e9;  // announce the new mode at once
     char buf[96];
-    std::snprintf(buf, sizeof buf, "mode %s at t=%.3f", mode == kOffboard ? "OFFBOARD" : mode == kLoiter ? "AUTO.LOITER" : "POSCTL", t);
+    std::snprintf(buf, sizeof buf, "mode %s at t=%.3f", name(mode).c_str(), t);
     event(buf);
   }
+  void sendGcsTarget(double t);
   void onFrame(const mav::Frame& f, double t, const sim::TruthState& truth);
   std::uint64_t bootNs(double t) const { return static_cast<std::uint64_t>((o_.boot_time + t) * 1e9); }
 
@@ -90,12 +112,19 @@ class Vehicle {
   sim::Wind wind_;
   std::unique_ptr<control::Se3Controller> hold_;
   mav::Encoder enc_;
+  mav::Encoder gcs_;  // the ground station's frames, relayed on the vehicle's link
   mav::Parser parser_;
   std::unique_ptr<Link> link_;
   double f_max_ = 0.0;
+  bool ap_ = false;
+  bool armed_ = true;
+  bool odometry_ = false;        // asked for with SET_MESSAGE_INTERVAL 331
+  bool guided_holding_ = false;  // ArduCopter after GUID_TIMEOUT
+  bool pilot_done_ = false, gcs_done_ = false;
   std::uint32_t mode_ = kPosctl;
   double last_setpoint_ = -1e9, streak_start_ = -1e9, last_heartbeat_ = -1e9;
   control::Command offboard_cmd_{};
+  double offboard_u_ = 0.0;  // normalised thrust of the last set-point
   SimVehicleResult result_;
 };
 
@@ -112,11 +141,20 @@ void Vehicle::onFrame(const mav::Frame& f, double t, const sim::TruthState& trut
         ++result_.ignored_setpoints;
         return;  // not a set-point PX4 would fly, nor a live signal
       }
+      if (ap_ && (o_.guid_options & 8) == 0) {
+        ++result_.ignored_setpoints;  // a climb rate, which this vehicle does not fly
+        return;
+      }
       ++result_.setpoints;
       if (t - last_setpoint_ > 0.5) streak_start_ = t;  // below 2 Hz: the streak starts over
       last_setpoint_ = t;
+      if (guided_holding_) {
+        guided_holding_ = false;
+        event("set-points again: flying them");
+      }
       const Eigen::Vector3d rpy = eulerFromQuaternion(enuFluFromNedFrd(q.normalized()));
-      offboard_cmd_ = {rpy.x(), rpy.y(), rpy.z(), std::clamp(static_cast<double>(sp.thrust), 0.0, 1.0) * f_max_};
+      offboard_u_ = std::clamp(static_cast<double>(sp.thrust), 0.0, 1.0);
+      offboard_cmd_ = {rpy.x(), rpy.y(), rpy.z(), offboard_u_ * f_max_};
       return;
     }
     case mav::CommandLong::kId: {
@@ -124,9 +162,20 @@ void Vehicle::onFrame(const mav::Frame& f, double t, const sim::TruthState& trut
       mav::decode(f, c);
       if (c.target_system != 0 && c.target_system != 1) return;
       if (c.command == mav::mav_cmd::kDoSetMode) {
+        ++result_.mode_requests;
+        if (ap_) {
+          const auto m = static_cast<std::uint32_t>(std::lround(c.param2));
+          if (m == kApGuided || m == kApGuidedNoGps || m == kApLoiter || m == kApBrake || m == kApAltHold) {
+            if (m != mode_) setMode(m, t, truth);
+            ack(c.command, mav::mav_result::kAccepted, f);
+          } else {
+            ack(c.command, mav::mav_result::kUnsupported, f);
+          }
+          return;
+        }
         const int main = static_cast<int>(std::lround(c.param2)), sub = static_cast<int>(std::lround(c.param3));
         if (main == 6) {
-          if (t - last_setpoint_ < 0.5 && last_setpoint_ - streak_start_ >= 1.0) {
+          if (streaming(t)) {
             if (mode_ != kOffboard) setMode(kOffboard, t, truth);
             ack(c.command, mav::mav_result::kAccepted, f);
           } else {
@@ -139,13 +188,35 @@ void Vehicle::onFrame(const mav::Frame& f, double t, const sim::TruthState& trut
           ack(c.command, mav::mav_result::kUnsupported, f);
         }
       } else if (c.command == mav::mav_cmd::kComponentArmDisarm) {
-        // Flying and armed: arming is a no-op; disarming in the air is refused.
-        ack(c.command, c.param1 >= 0.5f ? mav::mav_result::kAccepted : mav::mav_result::kDenied, f);
+        ++result_.arm_requests;
+        if (c.param1 >= 0.5f && !armed_) {
+          armed_ = true;
+          last_heartbeat_ = -1e9;
+          char buf[64];
+          std::snprintf(buf, sizeof buf, "armed at t=%.3f", t);
+          event(buf);
+        }
+        // Armed: arming again is a no-op; disarming in the air is refused.
+        ack(c.command, c.param1 >= 0.5f || !armed_ ? mav::mav_result::kAccepted : mav::mav_result::kDenied, f);
       } else if (c.command == mav::mav_cmd::kSetMessageInterval) {
+        if (std::lround(c.param1) == mav::Odometry::kId && c.param2 > 0.0f) odometry_ = true;
         ack(c.command, mav::mav_result::kAccepted, f);
       } else {
         ack(c.command, mav::mav_result::kUnsupported, f);
       }
+      return;
+    }
+    case mav::ParamRequestRead::kId: {
+      if (!ap_) return;
+      mav::ParamRequestRead r;
+      mav::decode(f, r);
+      if ((r.target_system != 0 && r.target_system != 1) || mav::getText(r.param_id) != "GUID_OPTIONS") return;
+      mav::ParamValue v;
+      mav::setText(v.param_id, "GUID_OPTIONS");
+      v.param_value = static_cast<float>(o_.guid_options);  // ArduPilot: the integer as a float
+      v.param_count = 1;
+      v.param_type = 6;  // MAV_PARAM_TYPE_INT32
+      send(v);
       return;
     }
     case mav::Timesync::kId: {
@@ -164,14 +235,39 @@ void Vehicle::onFrame(const mav::Frame& f, double t, const sim::TruthState& trut
   }
 }
 
+void Vehicle::sendGcsTarget(double t) {
+  // A ground station's position target for slung (its ids 1/191), relayed on this link.
+  mav::SetPositionTargetLocalNed sp;
+  sp.time_boot_ms = static_cast<std::uint32_t>(std::lround((o_.boot_time + t) * 1e3));
+  const Eigen::Vector3d p = nedFromEnu(o_.gcs_target->position);
+  sp.x = static_cast<float>(p.x()); sp.y = static_cast<float>(p.y()); sp.z = static_cast<float>(p.z());
+  using namespace mav::position_target_mask;
+  sp.type_mask = kIgnoreVx | kIgnoreVy | kIgnoreVz | kIgnoreAx | kIgnoreAy | kIgnoreAz | kIgnoreYaw | kIgnoreYawRate;
+  sp.target_system = 1;
+  sp.target_component = mav::mav_comp::kOnboardComputer;
+  sp.coordinate_frame = mav::mav_frame::kLocalNed;
+  std::array<std::uint8_t, mav::kMaxFrameLength> buf{};
+  const std::size_t n = gcs_.encode(sp, buf);
+  link_->send(std::span<const std::uint8_t>(buf.data(), n));
+  char msg[128];
+  std::snprintf(msg, sizeof msg, "ground station: position target (%.2f, %.2f, %.2f) m ENU at t=%.3f",
+                o_.gcs_target->position.x(), o_.gcs_target->position.y(), o_.gcs_target->position.z(), t);
+  event(msg);
+}
+
 SimVehicleResult Vehicle::run() {
   s_.validate();
   const Eigen::Vector3d start = s_.initial_position.value_or(s_.reference.initialPosition());
   plant_.reset(start, s_.reference.yaw(0.0), s_.initial_payload_angles);
   hold_->setWaypoints(std::vector<control::Waypoint>{{0.0, start, s_.reference.yaw(0.0)}});
-  char line[128];
-  std::snprintf(line, sizeof line, "listening on udp://127.0.0.1:%d", link_->localPort());
+  char line[160];
+  if (link_->localPort() > 0) {
+    std::snprintf(line, sizeof line, "listening on udp://127.0.0.1:%d", link_->localPort());
+  } else {
+    std::snprintf(line, sizeof line, "listening on %s", link_->describe().c_str());
+  }
   event(line);
+  if (!armed_) event("disarmed: the vehicle stands still until armed");
 
   const double dt = s_.plant.timestep;
   const int inner_every = s_.physicsStepsPerInnerTick();
@@ -204,7 +300,25 @@ SimVehicleResult Vehicle::run() {
         parser_.parse(std::span<const std::uint8_t>(buf.data(), n),
                       [&](const mav::Frame& f) { onFrame(f, t, truth); }, datagram);
       }
-      if (mode_ == kOffboard && t - last_setpoint_ > o_.offboard_loss_timeout) {
+      if (o_.pilot_mode_at && !pilot_done_ && t >= *o_.pilot_mode_at && (ap_ || streaming(t))) {
+        // The pilot flips the mode switch (PX4 takes it only while set-points stream).
+        pilot_done_ = true;
+        event("pilot selects " + name(ap_ ? kApGuidedNoGps : kOffboard));
+        setMode(ap_ ? kApGuidedNoGps : kOffboard, t, truth);
+      }
+      if (o_.gcs_target && !gcs_done_ && result_.offboard_at && t - *result_.offboard_at >= o_.gcs_target->after_takeover) {
+        gcs_done_ = true;
+        sendGcsTarget(t);
+      }
+      if (ap_ && inSlungMode() && !guided_holding_ && t - last_setpoint_ > o_.guided_timeout) {
+        guided_holding_ = true;
+        hold_ = std::make_unique<control::Se3Controller>(s_.vehicle);
+        hold_->setWaypoints(std::vector<control::Waypoint>{{t, truth.uav_position, truth.uav_attitude.z()}});
+        char msg[96];
+        std::snprintf(msg, sizeof msg, "guided timeout after %.3f s without set-points: level and hold", t - last_setpoint_);
+        event(msg);
+      }
+      if (!ap_ && mode_ == kOffboard && t - last_setpoint_ > o_.offboard_loss_timeout) {
         if (!result_.offboard_lost) {
           result_.offboard_lost = t;
           result_.offboard_gap = t - last_setpoint_;
@@ -221,9 +335,9 @@ SimVehicleResult Vehicle::run() {
         mav::Heartbeat hb;
         hb.custom_mode = mode_;
         hb.type = mav::mav_type::kQuadrotor;
-        hb.autopilot = mav::mav_autopilot::kPx4;
-        hb.base_mode = mav::mav_mode_flag::kCustomModeEnabled | mav::mav_mode_flag::kSafetyArmed;
-        hb.system_status = mav::mav_state::kActive;
+        hb.autopilot = ap_ ? mav::mav_autopilot::kArduPilotMega : mav::mav_autopilot::kPx4;
+        hb.base_mode = mav::mav_mode_flag::kCustomModeEnabled | (armed_ ? mav::mav_mode_flag::kSafetyArmed : 0);
+        hb.system_status = armed_ ? mav::mav_state::kActive : mav::mav_state::kStandby;
         send(hb);
       }
       const double boot = o_.boot_time + t;
@@ -234,6 +348,20 @@ SimVehicleResult Vehicle::run() {
         lp.x = static_cast<float>(p.x()); lp.y = static_cast<float>(p.y()); lp.z = static_cast<float>(p.z());
         lp.vx = static_cast<float>(v.x()); lp.vy = static_cast<float>(v.y()); lp.vz = static_cast<float>(v.z());
         send(lp);
+        if (odometry_) {
+          // PX4's ODOMETRY: pose in LOCAL_NED, velocity in the body frame FRD.
+          mav::Odometry od;
+          od.time_usec = static_cast<std::uint64_t>(lp.time_boot_ms) * 1000u;
+          od.frame_id = mav::mav_frame::kLocalNed;
+          od.child_frame_id = 12;  // MAV_FRAME_BODY_FRD
+          od.x = lp.x; od.y = lp.y; od.z = lp.z;
+          const Eigen::Quaterniond q = nedFrdFromEnuFlu(quaternionFromEuler(m.attitude));
+          od.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
+          const Eigen::Vector3d vb = q.conjugate() * v;
+          od.vx = static_cast<float>(vb.x()); od.vy = static_cast<float>(vb.y()); od.vz = static_cast<float>(vb.z());
+          od.pose_covariance[0] = od.velocity_covariance[0] = std::numeric_limits<float>::quiet_NaN();
+          send(od);
+        }
       }
       if (m.attitude_valid) {
         mav::AttitudeQuaternion aq;
@@ -261,7 +389,12 @@ SimVehicleResult Vehicle::run() {
       own.position = truth.uav_position;
       own.attitude = truth.uav_attitude;
       const control::Output hold = hold_->update(own);
-      command = mode_ == kOffboard ? offboard_cmd_ : hold.command;
+      command = inSlungMode() && !guided_holding_ ? offboard_cmd_ : hold.command;
+      if (ap_ && inSlungMode() && !guided_holding_) {
+        // ArduCopter's angle boost: the throttle divided by the tilt cosine (at most 2×, at most full).
+        const double cos_tilt = std::max(std::cos(truth.uav_attitude.x()) * std::cos(truth.uav_attitude.y()), 0.5);
+        command.thrust = std::min(offboard_u_ / cos_tilt, 1.0) * f_max_;
+      }
 
       sim::LogRow row;
       row.t = t;
@@ -293,6 +426,7 @@ SimVehicleResult Vehicle::run() {
       result_.log.push_back(row);
     }
     if (k == steps) break;
+    if (!armed_) continue;  // disarmed: the plant stands still, as on the ground
     if (k % inner_every == 0) plant_.setRotorCommands(inner_.update(command, fc_attitude, truth.uav_body_rates));
     const Eigen::Vector3d& w = wind_.step(dt);
     plant_.setWind(w, w);

@@ -1,6 +1,7 @@
 #include "slung/bridge/link.hpp"
 
 #include <arpa/inet.h>
+#include <stdlib.h>
 #include <fcntl.h>
 #include <netdb.h>
 #include <netinet/in.h>
@@ -158,16 +159,66 @@ class SerialLink final : public Link {
   int fd_ = -1;
 };
 
-/// "HOST:PORT" → host, port (throws with the URL).
-void splitHostPort(const std::string& url, const std::string& rest, std::string& host, int& port) {
+/// The vehicle's end of a new pseudo-terminal pair: what it writes, a program that opens the
+/// other end (`serial://SLAVE:BAUD`) reads, as over a serial cable. The slave is held open, in
+/// raw mode, so the pair lives (and stays byte-transparent) until someone opens it.
+class PtyLink final : public Link {
+ public:
+  explicit PtyLink(const std::string& url) {
+    fd_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
+    if (fd_ < 0) fail(url, std::string("posix_openpt: ") + std::strerror(errno));
+    const char* name = nullptr;
+    if (::grantpt(fd_) != 0 || ::unlockpt(fd_) != 0 || (name = ::ptsname(fd_)) == nullptr) {
+      const std::string why = std::strerror(errno);
+      ::close(fd_);
+      fail(url, "pseudo-terminal: " + why);
+    }
+    slave_name_ = name;
+    slave_ = ::open(name, O_RDWR | O_NOCTTY | O_CLOEXEC);
+    termios t{};
+    if (slave_ < 0 || ::tcgetattr(slave_, &t) != 0) {
+      const std::string why = std::strerror(errno);
+      ::close(fd_);
+      if (slave_ >= 0) ::close(slave_);
+      fail(url, slave_name_ + ": " + why);
+    }
+    ::cfmakeraw(&t);
+    ::tcsetattr(slave_, TCSANOW, &t);
+    ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL) | O_NONBLOCK);
+  }
+  ~PtyLink() override {
+    ::close(slave_);
+    ::close(fd_);
+  }
+  std::size_t receive(std::span<std::uint8_t> buffer, bool& datagram) noexcept override {
+    datagram = false;
+    const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
+    return n > 0 ? static_cast<std::size_t>(n) : 0;
+  }
+  bool send(std::span<const std::uint8_t> bytes) noexcept override {
+    return ::write(fd_, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size());
+  }
+  bool waitReadable(double timeout_s) noexcept override { return pollFd(fd_, timeout_s); }
+  std::string describe() const override { return "serial://" + slave_name_ + ":115200"; }
+
+ private:
+  int fd_ = -1, slave_ = -1;
+  std::string slave_name_;
+};
+
+/// "NAME:NUMBER" → name, number in [0, max] (throws with the URL, calling the number `what`).
+void splitAtColon(const std::string& url, const std::string& rest, const char* expected, const char* what, long max,
+                  std::string& name, int& number) {
   const auto colon = rest.rfind(':');
-  if (colon == std::string::npos) fail(url, "expected HOST:PORT after the scheme");
-  host = rest.substr(0, colon);
+  if (colon == std::string::npos) fail(url, std::string("expected ") + expected + " after the scheme");
+  name = rest.substr(0, colon);
   const std::string p = rest.substr(colon + 1);
   char* end = nullptr;
   const long v = std::strtol(p.c_str(), &end, 10);
-  if (p.empty() || *end != '\0' || v < 0 || v > 65535) fail(url, "port '" + p + "' is not in [0, 65535]");
-  port = static_cast<int>(v);
+  if (p.empty() || *end != '\0' || v < 0 || v > max) {
+    fail(url, std::string(what) + " '" + p + "' is not in [0, " + std::to_string(max) + "]");
+  }
+  number = static_cast<int>(v);
 }
 
 }  // namespace
@@ -182,7 +233,7 @@ std::unique_ptr<Link> openLink(const std::string& url) {
   std::string host;
   int port = 0;
   if (scheme == "udp" || scheme == "udpin") {
-    splitHostPort(url, rest, host, port);
+    splitAtColon(url, rest, "HOST:PORT", "port", 65535, host, port);
     const bool listen = scheme == "udpin";
     if (!listen && port == 0) fail(url, "udp:// needs the autopilot's port (udpin:// listens)");
     auto link = std::make_unique<UdpLink>(url, host, port, listen);
@@ -190,10 +241,14 @@ std::unique_ptr<Link> openLink(const std::string& url) {
     return link;
   }
   if (scheme == "serial") {
-    splitHostPort(url, rest, host, port);
+    splitAtColon(url, rest, "/dev/ttyX:BAUD", "baud rate", 3000000, host, port);
     return std::make_unique<SerialLink>(url, host, port);
   }
-  fail(url, "unknown scheme '" + scheme + "': allowed are udp, udpin, serial");
+  if (scheme == "pty") {
+    if (!rest.empty()) fail(url, "pty:// takes nothing after the scheme");
+    return std::make_unique<PtyLink>(url);
+  }
+  fail(url, "unknown scheme '" + scheme + "': allowed are udp, udpin, serial, pty");
 }
 
 }  // namespace slung::bridge

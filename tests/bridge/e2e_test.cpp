@@ -124,32 +124,39 @@ fs::path testDir() {
   return d;
 }
 
-/// The vehicle file for `slung fly`: config/f450.yaml with staleness limits of 1 s (position)
-/// and 0.5 s (attitude). Beside a CPU hog the two processes can be starved for longer than the
-/// shipped 0.1 s, and the hover fallback they would then rightly take is not what these tests
-/// are about (the stall test stalls a stream for good, which any limit catches).
-std::string vehicleFile(const fs::path& dir) {
+/// The vehicle file for `slung fly`: config/f450.yaml as shipped (its staleness limits too:
+/// they are judged on the vehicle's stamps, so a loaded machine that delays both processes does
+/// not trip them), with `edits` (from → to) applied to its text.
+std::string vehicleFile(const fs::path& dir, const std::vector<std::pair<std::string, std::string>>& edits = {}) {
   std::ifstream in(kSource / "config" / "f450.yaml");
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
-  const auto swap = [&](const std::string& from, const std::string& to) {
+  for (const auto& [from, to] : edits) {
     const auto at = text.find(from);
     if (at == std::string::npos) throw std::runtime_error("config/f450.yaml has no '" + from + "'");
     text.replace(at, from.size(), to);
-  };
-  swap("position_timeout: 0.5", "position_timeout: 1.0");
-  swap("attitude_timeout: 0.1", "attitude_timeout: 0.5");
+  }
   const fs::path p = dir / "vehicle.yaml";
   std::ofstream(p) << text;
   return p.string();
 }
 
-/// Starts the served vehicle and returns its URL.
+/// Starts the served vehicle and returns its URL (udp://… or serial://…).
 std::string startVehicle(Child& sim) {
-  const auto line = sim.waitFor("listening on udp://127.0.0.1:", 60.0);
+  const auto line = sim.waitFor("listening on ", 60.0);
   if (!line) throw std::runtime_error("the simulator did not start:\n" + sim.output());
-  return line->substr(line->find("udp://"));
+  return line->substr(line->find("listening on ") + 13);
+}
+
+/// The simulator's truth log.
+slung::sim::CsvTable truth(const fs::path& dir) { return slung::sim::readCsv((dir / "sim" / "log.csv").string()); }
+
+/// The time in the simulator's output after `prefix` (e.g. "mode OFFBOARD at t=").
+std::optional<double> timeAfter(const std::string& output, const std::string& prefix) {
+  const auto at = output.find(prefix);
+  if (at == std::string::npos) return std::nullopt;
+  return std::stod(output.substr(at + prefix.size()));
 }
 
 TEST(MavlinkEndToEnd, FiveMetreStepWithThePayloadDamped) {
@@ -163,11 +170,12 @@ TEST(MavlinkEndToEnd, FiveMetreStepWithThePayloadDamped) {
   ASSERT_EQ(fly_rc, 0) << fly.output();
   EXPECT_NE(fly.output().find("in control: yes"), std::string::npos) << fly.output();
   EXPECT_NE(fly.output().find("handed back"), std::string::npos) << fly.output();
+  sim.signal(SIGTERM);  // the rest of the scenario is not needed
   ASSERT_EQ(sim.wait(120.0), 0) << sim.output();
 
   // The truth, from the simulator's log: at the hand-back the UAV is at the target and the
   // payload hangs still (the simulator's MPC step criteria).
-  const slung::sim::CsvTable log = slung::sim::readCsv((dir / "sim" / "log.csv").string());
+  const slung::sim::CsvTable log = truth(dir);
   const auto& t = log.column("t");
   const auto& x = log.column("x");
   const auto& y = log.column("y");
@@ -175,9 +183,9 @@ TEST(MavlinkEndToEnd, FiveMetreStepWithThePayloadDamped) {
   const auto& phi = log.column("phi_l");
   const auto& theta = log.column("theta_l");
   std::optional<std::size_t> handback;
-  const auto off = sim.output().find("mode OFFBOARD at t=");
-  ASSERT_NE(off, std::string::npos) << sim.output();
-  const double t_off = std::stod(sim.output().substr(off + 19));
+  const auto off = timeAfter(sim.output(), "mode OFFBOARD at t=");
+  ASSERT_TRUE(off) << sim.output();
+  const double t_off = *off;
   double swing_max = 0.0;
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (t[i] < t_off) continue;
@@ -243,6 +251,137 @@ TEST(MavlinkEndToEnd, StalledPositionStreamTriggersTheHoverFallback) {
   }
   EXPECT_GT(controlled, 0) << "slung never flew before the stall";
   EXPECT_GT(fallback, 10) << "no hover fallback ticks in the log";
+  fs::remove_all(dir);
+}
+
+/// The truth log's row at time `at` [s] (the first at or after it).
+std::size_t rowAt(const slung::sim::CsvTable& log, double at) {
+  const auto& t = log.column("t");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] >= at) return i;
+  }
+  throw std::runtime_error("the log ends at t = " + std::to_string(t.back()) + " s, before " + std::to_string(at));
+}
+
+TEST(MavlinkEndToEnd, ArduPilotWithoutGuidOptionsBit3IsRefused) {
+  const fs::path dir = testDir();
+  const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
+  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "udp://127.0.0.1:0", "--autopilot", "ardupilot",
+             "--guid-options", "0", "--out", (dir / "sim").string(), "--no-plots"});
+  const std::string url = startVehicle(sim);
+  Child fly({kSlung, "fly", vehicleFile(dir, {{"type: px4", "type: ardupilot"}, {"mode: offboard", "mode: guided_nogps"}}),
+             "--connect", url, "--log", (dir / "fly.csv").string()});
+  EXPECT_EQ(fly.wait(60.0), 3) << fly.output();
+  EXPECT_NE(fly.output().find("GUID_OPTIONS = 0: bit 3 (value 8) is not set"), std::string::npos) << fly.output();
+  EXPECT_NE(fly.output().find("in control: no"), std::string::npos) << fly.output();
+  sim.signal(SIGTERM);
+  EXPECT_EQ(sim.wait(60.0), 0) << sim.output();
+  EXPECT_NE(sim.output().find("set-points: 0 flown, 0 ignored; 0 mode requests"), std::string::npos)
+      << "slung neither streamed nor asked for a mode:\n" << sim.output();
+  fs::remove_all(dir);
+}
+
+TEST(MavlinkEndToEnd, ArduPilotGuidedNoGpsOverASerialLinkHoldsHeightThroughTheStep) {
+  // GUID_OPTIONS bit 3 checked, GUIDED_NOGPS requested, thrust read as thrust with ArduCopter's
+  // angle boost (which slung cancels), handed back to LOITER, all over a serial port. The height
+  // holds within 0.15 m through the step (0.08 m measured; this step tilts too little for the
+  // angle boost alone to break the bound: 0.11 m with angle_boost_compensation off).
+  const fs::path dir = testDir();
+  const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
+  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "pty://", "--autopilot", "ardupilot", "--out",
+             (dir / "sim").string(), "--no-plots"});
+  const std::string url = startVehicle(sim);
+  ASSERT_EQ(url.rfind("serial:///dev/", 0), 0u) << url;
+  Child fly({kSlung, "fly", vehicleFile(dir, {{"type: px4", "type: ardupilot"}, {"mode: offboard", "mode: guided_nogps"}}),
+             "--connect", url, "--mission", scenario, "--duration", "10", "--log", (dir / "fly.csv").string()});
+  ASSERT_EQ(fly.wait(120.0), 0) << fly.output();
+  EXPECT_NE(fly.output().find("bit 3 set"), std::string::npos) << fly.output();
+  EXPECT_NE(fly.output().find("in control (GUIDED_NOGPS)"), std::string::npos) << fly.output();
+  EXPECT_NE(fly.output().find("handed back: the vehicle is in LOITER"), std::string::npos) << fly.output();
+  sim.signal(SIGTERM);
+  ASSERT_EQ(sim.wait(60.0), 0) << sim.output();
+  const auto t_guided = timeAfter(sim.output(), "mode GUIDED_NOGPS at t=");
+  ASSERT_TRUE(t_guided) << sim.output();
+  const slung::sim::CsvTable log = truth(dir);
+  const auto& z = log.column("z");
+  double dz = 0.0;
+  for (std::size_t i = rowAt(log, *t_guided); i <= rowAt(log, *t_guided + 9.5); ++i) dz = std::max(dz, std::abs(z[i] - 2.0));
+  EXPECT_LT(dz, 0.15) << "height not held through the step";
+  const std::size_t end = rowAt(log, *t_guided + 9.5);
+  EXPECT_NEAR(log.column("x")[end], 5.0, 0.2) << "step not flown";
+  fs::remove_all(dir);
+}
+
+TEST(MavlinkEndToEnd, OdometryThePilotsTakeOverAndALiveTarget) {
+  // takeover: wait — slung streams and waits until the pilot selects OFFBOARD; position from
+  // ODOMETRY (velocity in the body frame); 2 s into the flight a ground station sends a
+  // position target 2 m north, which slung flies to.
+  const fs::path dir = testDir();
+  const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
+  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "udp://127.0.0.1:0", "--pilot-mode-at", "3",
+             "--gcs-target", "2,0,2,2", "--out", (dir / "sim").string(), "--no-plots"});
+  const std::string url = startVehicle(sim);
+  Child fly({kSlung, "fly",
+             vehicleFile(dir, {{"takeover: request", "takeover: wait"},
+                               {"component_id: 1\n", "component_id: 1\n  position_source: odometry\n"}}),
+             "--connect", url, "--duration", "10", "--log", (dir / "fly.csv").string()});
+  ASSERT_EQ(fly.wait(120.0), 0) << fly.output();
+  EXPECT_NE(fly.output().find("waiting for the pilot to select OFFBOARD"), std::string::npos) << fly.output();
+  EXPECT_NE(fly.output().find("live position target: x 0.000000, y 2.000000, z 2.000000"), std::string::npos)
+      << fly.output();
+  sim.signal(SIGTERM);
+  ASSERT_EQ(sim.wait(60.0), 0) << sim.output();
+  EXPECT_NE(sim.output().find("pilot selects OFFBOARD"), std::string::npos) << sim.output();
+  const auto t_off = timeAfter(sim.output(), "mode OFFBOARD at t=");
+  ASSERT_TRUE(t_off) << sim.output();
+  EXPECT_GE(*t_off, 3.0) << "slung took over before the pilot";
+
+  const slung::sim::CsvTable log = truth(dir);
+  const std::size_t end = rowAt(log, *t_off + 9.5);
+  EXPECT_NEAR(log.column("x")[end], 0.0, 0.15);
+  EXPECT_NEAR(log.column("y")[end], 2.0, 0.15) << "the live target was not reached";
+  EXPECT_NEAR(log.column("z")[end], 2.0, 0.15);
+
+  // ODOMETRY's body-frame velocity, back in ENU: the move is northward (+y).
+  const slung::sim::CsvTable flown = slung::sim::readCsv((dir / "fly.csv").string());
+  const auto& vx = flown.column("vx");
+  const auto& vy = flown.column("vy");
+  double vy_max = 0.0, vx_max = 0.0;
+  for (std::size_t i = 0; i < flown.rows(); ++i) {
+    vy_max = std::max(vy_max, vy[i]);
+    vx_max = std::max(vx_max, std::abs(vx[i]));
+  }
+  EXPECT_GT(vy_max, 0.4);
+  EXPECT_LT(vx_max, 0.3);
+  fs::remove_all(dir);
+}
+
+TEST(MavlinkEndToEnd, ArmsOnlyWhenToldTo) {
+  const fs::path dir = testDir();
+  const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
+  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "udp://127.0.0.1:0", "--disarmed", "--out",
+             (dir / "sim").string(), "--no-plots"});
+  const std::string url = startVehicle(sim);
+  const std::string vehicle = vehicleFile(dir);
+  {
+    Child fly({kSlung, "fly", vehicle, "--connect", url, "--log", (dir / "fly1.csv").string()});
+    ASSERT_TRUE(fly.waitFor("the vehicle is disarmed: slung waits", 60.0)) << fly.output();
+    fly.signal(SIGINT);
+    EXPECT_EQ(fly.wait(30.0), 0) << fly.output();
+    EXPECT_NE(fly.output().find("in control: no"), std::string::npos) << fly.output();
+    EXPECT_FALSE(sim.waitFor("armed at t=", 0.5)) << "armed without --arm:\n" << sim.output();
+  }
+  {
+    Child fly({kSlung, "fly", vehicle, "--connect", url, "--arm", "--duration", "3", "--log",
+               (dir / "fly2.csv").string()});
+    EXPECT_EQ(fly.wait(60.0), 0) << fly.output();
+    EXPECT_NE(fly.output().find("arming (--arm)"), std::string::npos) << fly.output();
+    EXPECT_NE(fly.output().find("in control: yes"), std::string::npos) << fly.output();
+  }
+  sim.signal(SIGTERM);
+  ASSERT_EQ(sim.wait(60.0), 0) << sim.output();
+  EXPECT_TRUE(timeAfter(sim.output(), "armed at t=")) << sim.output();
+  EXPECT_TRUE(timeAfter(sim.output(), "mode OFFBOARD at t=")) << sim.output();
   fs::remove_all(dir);
 }
 

@@ -4,6 +4,8 @@
 //   udpin://HOST:PORT   listen on HOST:PORT (PORT 0: the system picks one, see localPort()) and
 //                       answer whoever sent the latest datagram
 //   serial:///dev/ttyX:BAUD   a serial port, raw 8N1
+//   pty://              a new pseudo-terminal pair, this end the master (a simulated vehicle's
+//                       serial port): describe() names the other end as serial:///dev/pts/N:115200
 // Non-blocking: receive() returns at once; waitReadable() sleeps until data or a deadline.
 // Opening throws std::runtime_error naming the URL and the system's reason; receive() and
 // send() never throw and allocate nothing.
