@@ -46,11 +46,11 @@ double SlungController::trust(double std, double trusted, double untrusted) noex
 }
 
 void SlungController::trustEstimate(MpcInput& in) noexcept {
-  // While the filter converges its swing and force estimates are mostly the noise of the first
-  // samples (measured: ±0.2 rad of swing, tenths of m/s, and −7 N of vertical force on a
-  // vehicle hovering still),
+  // While the filter converges its swing and velocity estimates are mostly the noise of the first
+  // samples (measured: ±0.2 rad of swing and tenths of m/s on a vehicle hovering still),
   // and a controller acting on them swings the payload itself. Each is shrunk towards its prior
-  // mean (hanging at rest, no force) by how far its standard deviation still is from trusted.
+  // mean (hanging at rest) by how far its standard deviation still is from trusted. The force
+  // estimate starts from the force the first tilt holds (the filter's prior) and is used as is.
   const auto& P = estimator_.covariance();
   const double s_swing = std::sqrt(std::max(P(ix::PHI_L, ix::PHI_L), P(ix::THETA_L, ix::THETA_L)));
   const double w_swing = trust(s_swing, settings_.swing_std_trusted, settings_.swing_std_untrusted);
@@ -58,15 +58,7 @@ void SlungController::trustEstimate(MpcInput& in) noexcept {
   in.x.segment<2>(ix::DPHI_L) *= w_swing;
   const double s_vel = std::sqrt(std::max({P(ix::VX, ix::VX), P(ix::VY, ix::VY), P(ix::VZ, ix::VZ)}));
   in.x.segment<3>(ix::VX) *= trust(s_vel, settings_.velocity_std_trusted, settings_.velocity_std_untrusted);
-  const double s_force = std::sqrt(
-      std::max({P(estimation::iz::FX, estimation::iz::FX), P(estimation::iz::FY, estimation::iz::FY),
-                P(estimation::iz::FZ, estimation::iz::FZ)}));
-  const double w_force = settings_.estimator.estimate_force
-                             ? trust(s_force, settings_.force_std_trusted, settings_.force_std_untrusted)
-                             : 1.0;
-  in.disturbance *= w_force;
   info_.trust_swing = w_swing;
-  info_.trust_force = w_force;
 }
 
 Output SlungController::update(const Measurement& m) noexcept {

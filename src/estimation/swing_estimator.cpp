@@ -366,6 +366,15 @@ EstimatorStatus SwingEstimator::updateAttitude(double t, double roll, double pit
     }
     P_(ix::THETA, ix::THETA) = r_attitude_(0);
     P_(ix::PHI, ix::PHI) = r_attitude_(1);
+    // The force prior: the one the first tilt holds at rest (f = M_t·g·(−θ, φ), the cable hanging
+    // along the thrust). A vehicle leaning into the wind, or flying on an attitude offset, starts
+    // with that force known instead of learning it from the drift it causes (its covariance stays
+    // the initial one, so a vehicle not at rest corrects it).
+    if (settings_.estimate_force) {
+      const double w = params_.totalMass() * params_.gravity;
+      z_(iz::FX) = -w * z_(ix::THETA);
+      z_(iz::FY) = w * z_(ix::PHI);
+    }
     attitude_init_ = true;
     markReady();
     return count(s == EstimatorStatus::Ok ? EstimatorStatus::Initialised : s);

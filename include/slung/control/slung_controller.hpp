@@ -55,16 +55,14 @@ struct SlungControllerSettings {
   /// Trust in the filter while it converges (from its covariance): the swing estimate (angles
   /// and rates) is used in full once its standard deviation is below swing_std_trusted [rad],
   /// not at all above swing_std_untrusted [rad] (the payload assumed hanging at rest), linearly
-  /// in between; likewise the velocity estimate with velocity_std_* [m/s] (assumed at rest) and
-  /// the force estimate with force_std_* [N] (assumed zero). The defaults sit between the
-  /// filter's initial deviations (0.3 rad, 1 m/s, 2 N) and where it settles with RTK fixes
-  /// (about 0.01 rad, 0.03 m/s and 0.1 N within 2 s). Untrusted ≤ trusted: a hard switch.
+  /// in between; likewise the velocity estimate with velocity_std_* [m/s] (assumed at rest).
+  /// The defaults sit between the filter's initial deviations (0.3 rad, 1 m/s) and where it
+  /// settles with RTK fixes (about 0.01 rad and 0.03 m/s within 2 s). Untrusted ≤ trusted: a
+  /// hard switch.
   double swing_std_trusted = 0.03;
   double swing_std_untrusted = 0.1;
   double velocity_std_trusted = 0.06;
   double velocity_std_untrusted = 0.3;
-  double force_std_trusted = 0.3;
-  double force_std_untrusted = 1.0;
 };
 
 /// Diagnostics of the last tick (for logs, metrics and tests).
@@ -75,7 +73,6 @@ struct SlungTickInfo {
   bool has_plan = false;  ///< the generator's plan was tracked (else the hold reference)
   bool measurement_rejected = false;
   double trust_swing = 1.0;  ///< weight on the filter's swing estimate this tick [0, 1]
-  double trust_force = 1.0;  ///< weight on its force estimate [0, 1]
 };
 
 class SlungController final : public Controller, public GroundTruthInput {
