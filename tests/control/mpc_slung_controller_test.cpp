@@ -218,10 +218,11 @@ TEST(SlungController, RecedingReplanStartsFromThePlanWhileTrackingItElseFromTheE
     s.planner.replan_period = 0.5;
     s.replan_from_plan_radius = radius;
     SlungController c(v, s);
-    const std::vector<Waypoint> wps = {{1.0, Eigen::Vector3d(1, 0, 1), 0.0}};
+    // 1 m in 4 s: the timed path has moved about 1 cm by 0.5 s, within the radius.
+    const std::vector<Waypoint> wps = {{4.0, Eigen::Vector3d(1, 0, 1), 0.0}};
     ASSERT_TRUE(c.setWaypoints(wps));
     Measurement m;
-    m.position = Eigen::Vector3d(0, 0, 1);  // the vehicle stays put: 5 cm off the plan at 0.5 s
+    m.position = Eigen::Vector3d(0, 0, 1);  // the vehicle stays put: a little off the plan at 0.5 s
     model::State on_plan = model::State::Zero();
     for (int i = 0; i <= 50; ++i) {
       m.t = 0.01 * i;

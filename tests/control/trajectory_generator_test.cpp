@@ -103,7 +103,10 @@ TEST(TrajectoryGenerator, PreviewLowersPeakSwingAndTilt) {
   std::printf("preview: %.3f m from the target at 7.5 s, in the 0.1 m band from %.2f s\n",
               (positionAt(ahead.trajectory(), 7.5) - Eigen::Vector3d(2, 0, 2)).norm(), reached);
   ASSERT_GT(reached, 0.0) << "never within 0.1 m of the target";
-  EXPECT_LT(std::abs(reached - 7.5), 0.5);
+  // Not late (a smooth rest-to-rest approach enters the 0.1 m band before its time: 2 m over
+  // 7.5 s decelerates gently), and there at 7.5 s.
+  EXPECT_LT(reached - 7.5, 0.5);
+  EXPECT_LT((positionAt(ahead.trajectory(), 7.5) - Eigen::Vector3d(2, 0, 2)).norm(), 0.1);
   EXPECT_LT((positionAt(ahead.trajectory(), 8.5) - Eigen::Vector3d(2, 0, 2)).norm(), 0.05);
   EXPECT_GT(positionAt(ahead.trajectory(), 3.75).x(), 0.5);
   EXPECT_LT(positionAt(ahead.trajectory(), 3.75).x(), 1.5);
