@@ -25,7 +25,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # ---- core library: Eigen only, one static library per module -------------------------------
 # Modules are split so that each has its own link line and tests; slung::core bundles them.
-set(SLUNG_CORE_MODULES model qp estimation control)
+set(SLUNG_CORE_MODULES common model qp estimation control)
 set(SLUNG_CORE_TARGETS "")
 foreach(module IN LISTS SLUNG_CORE_MODULES)
   file(GLOB_RECURSE module_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${module}/*.cpp)

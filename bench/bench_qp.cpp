@@ -44,7 +44,7 @@ void BM_ColdSolve(benchmark::State& st) {
     benchmark::DoNotOptimize(sol.u[0].data());
   }
   st.counters["iterations"] = info.iterations;
-  st.counters["solved"] = info.status == SolveStatus::solved;
+  st.counters["solved"] = info.status == SolveStatus::Solved;
 }
 BENCHMARK(BM_ColdSolve)
     ->ArgsProduct({{25, 50, 100, 250}, {1, 0}})

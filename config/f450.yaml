@@ -68,8 +68,8 @@ generator:
   swing_max: 0.3            # soft |phi_l|, |theta_l| [rad]
   thrust_min_ratio: 0.5     # hard F >= ratio * M_t * g [-]
   thrust_max_ratio: 1.5     # hard F <= ratio * M_t * g [-]
-  slack_linear: 1000        # l1 penalty on a soft-limit slack
-  slack_quadratic: 100      # l2 penalty on a soft-limit slack
+  soft_linear: 1000         # l1 penalty on a soft-limit slack
+  soft_quadratic: 100       # l2 penalty on a soft-limit slack
   retime_accel: 0.5         # fraction of g*tan(tilt_max) assumed when re-timing waypoints [-]
   retime_settle: 0.5        # swing settling margin when re-timing [pendulum periods T_l]
   vz_nominal: 1.5           # vertical speed assumed when re-timing [m/s]

@@ -65,7 +65,7 @@ int runQp(const Options& o) {
   set.warm_start_min = o.warm_start_min;
   if (o.tol > 0) set.tol_stat = set.tol_eq = set.tol_ineq = set.tol_comp = o.tol;
   if (o.tol_stat > 0) set.tol_stat = o.tol_stat;
-  if (const InputCheck c = checkSettings(set); !c.ok()) throw std::runtime_error(c.message);
+  requireValid(set);
   OcpQpSolver solver(qp0.dims, set);
   OcpQpSolution sol(qp0.dims);
   solver.prepare(qp0);  // setup: find the independent sub-problems, size their workspaces
@@ -110,7 +110,7 @@ int runQp(const Options& o) {
       const SolveInfo w = solver.solveWarm(qp, sol);
       step_us.push_back(microseconds(Clock::now() - t0));
       iters.push_back(w.iterations);
-      failures += w.status != SolveStatus::solved;
+      failures += w.status != SolveStatus::Solved;
       restarts += w.cold_restart;
     }
     const Stats s = stats(step_us), it = stats(iters);
@@ -120,7 +120,7 @@ int runQp(const Options& o) {
                        {"not_solved", failures},     {"cold_restarts", restarts}};
   }
   std::cout << out.dump() << "\n";
-  return info.status == SolveStatus::solved ? 0 : 2;
+  return info.status == SolveStatus::Solved ? 0 : 2;
 }
 
 const bool registered = slung::app::registerCommand(

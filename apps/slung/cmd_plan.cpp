@@ -78,18 +78,18 @@ PlanInput loadPlanInput(const std::string& path) {
   }
   if (auto s = p.optionalMap("settings")) {
     s->allowOnly({"swing_weight", "tilt_max", "speed_max", "step", "horizon", "arrival_weight",
-                  "slack_linear", "slack_quadratic", "terminal_scale", "solver_mu0",
+                  "soft_linear", "soft_quadratic", "terminal_scale", "solver_mu0",
                   "solver_max_iterations", "solver_tol"});
     auto& st = in.settings;
     if (s->has("swing_weight"))
-      st.q_diag(ix::PHI_L) = st.q_diag(ix::THETA_L) = s->get<double>("swing_weight");
+      st.q(ix::PHI_L) = st.q(ix::THETA_L) = s->get<double>("swing_weight");
     st.tilt_max = s->get<double>("tilt_max", st.tilt_max);
     st.speed_max = s->get<double>("speed_max", st.speed_max);
     st.step = s->get<double>("step", st.step);
     st.horizon = s->get<int>("horizon", st.horizon);
     st.arrival_weight = s->get<double>("arrival_weight", st.arrival_weight);
-    st.slack_linear = s->get<double>("slack_linear", st.slack_linear);
-    st.slack_quadratic = s->get<double>("slack_quadratic", st.slack_quadratic);
+    st.soft_linear = s->get<double>("soft_linear", st.soft_linear);
+    st.soft_quadratic = s->get<double>("soft_quadratic", st.soft_quadratic);
     st.terminal_scale = s->get<double>("terminal_scale", st.terminal_scale);
     st.solver.mu0 = s->get<double>("solver_mu0", st.solver.mu0);
     st.solver.max_iterations = s->get<int>("solver_max_iterations", st.solver.max_iterations);
@@ -223,7 +223,7 @@ int run(const Options& o) {
     in.start = {o.start[0], o.start[1], o.start[2]};
   }
   if (o.swing_weight >= 0.0)
-    in.settings.q_diag(ix::PHI_L) = in.settings.q_diag(ix::THETA_L) = o.swing_weight;
+    in.settings.q(ix::PHI_L) = in.settings.q(ix::THETA_L) = o.swing_weight;
   if (in.waypoints.empty())
     throw std::invalid_argument("no waypoints: give a planner-input file or --waypoint t,x,y,z");
 

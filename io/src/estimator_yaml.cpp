@@ -71,20 +71,14 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
     else e.fail("discretization", "expected 'zoh' or 'euler', got '" + d + "'");
   }
 
-  const auto errors = estimation::validate(s);
+  // Field names are the key names, with "[i]" for a list entry and "initial_<x>_std" for the
+  // initial_std map's <x> (the messages keep the field names).
+  const FieldErrors errors = estimation::validate(s);
   if (!errors.empty()) {
-    // Field names are the key names, with "[i]" for a vector entry and "initial_<x>_std" for
-    // the initial_std map's <x>.
-    const auto& first = errors.front();
-    std::string message = first.message;
-    for (std::size_t i = 1; i < errors.size(); ++i) message += "; " + errors[i].message;
-    std::string key = first.field.substr(0, first.field.find('['));
-    if (key.rfind("initial_", 0) == 0) {
-      const std::string sub = key.substr(8, key.size() - 8 - 4);  // initial_<sub>_std
-      if (auto init = e.optionalMap("initial_std")) init->fail(sub, message);
-      e.fail("initial_std", message);
-    }
-    e.fail(key, message);
+    std::string key = errors.front().field.substr(0, errors.front().field.find('['));
+    if (key.rfind("initial_", 0) == 0)
+      key = "initial_std." + key.substr(8, key.size() - 8 - 4);  // initial_<x>_std
+    e.failAtPath(key, joinMessages(errors));
   }
   return s;
 }

@@ -33,16 +33,8 @@ model::VehicleParams readVehicleParams(const YamlMap& v) {
   p.roll = readAxis(v.map("roll"));
   p.yaw = readAxis(v.map("yaw"));
 
-  const auto errors = model::validate(p);
-  if (!errors.empty()) {
-    // Field paths of VehicleParams are the YAML key paths below `vehicle:`.
-    const auto& first = errors.front();
-    std::string message = first.message;
-    for (std::size_t i = 1; i < errors.size(); ++i) message += "; " + errors[i].message;
-    const auto dot = first.field.find('.');
-    if (dot == std::string::npos) v.fail(first.field, message);
-    v.map(first.field.substr(0, dot)).fail(first.field.substr(dot + 1), message);
-  }
+  // Field paths of VehicleParams are the YAML key paths below `vehicle:`.
+  if (const FieldErrors errors = model::validate(p); !errors.empty()) failValidation(v, errors);
   return p;
 }
 

@@ -94,6 +94,41 @@ void YamlMap::fail(std::string_view key, const std::string& message) const {
 
 void YamlMap::failHere(const std::string& message) const { throw YamlError(*file_, line(), path_, message); }
 
+void YamlMap::failAtPath(std::string_view key_path, const std::string& message) const {
+  const std::size_t dot = key_path.find('.');
+  if (dot == std::string_view::npos) fail(key_path, message);
+  const std::string_view head = key_path.substr(0, dot);
+  std::optional<YamlMap> sub;
+  try {
+    sub = optionalMap(head);
+  } catch (const YamlError&) {  // present but not a mapping: the error is at that key
+    fail(head, message);
+  }
+  if (!sub) fail(head, message);
+  sub->failAtPath(key_path.substr(dot + 1), message);
+}
+
+void failValidation(const YamlMap& section, const FieldErrors& errors,
+                    const std::function<std::string(const std::string&)>& key_of) {
+  const auto key = [&](const std::string& field) { return key_of ? key_of(field) : field; };
+  std::string message;
+  for (const FieldError& e : errors) {
+    if (!message.empty()) message += "; ";
+    // Messages start with their field: name it as the file does.
+    message += e.message.rfind(e.field, 0) == 0 ? key(e.field) + e.message.substr(e.field.size())
+                                                : e.message;
+  }
+  const std::string first = errors.empty() ? std::string() : key(errors.front().field);
+  std::string location;
+  for (std::size_t i = 0; i < first.size(); ++i) {  // drop "[i]"
+    if (first[i] == '[') i = first.find(']', i);
+    else location += first[i];
+    if (i == std::string::npos) break;
+  }
+  if (location.empty()) section.failHere(message);
+  section.failAtPath(location, message);
+}
+
 std::shared_ptr<const NodeRef> YamlMap::value(std::string_view key) const {
   for (const auto& kv : node_->node) {
     if (kv.first.Scalar() == key) {

@@ -37,7 +37,7 @@ const std::vector<ControllerEntry>& controllerTable() {
       {"se3", "geometric SE(3) baseline with a payload-unaware shaped reference (thesis 6.5.2)",
        [](const ControllerContext& c) -> std::unique_ptr<control::Controller> {
          std::unique_ptr<control::Controller> se3 =
-             std::make_unique<control::Se3Controller>(c.vehicle, control::Se3Params{});
+             std::make_unique<control::Se3Controller>(c.vehicle, control::Se3Settings{});
          if (!c.observe) return se3;
          return std::make_unique<control::ObservedController>(std::move(se3), c.vehicle, c.estimator);
        }},

@@ -88,7 +88,7 @@ std::string buildMjcf(const PlantParams& p) {
       const std::string from = k == 0 ? kAttachSite : std::string(kRopeNodePrefix) + std::to_string(k) + "_site";
       const std::string to = k == n - 1 ? kPayloadSite : std::string(kRopeNodePrefix) + std::to_string(k + 1) + "_site";
       x << "    <spatial name=\"" << kCablePrefix << k << "\" limited=\"true\" range=\"0 " << num(seg)
-        << "\" solreflimit=\"" << num(p.cable_timeconst) << " " << num(p.cable_dampratio)
+        << "\" solreflimit=\"" << num(p.cable_time_constant) << " " << num(p.cable_damping_ratio)
         << "\" solimplimit=\"0.99 0.99 0.001\" width=\"0.004\" rgba=\".1 .1 .1 1\">\n"
         << "      <site site=\"" << from << "\"/><site site=\"" << to << "\"/>\n"
         << "    </spatial>\n";

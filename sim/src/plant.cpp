@@ -26,7 +26,6 @@ Eigen::Matrix3d rotationFromEuler(const Eigen::Vector3d& rpy) {
 }
 
 Plant::Plant(const PlantParams& params) : params_(params) {
-  params_.validate();
   const std::string xml = buildMjcf(params_);
   // Load from memory through MuJoCo's virtual file system (mjVFS is ~2 MB: heap, not stack).
   auto vfs = std::make_unique<mjVFS>();

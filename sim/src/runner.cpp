@@ -43,7 +43,7 @@ model::StateYaw truthAsState(const TruthState& s) {
 
 Result runScenario(const Scenario& scenario, control::Controller& controller,
                    const RunOptions& options) {
-  scenario.validate();
+  requireValid(scenario);
   const auto wall_start = std::chrono::steady_clock::now();
   Result result;
   result.controller = std::string(controller.name());

@@ -3,8 +3,7 @@
 #include "slung/model/validation.hpp"
 
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
+#include <string>
 
 namespace slung::sim {
 namespace {
@@ -14,12 +13,6 @@ int ratio(double high, double low) {
   const double r = high / low;
   const double n = std::round(r);
   return (n >= 1.0 && std::abs(r - n) < 1e-9 * n) ? static_cast<int>(n) : 0;
-}
-
-[[noreturn]] void fail(const std::string& field, double value, const std::string& allowed) {
-  std::ostringstream msg;
-  msg << "scenario: '" << field << "' = " << value << " is invalid: must be " << allowed;
-  throw std::invalid_argument(msg.str());
 }
 
 }  // namespace
@@ -37,55 +30,60 @@ int Scenario::physicsStepsPerControllerTick() const {
   return ratio(1.0 / plant.timestep, controller_rate_hz);
 }
 
-void Scenario::validate() const {
-  model::requireValid(vehicle);
-  plant.validate();
-  inner_loop.validate();
-  if (!(std::isfinite(duration) && duration > 0.0 && duration <= 3600.0)) {
-    fail("duration", duration, "in (0, 3600] s");
+FieldErrors validate(const Scenario& s) {
+  FieldChecker c;
+  c.nested("vehicle", model::validate(s.vehicle));
+  c.nested("plant", validate(s.plant));
+  c.nested("inner_loop", validate(s.inner_loop));
+  c.check("duration", s.duration, s.duration > 0.0 && s.duration <= 3600.0, "in (0, 3600]", "s");
+  c.check("controller_rate", s.controller_rate_hz,
+          s.controller_rate_hz >= 1.0 && s.controller_rate_hz <= s.inner_loop.rate_hz,
+          "in [1, inner_loop.rate]", "Hz");
+  if (c.errors().empty()) {  // the rates below divide by each other
+    c.check("inner_loop.rate", s.inner_loop.rate_hz, s.physicsStepsPerInnerTick() != 0,
+            "a divisor of the physics rate 1/plant.timestep");
+    c.check("controller_rate", s.controller_rate_hz,
+            s.physicsStepsPerInnerTick() == 0 ||
+                (s.physicsStepsPerControllerTick() != 0 &&
+                 s.physicsStepsPerControllerTick() % s.physicsStepsPerInnerTick() == 0),
+            "a divisor of the inner loop rate");
   }
-  if (!(std::isfinite(controller_rate_hz) && controller_rate_hz >= 1.0 &&
-        controller_rate_hz <= inner_loop.rate_hz)) {
-    fail("controller_rate", controller_rate_hz, "in [1, inner_loop.rate] Hz");
+  const double physics_rate = 1.0 / s.plant.timestep;
+  for (const auto* ch : {&s.sensors.position, &s.sensors.attitude}) {
+    const std::string nm = ch == &s.sensors.position ? "sensors.position" : "sensors.attitude";
+    c.check(nm + ".rate", ch->rate_hz, ch->rate_hz > 0.0 && ch->rate_hz <= physics_rate,
+            "in (0, physics rate]", "Hz");
+    c.nonNegative(nm + ".noise_std", ch->noise_std);
+    c.inRange(nm + ".latency", ch->latency, 0.0, 1.0, "s");
+    c.check(nm + ".dropout_probability", ch->dropout_probability,
+            ch->dropout_probability >= 0.0 && ch->dropout_probability < 1.0, "in [0, 1)");
   }
-  if (physicsStepsPerInnerTick() == 0) {
-    fail("inner_loop.rate", inner_loop.rate_hz, "a divisor of the physics rate 1/plant.timestep");
+  c.eachFinite("sensors.attitude.offset", s.sensors.attitude_offset, "rad");
+  c.eachFinite("disturbances.wind.mean", s.wind.mean, "m/s");
+  c.eachNonNegative("disturbances.wind.gust_std", s.wind.gust_std, "m/s");
+  c.positive("disturbances.wind.gust_time_constant", s.wind.gust_time_constant, "s");
+  for (std::size_t i = 0; i < s.forces.size(); ++i) {
+    const ScriptedForce& f = s.forces[i];
+    const std::string nm = "disturbances.forces[" + std::to_string(i) + "]";
+    c.nonNegative(nm + ".time", f.start, "s");
+    if (f.kind == ScriptedForce::Kind::Impulse)
+      c.positive(nm + ".duration", f.duration, "s");
+    else
+      c.checkNotNan(nm + ".duration", f.duration, f.duration > 0.0, "> 0 (inf: to the end)", "s");
+    c.eachFinite(nm + ".value", f.value);
   }
-  if (physicsStepsPerControllerTick() == 0 ||
-      physicsStepsPerControllerTick() % physicsStepsPerInnerTick() != 0) {
-    fail("controller_rate", controller_rate_hz, "a divisor of the inner loop rate");
+  if (s.initial_position) c.eachFinite("initial.position", *s.initial_position, "m");
+  for (int i = 0; i < 2; ++i) {
+    const double a = s.initial_payload_angles(i);
+    c.check("initial.payload_angles[" + std::to_string(i) + "]", a, std::abs(a) < 1.5,
+            "in (-1.5, 1.5)", "rad");
   }
-  for (const auto* ch : {&sensors.position, &sensors.attitude}) {
-    const char* nm = ch == &sensors.position ? "sensors.position" : "sensors.attitude";
-    if (!(std::isfinite(ch->rate_hz) && ch->rate_hz > 0.0 && ch->rate_hz <= 1.0 / plant.timestep)) {
-      fail(std::string(nm) + ".rate", ch->rate_hz, "in (0, physics rate] Hz");
-    }
-    if (!(std::isfinite(ch->noise_std) && ch->noise_std >= 0.0)) fail(std::string(nm) + ".noise_std", ch->noise_std, ">= 0");
-    if (!(std::isfinite(ch->latency) && ch->latency >= 0.0 && ch->latency <= 1.0)) fail(std::string(nm) + ".latency", ch->latency, "in [0, 1] s");
-    if (!(ch->dropout_probability >= 0.0 && ch->dropout_probability < 1.0)) {
-      fail(std::string(nm) + ".dropout_probability", ch->dropout_probability, "in [0, 1)");
-    }
-  }
-  if (!sensors.attitude_offset.allFinite()) fail("sensors.attitude.offset", sensors.attitude_offset.norm(), "finite");
-  if (!wind.mean.allFinite()) fail("disturbances.wind.mean", wind.mean.norm(), "finite");
-  if (!(wind.gust_std.allFinite() && wind.gust_std.minCoeff() >= 0.0)) {
-    fail("disturbances.wind.gust_std", wind.gust_std.minCoeff(), ">= 0 on every axis");
-  }
-  if (!(std::isfinite(wind.gust_time_constant) && wind.gust_time_constant > 0.0)) {
-    fail("disturbances.wind.gust_time_constant", wind.gust_time_constant, "> 0 s");
-  }
-  for (const auto& f : forces) {
-    if (!(std::isfinite(f.start) && f.start >= 0.0)) fail("disturbances.forces[].time", f.start, ">= 0 s");
-    if (!(f.duration > 0.0)) fail("disturbances.forces[].duration", f.duration, "> 0 s");
-    if (f.kind == ScriptedForce::Kind::Impulse && !std::isfinite(f.duration)) {
-      fail("disturbances.forces[].duration", f.duration, "finite for an impulse");
-    }
-    if (!f.value.allFinite()) fail("disturbances.forces[].value", f.value.norm(), "finite");
-  }
-  if (initial_position && !initial_position->allFinite()) fail("initial.position", initial_position->norm(), "finite");
-  if (!(initial_payload_angles.allFinite() && initial_payload_angles.cwiseAbs().maxCoeff() < 1.5)) {
-    fail("initial.payload_angles", initial_payload_angles.cwiseAbs().maxCoeff(), "finite, |angle| < 1.5 rad");
-  }
+  return c.take();
+}
+
+const Scenario& requireValid(const Scenario& s) {
+  throwIfInvalid("Scenario", validate(s));
+  return s;
 }
 
 }  // namespace slung::sim

@@ -165,8 +165,8 @@ ScriptedForce readForce(const YamlMap& f) {
 void readPlant(const YamlMap& p, PlantParams& pl) {
   p.allowOnly({"timestep", "uav_inertia", "arm_length", "uav_drag_coeff", "rotor_thrust_coeff",
                "rotor_torque_coeff", "rotor_max_speed", "rotor_min_speed", "motor_time_constant",
-               "cable_attach_offset", "cable_segments", "rope_mass", "cable_timeconst",
-               "cable_dampratio", "payload_radius", "payload_drag_coeff", "air_density",
+               "cable_attach_offset", "cable_segments", "rope_mass", "cable_time_constant",
+               "cable_damping_ratio", "payload_radius", "payload_drag_coeff", "air_density",
                "payload_mass", "cable_length"});
   pl.timestep = number(p, "timestep", pl.timestep, 0.0, 0.01, "s", true);
   pl.uav_inertia = positive3(p, "uav_inertia", pl.uav_inertia);
@@ -183,8 +183,8 @@ void readPlant(const YamlMap& p, PlantParams& pl) {
     p.fail("cable_segments", std::to_string(pl.cable_segments) + " is out of range: must be in [1, 50]");
   }
   pl.rope_mass = number(p, "rope_mass", pl.rope_mass, 0.0, 10.0, "kg", pl.cable_segments > 1);
-  pl.cable_timeconst = number(p, "cable_timeconst", pl.cable_timeconst, 2.0 * pl.timestep, 1.0, "s (>= 2*timestep)");
-  pl.cable_dampratio = number(p, "cable_dampratio", pl.cable_dampratio, 0.0, 10.0, "", true);
+  pl.cable_time_constant = number(p, "cable_time_constant", pl.cable_time_constant, 2.0 * pl.timestep, 1.0, "s (>= 2*timestep)");
+  pl.cable_damping_ratio = number(p, "cable_damping_ratio", pl.cable_damping_ratio, 0.0, 10.0, "", true);
   pl.payload_radius = number(p, "payload_radius", pl.payload_radius, 0.0, 1.0, "m", true);
   pl.payload_drag_coeff = number(p, "payload_drag_coeff", pl.payload_drag_coeff, 0.0, 10.0, "");
   pl.air_density = number(p, "air_density", pl.air_density, 0.0, 10.0, "kg/m^3");
@@ -193,7 +193,7 @@ void readPlant(const YamlMap& p, PlantParams& pl) {
   pl.cable_length = number(p, "cable_length", pl.cable_length, 0.0, 100.0, "m", true);
 }
 
-void readInnerLoop(const YamlMap& m, InnerLoopParams& p) {
+void readInnerLoop(const YamlMap& m, InnerLoopSettings& p) {
   m.allowOnly({"rate", "attitude_p", "max_rate", "rate_p", "rate_i", "rate_d", "integrator_limit",
                "derivative_cutoff"});
   p.rate_hz = number(m, "rate", p.rate_hz, 250.0, 1000.0, "Hz");
@@ -282,12 +282,14 @@ ScenarioFile read(const io::YamlFile& file, const std::string& base_dir) {
   if (auto p = root.optionalMap("plant")) readPlant(*p, s.plant);
   if (auto il = root.optionalMap("inner_loop")) readInnerLoop(*il, s.inner_loop);
 
-  // Cross-field checks (rate divisibility and the like): same message format, at the root.
-  try {
-    s.validate();
-  } catch (const std::invalid_argument& e) {
-    root.failHere(e.what());
-  }
+  // Cross-field checks (rate divisibility and the like), at the key of the first error. The
+  // inner loop's rates are written without their unit suffix.
+  if (const FieldErrors errors = validate(s); !errors.empty())
+    io::failValidation(root, errors, [](const std::string& field) {
+      if (field == "inner_loop.rate_hz") return std::string("inner_loop.rate");
+      if (field == "inner_loop.derivative_cutoff_hz") return std::string("inner_loop.derivative_cutoff");
+      return field;
+    });
   return out;
 }
 

@@ -18,8 +18,7 @@ constexpr int kNx = ix::N;
 constexpr int kNu = iu::N;
 
 qp::OcpQpDims makeDims(const MpcSettings& s) {
-  const std::string err = checkSettings(s);
-  if (!err.empty()) throw std::invalid_argument(err);
+  requireValid(s);
   // Hard: thrust. Soft: θ_d, φ_d on every input; ẋ, ẏ on x_1..x_N.
   return qp::OcpQpDims::uniform(s.horizon, kNx, kNu, /*nbu=*/1, /*nbx=*/0, /*nsu=*/2, /*nsx=*/2);
 }
@@ -100,9 +99,9 @@ MpcController::MpcController(const model::VehicleParams& vehicle, const MpcSetti
 
 bool MpcController::setTuning(const MpcTuning& tuning, std::string* why) noexcept {
   try {
-    const std::string err = checkTuning(tuning);
-    if (!err.empty()) {
-      if (why) *why = err;
+    const FieldErrors errors = validate(tuning);
+    if (!errors.empty()) {
+      if (why) *why = joinMessages(errors);
       return false;
     }
   } catch (...) {  // only the message's allocation can throw
@@ -246,7 +245,7 @@ MpcOutput MpcController::update(const MpcInput& in) noexcept {
   out.frame_yaw = frame_yaw;
 
   if (!buildProblem(in, frame_yaw)) {
-    out.solver_status = qp::SolveStatus::nan_in_data;
+    out.solver_status = qp::SolveStatus::NanInData;
     return fallback(in, state_ok, out);
   }
   const qp::SolveInfo info =
@@ -254,7 +253,7 @@ MpcOutput MpcController::update(const MpcInput& in) noexcept {
   out.solver_status = info.status;
   out.iterations = info.iterations;
   out.solve_time_us = info.solve_time * 1e6;
-  if (info.status == qp::SolveStatus::solved && sol_.u[0].allFinite() && sol_.K0.allFinite()) {
+  if (info.status == qp::SolveStatus::Solved && sol_.u[0].allFinite() && sol_.K0.allFinite()) {
     const int N = settings_.horizon;
     std::copy(knot_t_.begin(), knot_t_.end(), plan_t_.begin());
     for (int k = 0; k <= N; ++k) plan_x_[k] = sol_.x[k];

@@ -22,32 +22,30 @@ void clampNorm(Eigen::Vector3d& v, double r) {
   if (n > r) v *= r / n;
 }
 
-std::string rangeError(const char* field, double value, const char* range) {
-  std::ostringstream s;
-  s << "ReferenceShaperParams." << field << " = " << value << " is invalid: allowed " << range;
-  return s.str();
-}
-
 }  // namespace
 
-std::string validationError(const ReferenceShaperParams& p) {
-  const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
-  if (!positive(p.v_max)) return rangeError("v_max", p.v_max, "> 0 [m/s]");
-  if (!positive(p.a_max)) return rangeError("a_max", p.a_max, "> 0 [m/s^2]");
-  if (!positive(p.j_max)) return rangeError("j_max", p.j_max, "> 0 [m/s^3]");
-  if (!positive(p.yaw_rate_max)) return rangeError("yaw_rate_max", p.yaw_rate_max, "> 0 [rad/s]");
-  if (!(p.bandwidth >= 0.1 && p.bandwidth <= 50.0))
-    return rangeError("bandwidth", p.bandwidth, "[0.1, 50] [rad/s]");
-  if (!(p.step >= 1e-5 && p.step <= 0.05)) return rangeError("step", p.step, "[1e-5, 0.05] [s]");
+FieldErrors validate(const ReferenceShaperSettings& s) {
+  FieldChecker c;
+  c.positive("v_max", s.v_max, "m/s");
+  c.positive("a_max", s.a_max, "m/s^2");
+  c.positive("j_max", s.j_max, "m/s^3");
+  c.positive("yaw_rate_max", s.yaw_rate_max, "rad/s");
+  c.inRange("bandwidth", s.bandwidth, 0.1, 50.0, "rad/s");
+  c.inRange("step", s.step, 1e-5, 0.05, "s");
   // Explicit integration of the jerk loop needs k_a·h ≤ 1 (k_a = 3ω) to stay monotone.
-  if (3.0 * p.bandwidth * p.step > 1.0)
-    return rangeError("step", p.step, "<= 1/(3*bandwidth) so that the jerk loop stays stable [s]");
-  return {};
+  if (s.step >= 1e-5 && s.step <= 0.05 && 3.0 * s.bandwidth * s.step > 1.0)
+    c.check("step", s.step, false, "<= 1/(3*bandwidth) s, so that the jerk loop stays stable");
+  return c.take();
 }
 
-ReferenceShaper::ReferenceShaper(const ReferenceShaperParams& params) : params_(params) {
-  if (auto e = validationError(params_); !e.empty()) throw std::invalid_argument(e);
-  const double w = params_.bandwidth;
+const ReferenceShaperSettings& requireValid(const ReferenceShaperSettings& s) {
+  throwIfInvalid("ReferenceShaperSettings", validate(s));
+  return s;
+}
+
+ReferenceShaper::ReferenceShaper(const ReferenceShaperSettings& settings)
+    : settings_(requireValid(settings)) {
+  const double w = settings_.bandwidth;
   k_a_ = 3.0 * w;
   k_v_ = w;
   k_p_ = w / 3.0;
@@ -146,14 +144,14 @@ double ReferenceShaper::targetYaw(double t) const noexcept {
 double ReferenceShaper::stoppingSpeed(double d) const noexcept {
   // Largest v from which a stop with jerk j and deceleration a covers d:
   // d = v²/(2a) + v·a/(2j) (ramp of a up and down, approximated) → positive root in v.
-  const double a = 0.8 * params_.a_max;  // margin for the lag of the jerk loop
-  const double c = a / (2.0 * params_.j_max);
+  const double a = 0.8 * settings_.a_max;  // margin for the lag of the jerk loop
+  const double c = a / (2.0 * settings_.j_max);
   return a * (-c + std::sqrt(c * c + 2.0 * d / a));
 }
 
 double ReferenceShaper::stoppingSpeedSlope(double d) const noexcept {
-  const double a = 0.8 * params_.a_max;
-  const double c = a / (2.0 * params_.j_max);
+  const double a = 0.8 * settings_.a_max;
+  const double c = a / (2.0 * settings_.j_max);
   return 1.0 / std::sqrt(c * c + 2.0 * d / a);  // d v_stop / d d
 }
 
@@ -199,29 +197,29 @@ void ReferenceShaper::step(double h) noexcept {
   segmentEnd(s.t + h, w, speed_after);
   const Eigen::Vector3d e_w = w - s.p;
   const double d_w = e_w.norm();
-  const double cap = std::min(stoppingSpeed(d_w) + speed_after, params_.v_max);
+  const double cap = std::min(stoppingSpeed(d_w) + speed_after, settings_.v_max);
   const double v_des_norm = v_des.norm();
   if (v_des_norm > cap) {
     v_des *= cap / v_des_norm;
     // Along the capped direction the set-point changes at v_stop'(d_w)·ḋ_w.
     const double d_w_dot = d_w > 1e-12 ? -(e_w / d_w).dot(s.v) : 0.0;
-    a_ff = (cap < params_.v_max ? stoppingSpeedSlope(d_w) * d_w_dot : 0.0) * (v_des / cap);
+    a_ff = (cap < settings_.v_max ? stoppingSpeedSlope(d_w) * d_w_dot : 0.0) * (v_des / cap);
   }
 
   Eigen::Vector3d a_des = a_ff + k_v_ * (v_des - s.v);
-  clampNorm(a_des, params_.a_max);
+  clampNorm(a_des, settings_.a_max);
   // Speed can still level off at v_max: accelerating along v at a_par needs a_par²/(2j) of
   // speed margin to ramp a_par back to zero.
   const double speed = s.v.norm();
   if (speed > 1e-9) {
     const Eigen::Vector3d v_hat = s.v / speed;
     const double a_par = a_des.dot(v_hat);
-    const double a_par_max = std::sqrt(2.0 * params_.j_max * std::max(params_.v_max - speed, 0.0));
+    const double a_par_max = std::sqrt(2.0 * settings_.j_max * std::max(settings_.v_max - speed, 0.0));
     if (a_par > a_par_max) a_des -= (a_par - a_par_max) * v_hat;
   }
 
   Eigen::Vector3d j = k_a_ * (a_des - s.a);
-  clampNorm(j, params_.j_max);
+  clampNorm(j, settings_.j_max);
 
   // Exact integration with constant jerk over the step.
   s.p += h * (s.v + h * (0.5 * s.a + h / 6.0 * j));
@@ -230,18 +228,18 @@ void ReferenceShaper::step(double h) noexcept {
   s.j = j;
   // Hard limits (projections are no-ops in normal operation; they guard against round-off and
   // corner cases of the cascade).
-  clampNorm(s.a, params_.a_max);
+  clampNorm(s.a, settings_.a_max);
   const double v_norm = s.v.norm();
-  if (v_norm > params_.v_max) {
+  if (v_norm > settings_.v_max) {
     const Eigen::Vector3d v_hat = s.v / v_norm;
-    s.v = params_.v_max * v_hat;
+    s.v = settings_.v_max * v_hat;
     const double a_par = s.a.dot(v_hat);
     if (a_par > 0.0) s.a -= a_par * v_hat;
   }
 
   // Heading: rate-limited tracking of the interpolated waypoint heading.
   const double yaw_err = wrapAngle(targetYaw(s.t + h) - s.yaw);
-  s.yaw_rate = std::clamp(params_.bandwidth * yaw_err, -params_.yaw_rate_max, params_.yaw_rate_max);
+  s.yaw_rate = std::clamp(settings_.bandwidth * yaw_err, -settings_.yaw_rate_max, settings_.yaw_rate_max);
   s.yaw = wrapAngle(s.yaw + h * s.yaw_rate);
   s.t += h;
 }
@@ -255,8 +253,8 @@ const ReferenceState& ReferenceShaper::advance(double t) noexcept {
   // reference pauses for the excess and is integrated over the last kMaxSteps steps only, so
   // the step never grows past the configured one (stability of the jerk loop needs k_a·h ≤ 1).
   constexpr double kMaxSteps = 1000.0;
-  if (dt > kMaxSteps * params_.step) state_.t = t - kMaxSteps * params_.step;
-  const double n = std::max(1.0, std::ceil((t - state_.t) / params_.step - 1e-9));
+  if (dt > kMaxSteps * settings_.step) state_.t = t - kMaxSteps * settings_.step;
+  const double n = std::max(1.0, std::ceil((t - state_.t) / settings_.step - 1e-9));
   const double h = (t - state_.t) / n;
   const double t_end = t;
   for (int i = 0; i < static_cast<int>(n); ++i) step(h);

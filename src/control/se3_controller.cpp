@@ -10,22 +10,6 @@
 namespace slung::control {
 namespace {
 
-std::string bad(const std::string& field, double value, const std::string& range) {
-  std::ostringstream s;
-  s << field << " = " << value << " is invalid: allowed " << range;
-  return s.str();
-}
-
-bool finiteNonNegative(double x) { return std::isfinite(x) && x >= 0.0; }
-
-std::string checkGains(const char* name, const Eigen::Vector3d& k, const char* unit) {
-  for (int i = 0; i < 3; ++i)
-    if (!finiteNonNegative(k(i)))
-      return bad(std::string("Se3Params.") + name + "[" + std::to_string(i) + "]", k(i),
-                 std::string(">= 0 ") + unit);
-  return {};
-}
-
 bool finite(const Command& c) {
   return std::isfinite(c.roll) && std::isfinite(c.pitch) && std::isfinite(c.yaw) &&
          std::isfinite(c.thrust);
@@ -33,52 +17,46 @@ bool finite(const Command& c) {
 
 }  // namespace
 
-std::string validationError(const Se3Params& p, const model::VehicleParams& vehicle) {
-  if (!(std::isfinite(vehicle.uav_mass) && vehicle.uav_mass > 0.0))
-    return bad("VehicleParams.uav_mass", vehicle.uav_mass, "> 0 [kg]");
-  if (!finiteNonNegative(vehicle.payload_mass))
-    return bad("VehicleParams.payload_mass", vehicle.payload_mass, ">= 0 [kg]");
-  if (!(std::isfinite(vehicle.gravity) && vehicle.gravity > 0.0))
-    return bad("VehicleParams.gravity", vehicle.gravity, "> 0 [m/s^2]");
-  if (auto e = checkGains("kx", p.kx, "[1/s^2]"); !e.empty()) return e;
-  if (auto e = checkGains("kv", p.kv, "[1/s]"); !e.empty()) return e;
-  if (auto e = checkGains("ki", p.ki, "[1/s^3]"); !e.empty()) return e;
-  if (!finiteNonNegative(p.integral_limit))
-    return bad("Se3Params.integral_limit", p.integral_limit, ">= 0 [m/s^2]");
-  if (!(p.jerk_lead >= 0.0 && p.jerk_lead <= 1.0))
-    return bad("Se3Params.jerk_lead", p.jerk_lead, "[0, 1] [s]");
-  if (!(p.tilt_max > 0.0 && p.tilt_max <= 1.4))
-    return bad("Se3Params.tilt_max", p.tilt_max, "(0, 1.4] [rad]");
-  const double hover = vehicle.hoverThrust();
-  std::ostringstream hover_s;
-  hover_s << hover;
-  if (!(finiteNonNegative(p.thrust_min) && p.thrust_min < hover))
-    return bad("Se3Params.thrust_min", p.thrust_min,
-               "[0, hover thrust M_t*g = " + hover_s.str() + ") [N]");
-  if (!(std::isfinite(p.thrust_max) && p.thrust_max > hover))
-    return bad("Se3Params.thrust_max", p.thrust_max,
-               "> hover thrust M_t*g = " + hover_s.str() + " [N], finite");
-  if (p.bad_measurement_hold_ticks < 0)
-    return bad("Se3Params.bad_measurement_hold_ticks", p.bad_measurement_hold_ticks, ">= 0");
-  if (auto e = validationError(p.reference); !e.empty()) return "Se3Params.reference: " + e;
-  if (auto e = validationError(p.estimator); !e.empty()) return "Se3Params.estimator: " + e;
-  return {};
+FieldErrors validate(const Se3Settings& s, const model::VehicleParams& vehicle) {
+  FieldChecker c;
+  // The baseline needs only the masses and gravity (a payload of 0 is allowed: no load).
+  c.positive("vehicle.uav_mass", vehicle.uav_mass, "kg");
+  c.nonNegative("vehicle.payload_mass", vehicle.payload_mass, "kg");
+  c.positive("vehicle.gravity", vehicle.gravity, "m/s^2");
+  const bool vehicle_ok = c.errors().empty();
+  c.eachNonNegative("kx", s.kx, "1/s^2");
+  c.eachNonNegative("kv", s.kv, "1/s");
+  c.eachNonNegative("ki", s.ki, "1/s^3");
+  c.nonNegative("integral_limit", s.integral_limit, "m/s^2");
+  c.inRange("jerk_lead", s.jerk_lead, 0.0, 1.0, "s");
+  c.check("tilt_max", s.tilt_max, s.tilt_max > 0.0 && s.tilt_max <= 1.4, "in (0, 1.4]", "rad");
+  if (vehicle_ok) {
+    const double hover = vehicle.hoverThrust();
+    std::ostringstream h;
+    h << hover;
+    c.check("thrust_min", s.thrust_min, s.thrust_min >= 0.0 && s.thrust_min < hover,
+            "in [0, hover thrust M_t*g = " + h.str() + ")", "N");
+    c.check("thrust_max", s.thrust_max, s.thrust_max > hover,
+            "> hover thrust M_t*g = " + h.str(), "N");
+  }
+  c.check("bad_measurement_hold_ticks", s.bad_measurement_hold_ticks,
+          s.bad_measurement_hold_ticks >= 0, ">= 0");
+  c.nested("reference", validate(s.reference));
+  c.nested("estimator", validate(s.estimator));
+  return c.take();
 }
 
-namespace {
-// Validates before any member is built, so that a bad parameter gives the full message.
-const Se3Params& validated(const Se3Params& p, const model::VehicleParams& v) {
-  if (auto e = validationError(p, v); !e.empty()) throw std::invalid_argument(e);
-  return p;
+const Se3Settings& requireValid(const Se3Settings& s, const model::VehicleParams& vehicle) {
+  throwIfInvalid("Se3Settings", validate(s, vehicle));
+  return s;
 }
-}  // namespace
 
-Se3Controller::Se3Controller(const model::VehicleParams& vehicle, const Se3Params& params)
-    : params_(validated(params, vehicle)),
+Se3Controller::Se3Controller(const model::VehicleParams& vehicle, const Se3Settings& settings)
+    : settings_(requireValid(settings, vehicle)),
       mass_(vehicle.totalMass()),
       gravity_(vehicle.gravity),
-      shaper_(params.reference),
-      estimator_(params.estimator) {
+      shaper_(settings.reference),
+      estimator_(settings.estimator) {
   last_command_ = levelHover();
 }
 
@@ -90,7 +68,7 @@ bool Se3Controller::setWaypoints(std::span<const Waypoint> waypoints) {
 Command Se3Controller::levelHover() const noexcept {
   Command c;
   c.yaw = std::isfinite(last_command_.yaw) ? last_command_.yaw : 0.0;
-  c.thrust = std::clamp(mass_ * gravity_, params_.thrust_min, params_.thrust_max);
+  c.thrust = std::clamp(mass_ * gravity_, settings_.thrust_min, settings_.thrust_max);
   return c;
 }
 
@@ -100,22 +78,22 @@ Command Se3Controller::control(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   const Eigen::Vector3d e_x = p - ref.p;
   const Eigen::Vector3d e_v = v - ref.v;
   if (dt > 0.0 && shaper_.waypointCount() > 0) {
-    integral_ += dt * params_.ki.cwiseProduct(e_x);
-    integral_ = integral_.cwiseMax(-params_.integral_limit).cwiseMin(params_.integral_limit);
+    integral_ += dt * settings_.ki.cwiseProduct(e_x);
+    integral_ = integral_.cwiseMax(-settings_.integral_limit).cwiseMin(settings_.integral_limit);
   }
   // Lee et al. (2010), eq. for the desired thrust vector, with z up: f = M(−kx e_x − kv e_v
   // + g e3 + ẍ_d), plus the integral and the jerk lead.
-  const Eigen::Vector3d acc = -params_.kx.cwiseProduct(e_x) - params_.kv.cwiseProduct(e_v) -
-                              integral_ + ref.a + params_.jerk_lead * ref.j +
+  const Eigen::Vector3d acc = -settings_.kx.cwiseProduct(e_x) - settings_.kv.cwiseProduct(e_v) -
+                              integral_ + ref.a + settings_.jerk_lead * ref.j +
                               Eigen::Vector3d(0.0, 0.0, gravity_);
   Eigen::Vector3d f = mass_ * acc;
 
   // Tilt cone: keep the vertical part (altitude first), scale the horizontal part. A floor on
   // f_z keeps the direction defined when the reference asks to fall faster than g.
-  const double fz_min = std::max(params_.thrust_min, 0.01 * mass_ * gravity_);
+  const double fz_min = std::max(settings_.thrust_min, 0.01 * mass_ * gravity_);
   f.z() = std::max(f.z(), fz_min);
   const double h = std::hypot(f.x(), f.y());
-  const double h_max = f.z() * std::tan(params_.tilt_max);
+  const double h_max = f.z() * std::tan(settings_.tilt_max);
   if (h > h_max) {
     f.x() *= h_max / h;
     f.y() *= h_max / h;
@@ -128,7 +106,7 @@ Command Se3Controller::control(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   c.yaw = att.z();
   // Lee's thrust: the projection of f onto the measured body z axis.
   const double thrust = f.dot(bodyZFromRollPitchYaw(attitude_));
-  c.thrust = std::clamp(thrust, params_.thrust_min, params_.thrust_max);
+  c.thrust = std::clamp(thrust, settings_.thrust_min, settings_.thrust_max);
   return c;
 }
 
@@ -139,7 +117,7 @@ Output Se3Controller::update(const Measurement& m) noexcept {
     // Cannot propagate anything without a usable time stamp: repeat the last command briefly,
     // then level out.
     ++bad_ticks_;
-    out.command = (have_command_ && bad_ticks_ <= params_.bad_measurement_hold_ticks)
+    out.command = (have_command_ && bad_ticks_ <= settings_.bad_measurement_hold_ticks)
                       ? last_command_
                       : levelHover();
     last_command_ = out.command;

@@ -6,36 +6,33 @@
 
 namespace slung::control {
 
-std::string validationError(const Se3VelocityEstimatorParams& p) {
-  const auto bad = [](const char* field, double v, const char* range) {
-    std::ostringstream s;
-    s << "Se3VelocityEstimatorParams." << field << " = " << v << " is invalid: allowed " << range;
-    return s.str();
-  };
-  const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
-  if (!positive(p.position_noise_std)) return bad("position_noise_std", p.position_noise_std, "> 0 [m]");
-  if (!positive(p.accel_noise_psd)) return bad("accel_noise_psd", p.accel_noise_psd, "> 0 [m^2/s^3]");
-  if (!positive(p.initial_velocity_std))
-    return bad("initial_velocity_std", p.initial_velocity_std, "> 0 [m/s]");
-  return {};
+FieldErrors validate(const Se3VelocityEstimatorSettings& s) {
+  FieldChecker c;
+  c.positive("position_std", s.position_std, "m");
+  c.positive("accel_noise_psd", s.accel_noise_psd, "m^2/s^3");
+  c.positive("initial_velocity_std", s.initial_velocity_std, "m/s");
+  return c.take();
 }
 
-Se3VelocityEstimator::Se3VelocityEstimator(const Se3VelocityEstimatorParams& params)
-    : params_(params) {
-  if (auto e = validationError(params_); !e.empty()) throw std::invalid_argument(e);
+const Se3VelocityEstimatorSettings& requireValid(const Se3VelocityEstimatorSettings& s) {
+  throwIfInvalid("Se3VelocityEstimatorSettings", validate(s));
+  return s;
 }
+
+Se3VelocityEstimator::Se3VelocityEstimator(const Se3VelocityEstimatorSettings& settings)
+    : settings_(requireValid(settings)) {}
 
 void Se3VelocityEstimator::reset(const Eigen::Vector3d& p) noexcept {
   p_ = p;
   v_.setZero();
-  const double sp = params_.position_noise_std, sv = params_.initial_velocity_std;
+  const double sp = settings_.position_std, sv = settings_.initial_velocity_std;
   P_ << sp * sp, 0.0, 0.0, sv * sv;
   initialised_ = true;
 }
 
 void Se3VelocityEstimator::predict(double dt, const Eigen::Vector3d& a) noexcept {
   if (!initialised_ || !(dt > 0.0)) return;
-  if (params_.use_thrust_input && a.allFinite()) {
+  if (settings_.use_thrust_input && a.allFinite()) {
     p_ += dt * v_ + 0.5 * dt * dt * a;
     v_ += dt * a;
   } else {
@@ -45,7 +42,7 @@ void Se3VelocityEstimator::predict(double dt, const Eigen::Vector3d& a) noexcept
   Eigen::Matrix2d F;
   F << 1.0, dt, 0.0, 1.0;
   Eigen::Matrix2d Q;
-  const double q = params_.accel_noise_psd;
+  const double q = settings_.accel_noise_psd;
   Q << q * dt * dt * dt / 3.0, q * dt * dt / 2.0, q * dt * dt / 2.0, q * dt;
   P_ = F * P_ * F.transpose() + Q;
 }
@@ -56,7 +53,7 @@ void Se3VelocityEstimator::correct(const Eigen::Vector3d& y) noexcept {
     return;
   }
   // Scalar update per axis, H = [1 0]: S = P00 + R, K = P(:,0)/S.
-  const double r = params_.position_noise_std * params_.position_noise_std;
+  const double r = settings_.position_std * settings_.position_std;
   const double S = P_(0, 0) + r;
   const Eigen::Vector2d K = P_.col(0) / S;
   const Eigen::Vector3d innovation = y - p_;

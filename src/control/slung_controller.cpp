@@ -2,6 +2,7 @@
 
 #include "slung/estimation/heading.hpp"
 #include "slung/model/helpers.hpp"
+#include "slung/model/validation.hpp"
 
 #include <cmath>
 
@@ -10,16 +11,28 @@ namespace {
 
 namespace ix = model::ix;
 
-PlannerSettings plannerFor(const SlungControllerSettings& s) { return s.planner; }
-
 }  // namespace
+
+FieldErrors validate(const SlungControllerSettings& s) {
+  FieldChecker c;
+  c.nested("mpc", validate(s.mpc));
+  c.nested("generator", validate(s.generator));
+  c.nested("planner", validate(s.planner));
+  c.nested("estimator", estimation::validate(s.estimator));
+  return c.take();
+}
+
+const SlungControllerSettings& requireValid(const SlungControllerSettings& s) {
+  throwIfInvalid("SlungControllerSettings", validate(s));
+  return s;
+}
 
 SlungController::SlungController(const model::VehicleParams& vehicle,
                                  const SlungControllerSettings& settings)
-    : vehicle_(vehicle),
-      settings_(settings),
+    : vehicle_(model::requireValid(vehicle)),
+      settings_(requireValid(settings)),
       estimator_(vehicle, settings.estimator),
-      planner_(vehicle, settings.generator, plannerFor(settings)),
+      planner_(vehicle, settings.generator, settings.planner),
       mpc_(vehicle, settings.mpc) {
   hold_.reserve(2);
   hold_.dt = 1.0;

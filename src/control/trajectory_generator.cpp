@@ -27,26 +27,10 @@ double wrapAngle(double a) {
   return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
 }
 
-std::string rangeError(const char* field, double value, const char* range) {
-  std::ostringstream s;
-  s << "TrajectoryGeneratorSettings." << field << " = " << value << " is invalid: allowed " << range;
-  return s.str();
-}
-
 // Hard input rows θ_d, φ_d, F (an input box can always be met); soft state rows ẋ, ẏ, θ, φ, φ_l,
 // θ_l (stages 1..N: a state limit may be violated by x0 or made unreachable by it).
 qp::OcpQpDims makeDims(const TrajectoryGeneratorSettings& s) {
   return qp::OcpQpDims::uniform(s.horizon, N, iu::N, /*nbu*/ 3, /*nbx*/ 0, /*nsu*/ 0, /*nsx*/ 6);
-}
-
-const TrajectoryGeneratorSettings& checked(const TrajectoryGeneratorSettings& s) {
-  if (auto e = validationError(s); !e.empty()) throw std::invalid_argument(e);
-  return s;
-}
-
-const model::VehicleParams& checked(const model::VehicleParams& p) {
-  model::requireValid(p);
-  return p;
 }
 
 // Rest-to-rest time over distance d with a trapezoidal speed profile (accel a, cruise v).
@@ -57,51 +41,40 @@ double restToRestTime(double d, double v, double a) {
 
 }  // namespace
 
-std::string validationError(const TrajectoryGeneratorSettings& s) {
-  const auto finite = [](double x) { return std::isfinite(x); };
-  const auto positive = [&](double x) { return finite(x) && x > 0.0; };
-  const auto nonneg = [&](double x) { return finite(x) && x >= 0.0; };
-  if (!(s.horizon >= 10 && s.horizon <= 2000)) return rangeError("horizon", s.horizon, "[10, 2000]");
-  if (!(s.step == 0.0 || (s.step >= 0.01 && s.step <= 0.5)))
-    return rangeError("step", s.step, "0 (automatic) or [0.01, 0.5] [s]");
-  if (!(positive(s.step_min) && s.step_min <= 0.5))
-    return rangeError("step_min", s.step_min, "(0, 0.5] [s]");
-  if (!(finite(s.step_max) && s.step_max >= s.step_min && s.step_max <= 0.5))
-    return rangeError("step_max", s.step_max, "[step_min, 0.5] [s]");
-  for (int i = 0; i < N; ++i)
-    if (!nonneg(s.q_diag(i))) {
-      const std::string f = "q_diag[" + std::to_string(i) + "]";
-      return rangeError(f.c_str(), s.q_diag(i), ">= 0");
-    }
-  for (int i = 0; i < 3; ++i)
-    if (!positive(s.r_diag(i))) {
-      const std::string f = "r_diag[" + std::to_string(i) + "]";
-      return rangeError(f.c_str(), s.r_diag(i), "> 0");
-    }
-  if (!nonneg(s.terminal_scale)) return rangeError("terminal_scale", s.terminal_scale, ">= 0");
-  if (!nonneg(s.terminal_rate_weight))
-    return rangeError("terminal_rate_weight", s.terminal_rate_weight, ">= 0");
-  if (!nonneg(s.arrival_weight)) return rangeError("arrival_weight", s.arrival_weight, ">= 0 [1/m^2]");
-  if (!(positive(s.tilt_max) && s.tilt_max <= 1.2))
-    return rangeError("tilt_max", s.tilt_max, "(0, 1.2] [rad]");
-  if (!(positive(s.swing_max) && s.swing_max <= 1.2))
-    return rangeError("swing_max", s.swing_max, "(0, 1.2] [rad]");
-  if (!positive(s.speed_max)) return rangeError("speed_max", s.speed_max, "> 0 [m/s]");
-  if (!(finite(s.thrust_min_ratio) && s.thrust_min_ratio >= 0.0 && s.thrust_min_ratio < 1.0))
-    return rangeError("thrust_min_ratio", s.thrust_min_ratio, "[0, 1)");
-  if (!(finite(s.thrust_max_ratio) && s.thrust_max_ratio > 1.0))
-    return rangeError("thrust_max_ratio", s.thrust_max_ratio, "> 1");
-  if (!nonneg(s.slack_linear)) return rangeError("slack_linear", s.slack_linear, ">= 0");
-  if (!nonneg(s.slack_quadratic)) return rangeError("slack_quadratic", s.slack_quadratic, ">= 0");
-  if (!(positive(s.retime_accel) && s.retime_accel <= 1.0))
-    return rangeError("retime_accel", s.retime_accel, "(0, 1]");
-  if (!nonneg(s.retime_settle)) return rangeError("retime_settle", s.retime_settle, ">= 0 [periods]");
-  if (!positive(s.vz_nominal)) return rangeError("vz_nominal", s.vz_nominal, "> 0 [m/s]");
-  if (!positive(s.yaw_rate_max)) return rangeError("yaw_rate_max", s.yaw_rate_max, "> 0 [rad/s]");
-  if (!(s.max_waypoints >= 1 && s.max_waypoints <= 100000))
-    return rangeError("max_waypoints", s.max_waypoints, "[1, 100000]");
-  if (auto c = qp::checkSettings(s.solver); !c.ok()) return "TrajectoryGeneratorSettings.solver: " + c.message;
-  return {};
+FieldErrors validate(const TrajectoryGeneratorSettings& s) {
+  FieldChecker c;
+  c.inRange("horizon", s.horizon, 10, 2000);
+  c.check("step", s.step, s.step == 0.0 || (s.step >= 0.01 && s.step <= 0.5),
+          "0 (automatic) or in [0.01, 0.5]", "s");
+  c.check("step_min", s.step_min, s.step_min > 0.0 && s.step_min <= 0.5, "in (0, 0.5]", "s");
+  c.check("step_max", s.step_max, s.step_max >= s.step_min && s.step_max <= 0.5,
+          "in [step_min, 0.5]", "s");
+  c.eachNonNegative("q", s.q, model::kStateNames);
+  c.eachPositive("r", s.r, model::kInputNames);
+  c.nonNegative("terminal_scale", s.terminal_scale);
+  c.nonNegative("terminal_rate_weight", s.terminal_rate_weight);
+  c.nonNegative("arrival_weight", s.arrival_weight, "1/m^2");
+  c.check("tilt_max", s.tilt_max, s.tilt_max > 0.0 && s.tilt_max <= 1.2, "in (0, 1.2]", "rad");
+  c.check("swing_max", s.swing_max, s.swing_max > 0.0 && s.swing_max <= 1.2, "in (0, 1.2]", "rad");
+  c.positive("speed_max", s.speed_max, "m/s");
+  c.check("thrust_min_ratio", s.thrust_min_ratio,
+          s.thrust_min_ratio >= 0.0 && s.thrust_min_ratio < 1.0, "in [0, 1)");
+  c.check("thrust_max_ratio", s.thrust_max_ratio, s.thrust_max_ratio > 1.0, "> 1");
+  c.nonNegative("soft_linear", s.soft_linear);
+  c.nonNegative("soft_quadratic", s.soft_quadratic);
+  c.check("retime_accel", s.retime_accel, s.retime_accel > 0.0 && s.retime_accel <= 1.0,
+          "in (0, 1]");
+  c.nonNegative("retime_settle", s.retime_settle, "pendulum periods");
+  c.positive("vz_nominal", s.vz_nominal, "m/s");
+  c.positive("yaw_rate_max", s.yaw_rate_max, "rad/s");
+  c.inRange("max_waypoints", s.max_waypoints, 1, 100000);
+  c.nested("solver", qp::validate(s.solver));
+  return c.take();
+}
+
+const TrajectoryGeneratorSettings& requireValid(const TrajectoryGeneratorSettings& s) {
+  throwIfInvalid("TrajectoryGeneratorSettings", validate(s));
+  return s;
 }
 
 std::string_view toString(PlanStatus s) noexcept {
@@ -116,8 +89,8 @@ std::string_view toString(PlanStatus s) noexcept {
 
 TrajectoryGenerator::TrajectoryGenerator(const model::VehicleParams& vehicle,
                                          const TrajectoryGeneratorSettings& settings)
-    : vehicle_(checked(vehicle)),
-      s_(checked(settings)),
+    : vehicle_(model::requireValid(vehicle)),
+      s_(requireValid(settings)),
       discretizer_(model::hoverLinearization(vehicle), settings.discretization),
       dims_(makeDims(settings)),
       qp_(dims_),
@@ -151,17 +124,17 @@ void TrajectoryGenerator::applyLimits() {
       st.bu.lower << -s_.tilt_max, -s_.tilt_max, s_.thrust_min_ratio * hover;
       st.bu.upper << s_.tilt_max, s_.tilt_max, s_.thrust_max_ratio * hover;
       st.R.setZero();
-      st.R.diagonal() = s_.r_diag;
+      st.R.diagonal() = s_.r;
     }
     if (k > 0) {
       st.sx.lower << -s_.speed_max, -s_.speed_max, -s_.tilt_max, -s_.tilt_max, -s_.swing_max,
           -s_.swing_max;
       st.sx.upper << s_.speed_max, s_.speed_max, s_.tilt_max, s_.tilt_max, s_.swing_max,
           s_.swing_max;
-      st.sx.Zl.setConstant(s_.slack_quadratic);
-      st.sx.Zu.setConstant(s_.slack_quadratic);
-      st.sx.zl.setConstant(s_.slack_linear);
-      st.sx.zu.setConstant(s_.slack_linear);
+      st.sx.Zl.setConstant(s_.soft_quadratic);
+      st.sx.Zu.setConstant(s_.soft_quadratic);
+      st.sx.zl.setConstant(s_.soft_linear);
+      st.sx.zu.setConstant(s_.soft_linear);
     }
   }
   solver_.setSettings(s_.solver);
@@ -222,8 +195,8 @@ bool TrajectoryGenerator::setWaypoints(std::span<const Waypoint> waypoints, doub
 }
 
 bool TrajectoryGenerator::setSettings(const TrajectoryGeneratorSettings& settings) {
-  if (auto e = validationError(settings); !e.empty()) {
-    error_ = std::move(e);
+  if (const FieldErrors errors = validate(settings); !errors.empty()) {
+    error_ = "invalid TrajectoryGeneratorSettings: " + joinMessages(errors);
     return false;
   }
   if (settings.horizon != s_.horizon || settings.max_waypoints != s_.max_waypoints) {
@@ -317,10 +290,10 @@ void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d
     if (k > 0) p += (goal - p).cwiseMax(-max_move).cwiseMin(max_move);
     st.Q.setZero();
     if (k < n) {
-      st.Q.diagonal() = s_.q_diag;
-      st.r.noalias() = -(s_.r_diag.asDiagonal() * u_h);
+      st.Q.diagonal() = s_.q;
+      st.r.noalias() = -(s_.r.asDiagonal() * u_h);
     } else {
-      st.Q.diagonal() = s_.terminal_scale * s_.q_diag;
+      st.Q.diagonal() = s_.terminal_scale * s_.q;
       st.Q.diagonal().segment<5>(ix::VX).array() += s_.terminal_rate_weight;
       st.Q.diagonal().segment<2>(ix::THETA).array() += s_.terminal_rate_weight;
     }
@@ -416,7 +389,7 @@ PlanInfo TrajectoryGenerator::plan(double t, const model::State& x0, double yaw0
   info.solver_status = si.status;
   info.iterations = si.iterations;
   info.solve_time = si.solve_time;
-  if (si.status != qp::SolveStatus::solved) {
+  if (si.status != qp::SolveStatus::Solved) {
     info.status = PlanStatus::SolverFailed;
     sol_ = sol_prev_;  // the working point is garbage now; keep the last good one
   } else {

@@ -7,22 +7,17 @@
 
 namespace slung::control {
 
-std::string validationError(const PlannerSettings& s) {
-  std::ostringstream e;
-  if (!(std::isfinite(s.replan_period) && s.replan_period >= 0.0)) {
-    e << "PlannerSettings.replan_period = " << s.replan_period << " is invalid: allowed >= 0 [s]";
-  } else if (!(std::isfinite(s.latency) && s.latency >= 0.0)) {
-    e << "PlannerSettings.latency = " << s.latency << " is invalid: allowed >= 0 [s]";
-  }
-  return e.str();
+FieldErrors validate(const PlannerSettings& s) {
+  FieldChecker c;
+  c.nonNegative("replan_period", s.replan_period, "s");
+  c.nonNegative("latency", s.latency, "s");
+  return c.take();
 }
 
-namespace {
 const PlannerSettings& requireValid(const PlannerSettings& s) {
-  if (auto e = validationError(s); !e.empty()) throw std::invalid_argument(e);
+  throwIfInvalid("PlannerSettings", validate(s));
   return s;
 }
-}  // namespace
 
 Planner::Planner(const model::VehicleParams& vehicle, const TrajectoryGeneratorSettings& tg_settings,
                  const PlannerSettings& settings)

@@ -17,26 +17,8 @@ namespace slung::estimation {
 namespace ix = model::ix;
 namespace iu = model::iu;
 
-namespace {
-
-std::string joinMessages(const std::vector<SettingsError>& errors) {
-  std::string out = "invalid estimator settings: ";
-  for (std::size_t i = 0; i < errors.size(); ++i) {
-    if (i) out += "; ";
-    out += errors[i].message;
-  }
-  return out;
-}
-
-}  // namespace
-
-InvalidEstimatorSettings::InvalidEstimatorSettings(std::vector<SettingsError> errors)
-    : std::invalid_argument(joinMessages(errors)), errors_(std::move(errors)) {}
-
 SwingEstimator::SwingEstimator(const model::VehicleParams& params, const EstimatorSettings& settings)
-    : params_(params), settings_(settings) {
-  model::requireValid(params);
-  if (auto errors = validate(settings); !errors.empty()) throw InvalidEstimatorSettings(std::move(errors));
+    : params_(model::requireValid(params)), settings_(requireValid(settings)) {
 
   const double m_uav = params.uav_mass, l = params.cable_length, m_t = params.totalMass();
   // A force f on the UAV at hover (Lagrange equations, generalised force [f; 0] on q = [s; φ_l, θ_l]):

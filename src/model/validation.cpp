@@ -1,58 +1,26 @@
 #include "slung/model/validation.hpp"
 
-#include <cmath>
-#include <sstream>
-
 namespace slung::model {
-namespace {
 
-enum class Bound { Positive, NonNegative };
-
-void check(std::vector<ParamError>& errors, const std::string& field, double value, Bound bound,
-           const char* unit) {
-  const bool ok = std::isfinite(value) && (bound == Bound::Positive ? value > 0.0 : value >= 0.0);
-  if (ok) return;
-  std::ostringstream msg;
-  msg << field << " = " << value << " is out of range: must be "
-      << (std::isfinite(value) ? "" : "a finite number ")
-      << (bound == Bound::Positive ? "> 0" : ">= 0") << (*unit ? " " : "") << unit;
-  errors.push_back({field, value, msg.str()});
-}
-
-std::string join(const std::vector<ParamError>& errors) {
-  std::string s;
-  for (const auto& e : errors) {
-    if (!s.empty()) s += "; ";
-    s += e.message;
-  }
-  return s;
-}
-
-}  // namespace
-
-std::vector<ParamError> validate(const VehicleParams& p) {
-  std::vector<ParamError> e;
-  check(e, "uav_mass", p.uav_mass, Bound::Positive, "kg");
-  check(e, "payload_mass", p.payload_mass, Bound::Positive, "kg");
-  check(e, "cable_length", p.cable_length, Bound::Positive, "m");
-  check(e, "payload_drag", p.payload_drag, Bound::NonNegative, "N*s/m");
-  check(e, "gravity", p.gravity, Bound::Positive, "m/s^2");
+FieldErrors validate(const VehicleParams& p) {
+  FieldChecker c;
+  c.positive("uav_mass", p.uav_mass, "kg");
+  c.positive("payload_mass", p.payload_mass, "kg");
+  c.positive("cable_length", p.cable_length, "m");
+  c.nonNegative("payload_drag", p.payload_drag, "N*s/m");
+  c.positive("gravity", p.gravity, "m/s^2");
   const std::pair<const char*, const InnerLoopAxis*> axes[] = {
       {"pitch", &p.pitch}, {"roll", &p.roll}, {"yaw", &p.yaw}};
   for (const auto& [name, axis] : axes) {
-    check(e, std::string(name) + ".gain", axis->gain, Bound::Positive, "");
-    check(e, std::string(name) + ".time_constant", axis->time_constant, Bound::Positive, "s");
+    c.positive(std::string(name) + ".gain", axis->gain);
+    c.positive(std::string(name) + ".time_constant", axis->time_constant, "s");
   }
-  return e;
+  return c.take();
 }
 
-InvalidParameters::InvalidParameters(std::vector<ParamError> errors)
-    : std::invalid_argument("invalid vehicle parameters: " + join(errors)),
-      errors_(std::move(errors)) {}
-
-void requireValid(const VehicleParams& p) {
-  auto errors = validate(p);
-  if (!errors.empty()) throw InvalidParameters(std::move(errors));
+const VehicleParams& requireValid(const VehicleParams& p) {
+  throwIfInvalid("VehicleParams", validate(p));
+  return p;
 }
 
 }  // namespace slung::model

@@ -220,7 +220,7 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
 template <int NX, int NU>
 Load Core<NX, NU>::load(const OcpQp& qp) {
   const auto& d = qp.dims;
-  if (std::isnan(qp.constant)) return Load::nan;
+  if (std::isnan(qp.constant)) return Load::Nan;
   if (!full_) {
     // Gather the slice (column-major blocks, as the user's MatrixXd storage).
     auto gather = [](const Eigen::MatrixXd& M, const std::vector<int>& rows,
@@ -245,7 +245,7 @@ Load Core<NX, NU>::load(const OcpQp& qp) {
       gatherV(s.r, us_, &gr_[k * nu_]);
     }
   }
-  if (x0v(qp).hasNaN()) return Load::nan;
+  if (x0v(qp).hasNaN()) return Load::Nan;
   npairs_ = 0;
   bool infeasible = false;
   int row = 0, srow = 0;
@@ -254,8 +254,8 @@ Load Core<NX, NU>::load(const OcpQp& qp) {
     const int nu = d.nuAt(k);
     if (k < N_ && (A(qp, k).hasNaN() || B(qp, k).hasNaN() || bv(qp, k).hasNaN() ||
                    S(qp, k).hasNaN() || R(qp, k).hasNaN() || rv(qp, k).hasNaN()))
-      return Load::nan;
-    if (Q(qp, k).hasNaN() || qv(qp, k).hasNaN()) return Load::nan;
+      return Load::Nan;
+    if (Q(qp, k).hasNaN() || qv(qp, k).hasNaN()) return Load::Nan;
     off_[k] = row;
     soff_[k] = srow;
     int pos = 0, spos = 0;  // position among the full problem's rows / soft rows of stage k
@@ -308,15 +308,15 @@ Load Core<NX, NU>::load(const OcpQp& qp) {
       };
       if (badIdx(s.bu.idx, nu) || badIdx(s.su.idx, nu) || badIdx(s.bx.idx, dims_.nx) ||
           badIdx(s.sx.idx, dims_.nx))
-        return Load::invalid;
-      return Load::nan;
+        return Load::Invalid;
+      return Load::Nan;
     }
   }
   off_[N_ + 1] = row;
   soff_[N_ + 1] = srow;
   nrows_ = row;
   nsoft_ = srow;
-  return infeasible ? Load::infeasible : Load::ok;
+  return infeasible ? Load::Infeasible : Load::Ok;
 }
 
 // ---- initial points -------------------------------------------------------------------------
@@ -750,7 +750,7 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
   if (warm) initWarm(qp, sol, set);
   else initCold(qp, set);
 
-  SolveStatus status = SolveStatus::max_iterations;
+  SolveStatus status = SolveStatus::MaxIterations;
   bool factorized = false;
   bool adaptive_tau = true;
   double overshoot = 0.0;  // step length the last step took beyond τ_min's
@@ -761,19 +761,19 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
     // decades further than the other residuals need.
     if (res_stat_ <= set.tol_stat && res_eq_ <= set.tol_eq && res_ineq_ <= set.tol_ineq &&
         mu_avg_ <= set.tol_comp) {
-      status = SolveStatus::solved;
+      status = SolveStatus::Solved;
       break;
     }
     if (it >= set.max_iterations) {
-      status = infeasibilityCertificate(qp) ? SolveStatus::infeasible : SolveStatus::max_iterations;
+      status = infeasibilityCertificate(qp) ? SolveStatus::Infeasible : SolveStatus::MaxIterations;
       break;
     }
     if (it > 0 && elapsed() > set.time_limit) {
-      status = SolveStatus::time_limit;
+      status = SolveStatus::TimeLimit;
       break;
     }
     if (it > 0 && nrows_ > nsoft_ && infeasibilityCertificate(qp)) {
-      status = SolveStatus::infeasible;
+      status = SolveStatus::Infeasible;
       break;
     }
     // Near convergence W = lam/t spans many decades and round-off can make a reduced input
@@ -788,7 +788,7 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
         adaptive_tau = false;
         continue;
       }
-      status = SolveStatus::step_failure;
+      status = SolveStatus::StepFailure;
       break;
     }
     factorized = true;
@@ -838,7 +838,7 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
       alpha_min_tau = std::min(1.0, set.fraction_to_boundary * amax);
     }
     if (!(alpha >= set.min_step)) {
-      status = SolveStatus::step_failure;
+      status = SolveStatus::StepFailure;
       break;
     }
     // Never take a non-finite step (would put NaN in the output).
@@ -849,7 +849,7 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
     for (int k = 0; finite && k < N_; ++k)
       finite = std::isfinite(du_[k].sum() + dx_[k + 1].sum() + dpi_[k].sum());
     if (!finite) {
-      status = SolveStatus::step_failure;
+      status = SolveStatus::StepFailure;
       break;
     }
     move(alpha);

@@ -21,7 +21,7 @@ bool dataSized(const OcpQpDims& dims, const OcpQp& qp);
 bool solutionSized(const OcpQpDims& dims, const OcpQpSolution& sol);
 
 /// Outcome of loading the data into a core (before any iteration).
-enum class Load { ok, invalid, nan, infeasible };
+enum class Load { Ok, Invalid, Nan, Infeasible };
 
 class CoreBase {
  public:
@@ -31,7 +31,7 @@ class CoreBase {
   virtual Load load(const OcpQp& qp) = 0;
   /// Runs the IPM on the loaded data and writes this core's part of sol (its components of x,
   /// u, pi, its bound rows, its block of K0). info.objective excludes OcpQp::constant unless
-  /// the core covers the whole problem. Call only after load() returned Load::ok.
+  /// the core covers the whole problem. Call only after load() returned Load::Ok.
   virtual SolveInfo iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
                             const OcpQpSettings& set) = 0;
 };

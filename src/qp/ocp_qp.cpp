@@ -124,22 +124,21 @@ void shiftSolution(OcpQpSolution& s) {
 
 const char* toString(InputError e) {
   switch (e) {
-    case InputError::none: return "none";
-    case InputError::invalid_dims: return "invalid_dims";
-    case InputError::size_mismatch: return "size_mismatch";
-    case InputError::index_out_of_range: return "index_out_of_range";
-    case InputError::not_finite: return "not_finite";
-    case InputError::not_symmetric: return "not_symmetric";
-    case InputError::q_not_psd: return "q_not_psd";
-    case InputError::r_not_pd: return "r_not_pd";
-    case InputError::negative_weight: return "negative_weight";
-    case InputError::invalid_settings: return "invalid_settings";
+    case InputError::None: return "none";
+    case InputError::InvalidDims: return "invalid_dims";
+    case InputError::SizeMismatch: return "size_mismatch";
+    case InputError::IndexOutOfRange: return "index_out_of_range";
+    case InputError::NotFinite: return "not_finite";
+    case InputError::NotSymmetric: return "not_symmetric";
+    case InputError::QNotPsd: return "q_not_psd";
+    case InputError::RNotPd: return "r_not_pd";
+    case InputError::NegativeWeight: return "negative_weight";
   }
   return "unknown";
 }
 
 InputCheck checkDims(const OcpQpDims& d) {
-  auto fail = [](const std::string& m) { return InputCheck{InputError::invalid_dims, m}; };
+  auto fail = [](const std::string& m) { return InputCheck{InputError::InvalidDims, m}; };
   if (d.N < 1) return fail("dims.N = " + std::to_string(d.N) + ", needs >= 1");
   if (d.nx < 1) return fail("dims.nx = " + std::to_string(d.nx) + ", needs >= 1");
   if (d.nu < 1) return fail("dims.nu = " + std::to_string(d.nu) + ", needs >= 1");
@@ -178,28 +177,28 @@ bool hasNan(const Eigen::VectorXd& v) { return v.hasNaN(); }
 InputCheck checkBox(int k, const char* name, const Eigen::VectorXi& idx, const Eigen::VectorXd& lo,
                     const Eigen::VectorXd& up, int count, int n) {
   if (idx.size() != count || lo.size() != count || up.size() != count)
-    return {InputError::size_mismatch,
+    return {InputError::SizeMismatch,
             at(k, name) + " has idx/lower/upper of sizes " + std::to_string(idx.size()) + "/" +
                 std::to_string(lo.size()) + "/" + std::to_string(up.size()) + ", needs " +
                 std::to_string(count)};
   for (int j = 0; j < count; ++j) {
     if (idx[j] < 0 || idx[j] >= n)
-      return {InputError::index_out_of_range, at(k, name) + ".idx[" + std::to_string(j) +
+      return {InputError::IndexOutOfRange, at(k, name) + ".idx[" + std::to_string(j) +
                                                    "] = " + std::to_string(idx[j]) +
                                                    ", allowed 0.." + std::to_string(n - 1)};
   }
   if (hasNan(lo) || hasNan(up))
-    return {InputError::not_finite, at(k, name) + " lower/upper contains NaN"};
+    return {InputError::NotFinite, at(k, name) + " lower/upper contains NaN"};
   return {};
 }
 
 InputCheck checkMat(int k, const char* name, const Eigen::MatrixXd& m, Eigen::Index rows,
                     Eigen::Index cols) {
   if (m.rows() != rows || m.cols() != cols)
-    return {InputError::size_mismatch, at(k, name) + " is " + std::to_string(m.rows()) + "x" +
+    return {InputError::SizeMismatch, at(k, name) + " is " + std::to_string(m.rows()) + "x" +
                                            std::to_string(m.cols()) + ", needs " +
                                            std::to_string(rows) + "x" + std::to_string(cols)};
-  if (!m.allFinite()) return {InputError::not_finite, at(k, name) + " contains NaN or inf"};
+  if (!m.allFinite()) return {InputError::NotFinite, at(k, name) + " contains NaN or inf"};
   return {};
 }
 
@@ -209,13 +208,13 @@ InputCheck checkData(const OcpQp& qp) {
   const auto& d = qp.dims;
   if (auto c = checkDims(d); !c.ok()) return c;
   if (qp.stage.size() != static_cast<std::size_t>(d.N + 1))
-    return {InputError::size_mismatch, "qp.stage has " + std::to_string(qp.stage.size()) +
+    return {InputError::SizeMismatch, "qp.stage has " + std::to_string(qp.stage.size()) +
                                            " entries, needs N+1 = " + std::to_string(d.N + 1)};
   if (auto c = checkMat(0, "x0", qp.x0, d.nx, 1); !c.ok()) {
     c.message = "x0" + c.message.substr(c.message.find(':') + 5);
     return c;
   }
-  if (!std::isfinite(qp.constant)) return {InputError::not_finite, "qp.constant is not finite"};
+  if (!std::isfinite(qp.constant)) return {InputError::NotFinite, "qp.constant is not finite"};
   for (int k = 0; k <= d.N; ++k) {
     const auto& s = qp.stage[static_cast<std::size_t>(k)];
     const auto i = static_cast<std::size_t>(k);
@@ -243,14 +242,14 @@ InputCheck checkData(const OcpQp& qp) {
       for (const auto& [wn, wv] : w) {
         const std::string field = std::string(name) + "." + wn;
         if (wv->size() != count)
-          return {InputError::size_mismatch, at(k, field.c_str()) + " has size " +
+          return {InputError::SizeMismatch, at(k, field.c_str()) + " has size " +
                                                  std::to_string(wv->size()) + ", needs " +
                                                  std::to_string(count)};
         if (!wv->allFinite())
-          return {InputError::not_finite, at(k, field.c_str()) + " contains NaN or inf"};
+          return {InputError::NotFinite, at(k, field.c_str()) + " contains NaN or inf"};
         for (int j = 0; j < count; ++j)
           if ((*wv)[j] < 0.0)
-            return {InputError::negative_weight, at(k, field.c_str()) + "[" + std::to_string(j) +
+            return {InputError::NegativeWeight, at(k, field.c_str()) + "[" + std::to_string(j) +
                                                      "] = " + std::to_string((*wv)[j]) +
                                                      ", needs >= 0"};
       }
@@ -259,14 +258,14 @@ InputCheck checkData(const OcpQp& qp) {
     const double symTol = 1e-9;
     const double scaleQ = std::max(1.0, s.Q.cwiseAbs().maxCoeff());
     if ((s.Q - s.Q.transpose()).cwiseAbs().maxCoeff() > symTol * scaleQ)
-      return {InputError::not_symmetric, at(k, "Q") + " is not symmetric"};
+      return {InputError::NotSymmetric, at(k, "Q") + " is not symmetric"};
     if (nu > 0) {
       const double scaleR = std::max(1.0, s.R.cwiseAbs().maxCoeff());
       if ((s.R - s.R.transpose()).cwiseAbs().maxCoeff() > symTol * scaleR)
-        return {InputError::not_symmetric, at(k, "R") + " is not symmetric"};
+        return {InputError::NotSymmetric, at(k, "R") + " is not symmetric"};
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> er(s.R, Eigen::EigenvaluesOnly);
       if (er.eigenvalues().minCoeff() <= 0.0)
-        return {InputError::r_not_pd, at(k, "R") + " not positive definite (smallest eigenvalue " +
+        return {InputError::RNotPd, at(k, "R") + " not positive definite (smallest eigenvalue " +
                                           std::to_string(er.eigenvalues().minCoeff()) +
                                           ", needs > 0)"};
     }
@@ -275,7 +274,7 @@ InputCheck checkData(const OcpQp& qp) {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eh(H, Eigen::EigenvaluesOnly);
     const double emin = eh.eigenvalues().minCoeff();
     if (emin < -1e-9 * std::max(1.0, eh.eigenvalues().cwiseAbs().maxCoeff()))
-      return {InputError::q_not_psd,
+      return {InputError::QNotPsd,
               at(k, "[Q S'; S R]") + " not positive semidefinite (smallest eigenvalue " +
                   std::to_string(emin) + ", needs >= 0)"};
   }

@@ -17,38 +17,37 @@ namespace slung::qp {
 
 const char* toString(SolveStatus s) {
   switch (s) {
-    case SolveStatus::solved: return "solved";
-    case SolveStatus::max_iterations: return "max_iterations";
-    case SolveStatus::time_limit: return "time_limit";
-    case SolveStatus::step_failure: return "step_failure";
-    case SolveStatus::nan_in_data: return "nan_in_data";
-    case SolveStatus::infeasible: return "infeasible";
-    case SolveStatus::invalid_input: return "invalid_input";
+    case SolveStatus::Solved: return "solved";
+    case SolveStatus::MaxIterations: return "max_iterations";
+    case SolveStatus::TimeLimit: return "time_limit";
+    case SolveStatus::StepFailure: return "step_failure";
+    case SolveStatus::NanInData: return "nan_in_data";
+    case SolveStatus::Infeasible: return "infeasible";
+    case SolveStatus::InvalidInput: return "invalid_input";
   }
   return "unknown";
 }
 
-InputCheck checkSettings(const OcpQpSettings& s) {
-  auto bad = [](const char* field, double v, const char* range) {
-    return InputCheck{InputError::invalid_settings,
-                      std::string("settings.") + field + " = " + std::to_string(v) +
-                          ", allowed " + range};
-  };
-  auto positive = [](double v) { return v > 0.0 && !std::isnan(v); };
-  if (s.max_iterations < 1) return bad("max_iterations", s.max_iterations, ">= 1");
-  if (!positive(s.tol_stat)) return bad("tol_stat", s.tol_stat, "> 0");
-  if (!positive(s.tol_eq)) return bad("tol_eq", s.tol_eq, "> 0");
-  if (!positive(s.tol_ineq)) return bad("tol_ineq", s.tol_ineq, "> 0");
-  if (!positive(s.tol_comp)) return bad("tol_comp", s.tol_comp, "> 0");
-  if (!positive(s.mu0) || !std::isfinite(s.mu0)) return bad("mu0", s.mu0, "> 0, finite");
-  if (!positive(s.warm_start_min) || !std::isfinite(s.warm_start_min))
-    return bad("warm_start_min", s.warm_start_min, "> 0, finite");
-  if (!(s.fraction_to_boundary > 0.0 && s.fraction_to_boundary < 1.0))
-    return bad("fraction_to_boundary", s.fraction_to_boundary, "(0, 1)");
-  if (!(s.min_step > 0.0 && s.min_step < 1.0)) return bad("min_step", s.min_step, "(0, 1)");
-  if (!(s.reg >= 0.0) || !std::isfinite(s.reg)) return bad("reg", s.reg, ">= 0, finite");
-  if (!positive(s.time_limit)) return bad("time_limit", s.time_limit, "> 0 [s]");
-  return {};
+FieldErrors validate(const OcpQpSettings& s) {
+  FieldChecker c;
+  c.check("max_iterations", s.max_iterations, s.max_iterations >= 1, ">= 1");
+  c.positive("tol_stat", s.tol_stat);
+  c.positive("tol_eq", s.tol_eq);
+  c.positive("tol_ineq", s.tol_ineq);
+  c.positive("tol_comp", s.tol_comp);
+  c.positive("mu0", s.mu0);
+  c.positive("warm_start_min", s.warm_start_min);
+  c.check("fraction_to_boundary", s.fraction_to_boundary,
+          s.fraction_to_boundary > 0.0 && s.fraction_to_boundary < 1.0, "in (0, 1)");
+  c.check("min_step", s.min_step, s.min_step > 0.0 && s.min_step < 1.0, "in (0, 1)");
+  c.nonNegative("reg", s.reg);
+  c.checkNotNan("time_limit", s.time_limit, s.time_limit > 0.0, "> 0 (inf: none)", "s");
+  return c.take();
+}
+
+const OcpQpSettings& requireValid(const OcpQpSettings& s) {
+  throwIfInvalid("OcpQpSettings", validate(s));
+  return s;
 }
 
 namespace {
@@ -74,31 +73,31 @@ std::unique_ptr<CoreBase> makeCore(const OcpQpDims& dims, std::vector<int> xs,
 
 SolveStatus toStatus(Load l) {
   switch (l) {
-    case Load::invalid: return SolveStatus::invalid_input;
-    case Load::nan: return SolveStatus::nan_in_data;
-    case Load::infeasible: return SolveStatus::infeasible;
-    case Load::ok: break;
+    case Load::Invalid: return SolveStatus::InvalidInput;
+    case Load::Nan: return SolveStatus::NanInData;
+    case Load::Infeasible: return SolveStatus::Infeasible;
+    case Load::Ok: break;
   }
-  return SolveStatus::solved;
+  return SolveStatus::Solved;
 }
 
 // Severity order for merging the sub-problems' statuses (the worst is reported).
 int severity(SolveStatus s) {
   switch (s) {
-    case SolveStatus::solved: return 0;
-    case SolveStatus::max_iterations: return 1;
-    case SolveStatus::time_limit: return 2;
-    case SolveStatus::step_failure: return 3;
-    case SolveStatus::infeasible: return 4;
-    case SolveStatus::nan_in_data: return 5;
-    case SolveStatus::invalid_input: return 6;
+    case SolveStatus::Solved: return 0;
+    case SolveStatus::MaxIterations: return 1;
+    case SolveStatus::TimeLimit: return 2;
+    case SolveStatus::StepFailure: return 3;
+    case SolveStatus::Infeasible: return 4;
+    case SolveStatus::NanInData: return 5;
+    case SolveStatus::InvalidInput: return 6;
   }
   return 6;
 }
 
 // What a warm start may have caused, and a cold start may cure.
 bool restartable(SolveStatus s) {
-  return s == SolveStatus::step_failure || s == SolveStatus::max_iterations;
+  return s == SolveStatus::StepFailure || s == SolveStatus::MaxIterations;
 }
 
 // Runs core (loaded) from the warm start in sol, or cold; a failed warm start is repeated cold
@@ -242,10 +241,10 @@ SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool war
     return info;
   };
   if (!detail::dataSized(dims, qp) || !detail::solutionSized(dims, sol))
-    return fail(SolveStatus::invalid_input);
+    return fail(SolveStatus::InvalidInput);
   if (settings.decompose && !analysed) analyse(qp);
   if (!settings.decompose || parts.empty() || !stillSeparable(qp)) {
-    if (const Load l = coupled->load(qp); l != Load::ok) return fail(toStatus(l));
+    if (const Load l = coupled->load(qp); l != Load::Ok) return fail(toStatus(l));
     info = runCore(*coupled, qp, sol, warm, settings, elapsed);
     info.solve_time = elapsed();
     return info;
@@ -253,9 +252,9 @@ SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool war
   // Load every part before iterating any, so that bad data leave sol untouched.
   info.components = static_cast<int>(parts.size());
   for (auto& p : parts)
-    if (const Load l = p->load(qp); l != Load::ok) return fail(toStatus(l));
+    if (const Load l = p->load(qp); l != Load::Ok) return fail(toStatus(l));
   sol.K0.setZero();  // the blocks coupling two sub-problems
-  info.status = SolveStatus::solved;
+  info.status = SolveStatus::Solved;
   info.objective = qp.constant;
   for (auto& p : parts) {
     const SolveInfo pi = runCore(*p, qp, sol, warm, settings, elapsed);
@@ -276,7 +275,7 @@ SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool war
 OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpSettings& settings)
     : impl_(std::make_unique<Impl>()) {
   if (auto c = checkDims(dims); !c.ok()) throw std::invalid_argument(c.message);
-  if (auto c = checkSettings(settings); !c.ok()) throw std::invalid_argument(c.message);
+  requireValid(settings);
   impl_->dims = dims;
   impl_->settings = settings;
   impl_->coupled = makeCore(dims, {}, {});
@@ -289,10 +288,10 @@ OcpQpSolver& OcpQpSolver::operator=(OcpQpSolver&&) noexcept = default;
 const OcpQpDims& OcpQpSolver::dims() const { return impl_->dims; }
 const OcpQpSettings& OcpQpSolver::settings() const { return impl_->settings; }
 
-InputCheck OcpQpSolver::setSettings(const OcpQpSettings& settings) {
-  InputCheck c = checkSettings(settings);
-  if (c.ok()) impl_->settings = settings;
-  return c;
+FieldErrors OcpQpSolver::setSettings(const OcpQpSettings& settings) {
+  FieldErrors errors = validate(settings);
+  if (errors.empty()) impl_->settings = settings;
+  return errors;
 }
 
 int OcpQpSolver::prepare(const OcpQp& qp) {

@@ -258,12 +258,12 @@ TEST(MpcFallback, SolverFailureUsesPreviousPlanThenHover) {
 
   qp::OcpQpSettings bad = mpc.solverSettings();
   bad.max_iterations = 1;  // the solve cannot converge any more
-  ASSERT_TRUE(mpc.setSolverSettings(bad).ok());
+  ASSERT_TRUE(mpc.setSolverSettings(bad).empty());
   for (int i = 1; i <= 10; ++i) {
     in.t = 0.01 * i;
     out = mpc.update(in);
     EXPECT_EQ(out.status, Status::SolverFallback) << i;
-    EXPECT_EQ(out.solver_status, qp::SolveStatus::max_iterations);
+    EXPECT_EQ(out.solver_status, qp::SolveStatus::MaxIterations);
     EXPECT_TRUE(std::isfinite(out.command.pitch) && std::isfinite(out.command.thrust));
     EXPECT_GT(out.command.pitch, 0.0);  // still the plan's direction
   }
@@ -277,14 +277,14 @@ TEST(MpcFallback, SolverFailureUsesPreviousPlanThenHover) {
   // A tiny time budget is a failure as well.
   bad.max_iterations = 30;
   bad.time_limit = 1e-9;
-  ASSERT_TRUE(mpc.setSolverSettings(bad).ok());
+  ASSERT_TRUE(mpc.setSolverSettings(bad).empty());
   in.t = 0.21;
   out = mpc.update(in);
-  EXPECT_EQ(out.solver_status, qp::SolveStatus::time_limit);
+  EXPECT_EQ(out.solver_status, qp::SolveStatus::TimeLimit);
   EXPECT_EQ(out.status, Status::HoverFallback);
   // Recovery.
   bad.time_limit = 1.0;
-  ASSERT_TRUE(mpc.setSolverSettings(bad).ok());
+  ASSERT_TRUE(mpc.setSolverSettings(bad).empty());
   in.t = 0.22;
   EXPECT_EQ(mpc.update(in).status, Status::Ok);
 }
@@ -296,18 +296,18 @@ TEST(MpcTuning, InvalidTuningRejectedWithFieldName) {
   t.weights.r(iu::PHI_D) = 0.0;
   std::string why;
   EXPECT_FALSE(mpc.setTuning(t, &why));
-  EXPECT_NE(why.find("mpc.weights.r.phi_d"), std::string::npos) << why;
+  EXPECT_NE(why.find("weights.r.phi_d"), std::string::npos) << why;
   t = mpc.tuning();
   t.limits.tilt_max = std::nan("");
   EXPECT_FALSE(mpc.setTuning(t, &why));
-  EXPECT_NE(why.find("mpc.limits.tilt_max"), std::string::npos) << why;
+  EXPECT_NE(why.find("limits.tilt_max"), std::string::npos) << why;
   MpcSettings s = fastSettings();
   s.horizon = 1;
   try {
     MpcController bad(v, s);
     FAIL() << "horizon 1 accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("mpc.horizon = 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("horizon = 1 is out of range"), std::string::npos) << e.what();
   }
 }
 

@@ -37,7 +37,7 @@ ShaperRun runShaper(ReferenceShaper& s, double t0, double t1, double dt = 0.01) 
 double minimumTime(double d, double v, double a, double j) { return d / v + v / a + a / j; }
 
 TEST(ReferenceShaper, RespectsSpeedAccelerationAndJerkLimitsOnALongDiagonalMove) {
-  ReferenceShaperParams p;  // defaults: 5 m/s, 4 m/s², 20 m/s³
+  ReferenceShaperSettings p;  // defaults: 5 m/s, 4 m/s², 20 m/s³
   ReferenceShaper s(p);
   s.start(0.0, Eigen::Vector3d(0, 0, 2), 0.0);
   const std::vector<Waypoint> wps = {{0.5, Eigen::Vector3d(20, 15, 8), 0.0}};  // far too soon
@@ -55,7 +55,7 @@ TEST(ReferenceShaper, RespectsSpeedAccelerationAndJerkLimitsOnALongDiagonalMove)
 }
 
 TEST(ReferenceShaper, InfeasibleArrivalTimeIsReachedAsSoonAsTheLimitsAllow) {
-  ReferenceShaperParams p;
+  ReferenceShaperSettings p;
   ReferenceShaper s(p);
   s.start(0.0, Eigen::Vector3d::Zero(), 0.0);
   const Eigen::Vector3d goal(10, 0, 0);
@@ -114,8 +114,8 @@ TEST(ReferenceShaper, ReachesEveryWaypointOfAHoldAndStepSequence) {
     const std::size_t k = static_cast<std::size_t>(std::lround((3.0 * (i + 1) - 0.02) / 0.01));
     EXPECT_LT((r.samples[k].p - corners[i]).norm(), 5e-3) << "corner " << i;
   }
-  EXPECT_LE(r.v_max, s.params().v_max + 1e-9);
-  EXPECT_LE(r.a_max, s.params().a_max + 1e-9);
+  EXPECT_LE(r.v_max, s.settings().v_max + 1e-9);
+  EXPECT_LE(r.a_max, s.settings().a_max + 1e-9);
 }
 
 TEST(ReferenceShaper, StateIsConsistentPositionIsTheIntegralOfVelocity) {
@@ -156,7 +156,7 @@ TEST(ReferenceShaper, NewWaypointsMidFlightContinueWithoutAJump) {
 }
 
 TEST(ReferenceShaper, HeadingIsRateLimitedAndTakesTheShortWayRound) {
-  ReferenceShaperParams p;
+  ReferenceShaperSettings p;
   p.yaw_rate_max = 1.0;
   ReferenceShaper s(p);
   s.start(0.0, Eigen::Vector3d::Zero(), 3.0);
@@ -220,22 +220,22 @@ TEST(ReferenceShaper, RejectsBadWaypointsWithTheirIndexAndValueAndKeepsTheOldOne
 }
 
 TEST(ReferenceShaper, RejectsBadParametersNamingTheField) {
-  ReferenceShaperParams p;
+  ReferenceShaperSettings p;
   p.a_max = -1.0;
   try {
     ReferenceShaper s(p);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("ReferenceShaperParams.a_max = -1 is invalid: allowed > 0"));
+    EXPECT_THAT(e.what(), HasSubstr("a_max = -1 is out of range: must be > 0"));
   }
   p = {};
   p.step = 0.04;  // with ω = 6: k_a·h = 0.72 ok; raise ω so that it is not
   p.bandwidth = 20.0;
-  EXPECT_THAT(validationError(p), HasSubstr("ReferenceShaperParams.step = 0.04"));
+  EXPECT_THAT(joinMessages(validate(p)), HasSubstr("step = 0.04"));
   p = {};
   p.bandwidth = 100.0;
-  EXPECT_THAT(validationError(p), HasSubstr("bandwidth = 100 is invalid: allowed [0.1, 50]"));
-  EXPECT_EQ(validationError(ReferenceShaperParams{}), "");
+  EXPECT_THAT(joinMessages(validate(p)), HasSubstr("bandwidth = 100 is out of range: must be in [0.1, 50]"));
+  EXPECT_TRUE(validate(ReferenceShaperSettings{}).empty());
 }
 
 }  // namespace

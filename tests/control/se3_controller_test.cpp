@@ -90,7 +90,7 @@ TEST(Se3Controller, NaNMeasurementGivesAFiniteCommandAndBadMeasurement) {
   EXPECT_EQ(d.command.thrust, last.command.thrust);
   // ... for bad_measurement_hold_ticks ticks, then it levels out.
   Output e;
-  for (int k = 0; k < c.params().bad_measurement_hold_ticks + 1; ++k)
+  for (int k = 0; k < c.settings().bad_measurement_hold_ticks + 1; ++k)
     e = c.update(at(kNaN, {kNaN, kNaN, kNaN}, {kNaN, kNaN, kNaN}));
   EXPECT_EQ(e.status, Status::BadMeasurement);
   EXPECT_EQ(e.command.roll, 0.0);
@@ -113,7 +113,7 @@ TEST(Se3Controller, MissingFixesAreNormalPredictionOnly) {
 }
 
 TEST(Se3Controller, CommandStaysInsideTheTiltConeAndThrustLimits) {
-  Se3Params p;
+  Se3Settings p;
   p.tilt_max = 0.3;
   p.thrust_max = 30.0;
   Se3Controller c(model::VehicleParams{}, p);
@@ -154,7 +154,7 @@ TEST(Se3Controller, SetWaypointsRejectsThePastRelativeToTheLastMeasurement) {
 
 TEST(Se3Controller, RejectsBadParametersNamingFieldValueAndRange) {
   const model::VehicleParams vehicle;  // hover thrust 24.525 N
-  auto message = [&](Se3Params p) {
+  auto message = [&](Se3Settings p) {
     try {
       Se3Controller c(vehicle, p);
     } catch (const std::invalid_argument& e) {
@@ -162,26 +162,26 @@ TEST(Se3Controller, RejectsBadParametersNamingFieldValueAndRange) {
     }
     return std::string("no exception");
   };
-  Se3Params p;
+  Se3Settings p;
   p.kv.y() = -1.0;
-  EXPECT_THAT(message(p), HasSubstr("Se3Params.kv[1] = -1 is invalid: allowed >= 0"));
+  EXPECT_THAT(message(p), HasSubstr("kv[1] = -1 is out of range: must be >= 0"));
   p = {};
   p.thrust_max = 20.0;
-  EXPECT_THAT(message(p), HasSubstr("Se3Params.thrust_max = 20 is invalid: allowed > hover thrust"));
+  EXPECT_THAT(message(p), HasSubstr("thrust_max = 20 is out of range: must be > hover thrust"));
   EXPECT_THAT(message(p), HasSubstr("24.525"));
   p = {};
   p.tilt_max = 2.0;
-  EXPECT_THAT(message(p), HasSubstr("Se3Params.tilt_max = 2 is invalid: allowed (0, 1.4]"));
+  EXPECT_THAT(message(p), HasSubstr("tilt_max = 2 is out of range: must be in (0, 1.4]"));
   p = {};
   p.reference.v_max = 0.0;
-  EXPECT_THAT(message(p), HasSubstr("Se3Params.reference: ReferenceShaperParams.v_max = 0"));
+  EXPECT_THAT(message(p), HasSubstr("reference.v_max = 0"));
   p = {};
-  p.estimator.position_noise_std = kNaN;
-  EXPECT_THAT(message(p), HasSubstr("Se3Params.estimator: Se3VelocityEstimatorParams.position_noise_std"));
+  p.estimator.position_std = kNaN;
+  EXPECT_THAT(message(p), HasSubstr("estimator.position_std"));
   model::VehicleParams heavy;
   heavy.uav_mass = -2.0;
-  EXPECT_THAT(validationError(Se3Params{}, heavy), HasSubstr("VehicleParams.uav_mass = -2"));
-  EXPECT_EQ(validationError(Se3Params{}, vehicle), "");
+  EXPECT_THAT(joinMessages(validate(Se3Settings{}, heavy)), HasSubstr("vehicle.uav_mass = -2"));
+  EXPECT_TRUE(validate(Se3Settings{}, vehicle).empty());
 }
 
 TEST(Se3Controller, UpdateAllocatesNothing) {

@@ -12,11 +12,11 @@ namespace slung::control {
 namespace {
 
 TEST(Se3VelocityEstimator, IsUnbiasedAndConsistentWithItsCovarianceOnNoisyFixes) {
-  Se3VelocityEstimatorParams p;
+  Se3VelocityEstimatorSettings p;
   p.use_thrust_input = false;
   Se3VelocityEstimator est(p);
   std::mt19937 rng(7);
-  std::normal_distribution<double> noise(0.0, p.position_noise_std);
+  std::normal_distribution<double> noise(0.0, p.position_std);
   // The truth is the filter's own process: white acceleration of density q (piecewise
   // constant over a step, variance q/dt) on top of a constant velocity.
   const double dt = 0.01;
@@ -49,7 +49,7 @@ TEST(Se3VelocityEstimator, IsUnbiasedAndConsistentWithItsCovarianceOnNoisyFixes)
 TEST(Se3VelocityEstimator, KnownAccelerationRemovesTheLagOfAnAcceleratingVehicle) {
   const Eigen::Vector3d acc(3.0, 0.0, 0.0);
   auto finalError = [&](bool use_input) {
-    Se3VelocityEstimatorParams p;
+    Se3VelocityEstimatorSettings p;
     p.use_thrust_input = use_input;
     Se3VelocityEstimator est(p);
     est.reset(Eigen::Vector3d::Zero());
@@ -80,10 +80,10 @@ TEST(Se3VelocityEstimator, CovarianceStaysSymmetricPositiveDefinite) {
 }
 
 TEST(Se3VelocityEstimator, RejectsBadParametersNamingTheField) {
-  Se3VelocityEstimatorParams p;
+  Se3VelocityEstimatorSettings p;
   p.accel_noise_psd = 0.0;
-  EXPECT_THAT(validationError(p),
-              ::testing::HasSubstr("Se3VelocityEstimatorParams.accel_noise_psd = 0 is invalid"));
+  EXPECT_THAT(joinMessages(validate(p)),
+              ::testing::HasSubstr("accel_noise_psd = 0 is out of range"));
   EXPECT_THROW(Se3VelocityEstimator{p}, std::invalid_argument);
 }
 

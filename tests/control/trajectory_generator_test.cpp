@@ -172,7 +172,7 @@ TEST(TrajectoryGenerator, BadWaypointsAreRejectedWithClearErrors) {
   // Bad settings name the field and range.
   TrajectoryGeneratorSettings s;
   s.speed_max = -1.0;
-  EXPECT_NE(control::validationError(s).find("speed_max = -1"), std::string::npos);
+  EXPECT_NE(joinMessages(control::validate(s)).find("speed_max = -1"), std::string::npos);
   EXPECT_THROW(TrajectoryGenerator(model::VehicleParams{}, s), std::invalid_argument);
 }
 

@@ -56,8 +56,8 @@ TEST(Settings, ConstructorThrowsListingEveryError) {
   s.process_std(9) = -2.0;
   try {
     SwingEstimator kf({}, s);
-    FAIL() << "expected InvalidEstimatorSettings";
-  } catch (const InvalidEstimatorSettings& e) {
+    FAIL() << "expected ValidationError";
+  } catch (const slung::ValidationError& e) {
     EXPECT_EQ(e.errors().size(), 2u);
     EXPECT_THAT(e.what(), HasSubstr("process_std[9] = -2"));
     EXPECT_THAT(e.what(), HasSubstr("initial_swing_std = -0.1"));
@@ -67,7 +67,7 @@ TEST(Settings, ConstructorThrowsListingEveryError) {
 TEST(Settings, InvalidVehicleIsRejected) {
   slung::model::VehicleParams p;
   p.cable_length = 0.0;
-  EXPECT_THROW(SwingEstimator kf(p), slung::model::InvalidParameters);
+  EXPECT_THROW(SwingEstimator kf(p), slung::ValidationError);
 }
 
 TEST(Status, EveryStatusHasItsName) {

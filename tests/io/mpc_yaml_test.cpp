@@ -70,8 +70,8 @@ TEST(MpcYaml, ShippedF450HoldsTheDefaults) {
   EXPECT_EQ(s.generator.step, g.step);
   EXPECT_EQ(s.generator.step_min, g.step_min);
   EXPECT_EQ(s.generator.step_max, g.step_max);
-  EXPECT_EQ(s.generator.q_diag, g.q_diag);
-  EXPECT_EQ(s.generator.r_diag, g.r_diag);
+  EXPECT_EQ(s.generator.q, g.q);
+  EXPECT_EQ(s.generator.r, g.r);
   EXPECT_EQ(s.generator.terminal_scale, g.terminal_scale);
   EXPECT_EQ(s.generator.terminal_rate_weight, g.terminal_rate_weight);
   EXPECT_EQ(s.generator.arrival_weight, g.arrival_weight);
@@ -80,8 +80,8 @@ TEST(MpcYaml, ShippedF450HoldsTheDefaults) {
   EXPECT_EQ(s.generator.swing_max, g.swing_max);
   EXPECT_EQ(s.generator.thrust_min_ratio, g.thrust_min_ratio);
   EXPECT_EQ(s.generator.thrust_max_ratio, g.thrust_max_ratio);
-  EXPECT_EQ(s.generator.slack_linear, g.slack_linear);
-  EXPECT_EQ(s.generator.slack_quadratic, g.slack_quadratic);
+  EXPECT_EQ(s.generator.soft_linear, g.soft_linear);
+  EXPECT_EQ(s.generator.soft_quadratic, g.soft_quadratic);
   EXPECT_EQ(s.generator.retime_accel, g.retime_accel);
   EXPECT_EQ(s.generator.retime_settle, g.retime_settle);
   EXPECT_EQ(s.generator.vz_nominal, g.vz_nominal);
@@ -141,8 +141,8 @@ TEST(MpcYaml, EveryKeyReachesItsField) {
       "  swing_max: 0.2\n"
       "  thrust_min_ratio: 0.6\n"
       "  thrust_max_ratio: 1.4\n"
-      "  slack_linear: 2000\n"
-      "  slack_quadratic: 10\n"
+      "  soft_linear: 2000\n"
+      "  soft_quadratic: 10\n"
       "  retime_accel: 0.4\n"
       "  retime_settle: 1.0\n"
       "  vz_nominal: 1.0\n"
@@ -173,10 +173,10 @@ TEST(MpcYaml, EveryKeyReachesItsField) {
   EXPECT_EQ(s.generator.step, 0.0);
   EXPECT_EQ(s.generator.step_min, 0.05);
   EXPECT_EQ(s.generator.step_max, 0.3);
-  EXPECT_EQ(s.generator.q_diag(model::ix::PHI_L), 1.0);
-  EXPECT_EQ(s.generator.q_diag(model::ix::THETA_L), 1.0);
-  EXPECT_EQ(s.generator.q_diag(model::ix::Z), 100.0);  // not in the file: the default
-  EXPECT_EQ(s.generator.r_diag, Eigen::Vector3d(0.01, 0.01, 0.002));
+  EXPECT_EQ(s.generator.q(model::ix::PHI_L), 1.0);
+  EXPECT_EQ(s.generator.q(model::ix::THETA_L), 1.0);
+  EXPECT_EQ(s.generator.q(model::ix::Z), 100.0);  // not in the file: the default
+  EXPECT_EQ(s.generator.r, Eigen::Vector3d(0.01, 0.01, 0.002));
   EXPECT_EQ(s.generator.terminal_scale, 5.0);
   EXPECT_EQ(s.generator.terminal_rate_weight, 50.0);
   EXPECT_EQ(s.generator.arrival_weight, 10.0);
@@ -185,8 +185,8 @@ TEST(MpcYaml, EveryKeyReachesItsField) {
   EXPECT_EQ(s.generator.swing_max, 0.2);
   EXPECT_EQ(s.generator.thrust_min_ratio, 0.6);
   EXPECT_EQ(s.generator.thrust_max_ratio, 1.4);
-  EXPECT_EQ(s.generator.slack_linear, 2000.0);
-  EXPECT_EQ(s.generator.slack_quadratic, 10.0);
+  EXPECT_EQ(s.generator.soft_linear, 2000.0);
+  EXPECT_EQ(s.generator.soft_quadratic, 10.0);
   EXPECT_EQ(s.generator.retime_accel, 0.4);
   EXPECT_EQ(s.generator.retime_settle, 1.0);
   EXPECT_EQ(s.generator.vz_nominal, 1.0);
@@ -219,31 +219,31 @@ TEST(MpcYaml, EachMalformedValueHasItsError) {
        "mpc_vehicle.yaml:11: mpc.horizn: unknown key (allowed: horizon, step, tick, weights, limits, "
        "use_disturbance, warm_start, max_iterations, time_limit, tolerance, fallback_max_age)"},
       {"mpc:\n  horizon: 1000\n",
-       "mpc_vehicle.yaml:11: mpc.horizon: mpc.horizon = 1000 is out of range (allowed: [2, 400])"},
+       "mpc_vehicle.yaml:11: mpc.horizon: horizon = 1000 is out of range: must be in [2, 400]"},
       {"mpc:\n  horizon: 1.5\n", "mpc_vehicle.yaml:11: mpc.horizon: expected an integer, got '1.5'"},
       {"mpc:\n  weights:\n    q: {x: 100, phi_l: -1}\n",
-       "mpc_vehicle.yaml:12: mpc.weights.q.phi_l: mpc.weights.q.phi_l = -1 is out of range (allowed: finite, >= 0)"},
+       "mpc_vehicle.yaml:12: mpc.weights.q.phi_l: weights.q.phi_l = -1 is out of range: must be >= 0"},
       {"mpc:\n  weights:\n    r: {roll: 1}\n",
        "mpc_vehicle.yaml:12: mpc.weights.r.roll: unknown key (allowed: theta_d, phi_d, thrust)"},
       {"mpc:\n  limits:\n    tilt_max: 2\n",
-       "mpc_vehicle.yaml:12: mpc.limits.tilt_max: mpc.limits.tilt_max = 2 is out of range (allowed: (0, 1.2] rad)"},
+       "mpc_vehicle.yaml:12: mpc.limits.tilt_max: limits.tilt_max = 2 is out of range: must be in (0, 1.2] rad"},
       {"mpc:\n  use_disturbance: maybe\n",
        "mpc_vehicle.yaml:11: mpc.use_disturbance: expected true or false, got 'maybe'"},
       {"generator:\n  q: {theta_l: -2}\n",
-       "mpc_vehicle.yaml:11: generator.q.theta_l: generator.q.theta_l = -2 is invalid: allowed >= 0"},
+       "mpc_vehicle.yaml:11: generator.q.theta_l: q.theta_l = -2 is out of range: must be >= 0"},
       {"generator:\n  r: {phi_d: 0}\n",
-       "mpc_vehicle.yaml:11: generator.r.phi_d: generator.r.phi_d = 0 is invalid: allowed > 0"},
+       "mpc_vehicle.yaml:11: generator.r.phi_d: r.phi_d = 0 is out of range: must be > 0"},
       // A bound that depends on another key: step_max keeps its default 0.2 < step_min; the
       // error is at the mapping, the line of `generator:`.
       {"generator:\n  step_min: 0.3\n",
-       "mpc_vehicle.yaml:10: generator.step_max: generator.step_max = 0.2 is invalid: allowed [step_min, 0.5] [s]"},
+       "mpc_vehicle.yaml:10: generator.step_max: step_max = 0.2 is out of range: must be in [step_min, 0.5] s"},
       {"generator:\n  discretization: rk4\n",
        "mpc_vehicle.yaml:11: generator.discretization: expected 'zoh' or 'euler', got 'rk4'"},
       {"generator:\n  planner: {mode: fast}\n",
        "mpc_vehicle.yaml:11: generator.planner.mode: expected 'threaded' or 'synchronous', got 'fast'"},
       {"generator:\n  planner:\n    replan_period: -1\n",
-       "mpc_vehicle.yaml:12: generator.planner.replan_period: generator.planner.replan_period = -1 is "
-       "invalid: allowed >= 0 [s]"},
+       "mpc_vehicle.yaml:12: generator.planner.replan_period: replan_period = -1 is out of range: "
+       "must be >= 0 s"},
       {"generator:\n  planner: {every: 1}\n",
        "mpc_vehicle.yaml:11: generator.planner.every: unknown key (allowed: mode, replan_period, latency)"},
   };

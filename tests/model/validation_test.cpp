@@ -49,7 +49,7 @@ TEST(Validation, EachBadFieldHasItsMessage) {
     ASSERT_EQ(errors.size(), 1u);
     EXPECT_EQ(errors[0].message, c.message);
     EXPECT_THAT(std::string(c.message), HasSubstr(errors[0].field + " = "));
-    EXPECT_THROW(Dynamics{p}, InvalidParameters);
+    EXPECT_THROW(Dynamics{p}, ValidationError);
   }
 }
 
@@ -60,7 +60,7 @@ TEST(Validation, ReportsAllErrorsAtOnce) {
   try {
     requireValid(p);
     FAIL() << "no exception";
-  } catch (const InvalidParameters& e) {
+  } catch (const ValidationError& e) {
     ASSERT_EQ(e.errors().size(), 2u);
     EXPECT_EQ(e.errors()[0].field, "uav_mass");
     EXPECT_EQ(e.errors()[0].value, -1.0);

@@ -6,7 +6,7 @@
 
 namespace slung::qp::test {
 
-enum class Bounds { none, hard, soft, mixed };
+enum class Bounds { None, Hard, Soft, Mixed };
 
 /// A random problem: stable-ish dynamics, stage Hessians [Q Sᵀ; S R] ≻ 0 built as MᵀM + εI,
 /// large linear terms that pull the optimum outside the boxes (so bounds are active), boxes
@@ -20,8 +20,8 @@ inline OcpQp randomProblem(int N, int nx, int nu, Bounds bounds, unsigned seed) 
       for (int j = 0; j < c; ++j) m(i, j) = n01(rng);
     return m;
   };
-  const bool hard = bounds == Bounds::hard || bounds == Bounds::mixed;
-  const bool soft = bounds == Bounds::soft || bounds == Bounds::mixed;
+  const bool hard = bounds == Bounds::Hard || bounds == Bounds::Mixed;
+  const bool soft = bounds == Bounds::Soft || bounds == Bounds::Mixed;
   const int nbu = hard ? nu : 0, nbx = hard ? (nx + 1) / 2 : 0;
   const int nsx = soft ? nx / 2 : 0, nsu = (soft && nu > 1) ? 1 : 0;
   OcpQp qp(OcpQpDims::uniform(N, nx, nu, nbu, nbx, nsu, nsx));

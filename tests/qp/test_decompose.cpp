@@ -146,7 +146,7 @@ TEST_P(Separable, SplitSolveEqualsDenseKktAndCoupledPath) {
   OcpQpSolution sol(qp.dims);
   EXPECT_EQ(solver.prepare(qp), static_cast<int>(c.blocks.size()));
   const SolveInfo info = solver.solve(qp, sol);
-  ASSERT_EQ(info.status, SolveStatus::solved) << toString(info.status);
+  ASSERT_EQ(info.status, SolveStatus::Solved) << toString(info.status);
   EXPECT_EQ(info.components, static_cast<int>(c.blocks.size()));
   expectSameSolution(qp, sol, ref, 1e-6);
   EXPECT_NEAR(info.objective, dr.objective, 1e-6 * (1.0 + std::abs(dr.objective)));
@@ -162,13 +162,13 @@ TEST_P(Separable, SplitSolveEqualsDenseKktAndCoupledPath) {
   OcpQpSolver coupled(qp.dims, set);
   OcpQpSolution csol(qp.dims);
   const SolveInfo ci = coupled.solve(qp, csol);
-  ASSERT_EQ(ci.status, SolveStatus::solved);
+  ASSERT_EQ(ci.status, SolveStatus::Solved);
   EXPECT_EQ(ci.components, 1);
   expectSameSolution(qp, sol, csol, 1e-6);
   // K0 is the gain of the last Newton step, so it depends on the final barrier weights of
   // active rows (which differ between the paths); without bounds it is the LQR gain of both.
   const bool unbounded = std::all_of(c.blocks.begin(), c.blocks.end(),
-                                     [](const Block& b) { return b.bounds == Bounds::none; });
+                                     [](const Block& b) { return b.bounds == Bounds::None; });
   if (unbounded) {
     EXPECT_LT((sol.K0 - csol.K0).lpNorm<Eigen::Infinity>(), 1e-6 * (1.0 + csol.K0.norm()));
   }
@@ -186,14 +186,14 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Combine(
         ::testing::Values(
             // the slung chains (fixed-size kernels 5×1, 2×1)
-            Case{10, {{5, 1, Bounds::mixed}, {5, 1, Bounds::hard}, {2, 1, Bounds::soft}}},
+            Case{10, {{5, 1, Bounds::Mixed}, {5, 1, Bounds::Hard}, {2, 1, Bounds::Soft}}},
             // dynamic-size blocks, no bounds / mixed
-            Case{8, {{3, 2, Bounds::none}, {4, 1, Bounds::none}}},
-            Case{12, {{3, 2, Bounds::mixed}, {2, 1, Bounds::hard}, {4, 2, Bounds::soft}}}),
+            Case{8, {{3, 2, Bounds::None}, {4, 1, Bounds::None}}},
+            Case{12, {{3, 2, Bounds::Mixed}, {2, 1, Bounds::Hard}, {4, 2, Bounds::Soft}}}),
         ::testing::Values(1u, 2u)));
 
 TEST(Separable, OneCouplingEntryTakesTheCoupledPath) {
-  OcpQp qp = separableProblem(10, {{5, 1, Bounds::mixed}, {2, 1, Bounds::hard}}, 7);
+  OcpQp qp = separableProblem(10, {{5, 1, Bounds::Mixed}, {2, 1, Bounds::Hard}}, 7);
   // Find two states of different blocks (the pair with A(i, j) = 0 and Q(i, j) = 0 everywhere).
   int i = -1, j = -1;
   for (int a = 0; a < qp.dims.nx && i < 0; ++a)
@@ -218,9 +218,9 @@ TEST(Separable, OneCouplingEntryTakesTheCoupledPath) {
   ASSERT_TRUE(solveDenseReference(qp, ref).converged);
   OcpQpSettings set;
   set.tol_comp = 1e-13;
-  ASSERT_TRUE(solver.setSettings(set).ok());
+  ASSERT_TRUE(solver.setSettings(set).empty());
   const SolveInfo info = solver.solve(qp, sol);
-  ASSERT_EQ(info.status, SolveStatus::solved);
+  ASSERT_EQ(info.status, SolveStatus::Solved);
   EXPECT_EQ(info.components, 1);
   expectSameSolution(qp, sol, ref, 1e-6);
 
@@ -233,43 +233,43 @@ TEST(Separable, OneCouplingEntryTakesTheCoupledPath) {
 }
 
 TEST(Separable, BadDataInOneBlockLeavesTheSolutionUntouched) {
-  OcpQp qp = separableProblem(6, {{3, 1, Bounds::hard}, {2, 1, Bounds::hard}}, 3);
+  OcpQp qp = separableProblem(6, {{3, 1, Bounds::Hard}, {2, 1, Bounds::Hard}}, 3);
   OcpQpSolver solver(qp.dims);
   OcpQpSolution sol(qp.dims);
-  ASSERT_EQ(solver.solve(qp, sol).status, SolveStatus::solved);
+  ASSERT_EQ(solver.solve(qp, sol).status, SolveStatus::Solved);
   const OcpQpSolution before = sol;
   // NaN in an entry inside a block (not a coupling position): the split solve reports it.
   int i = qp.stage[2].bu.idx[0];
   OcpQp bad = qp;
   bad.stage[2].R(i, i) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(solver.solve(bad, sol).status, SolveStatus::nan_in_data);
+  EXPECT_EQ(solver.solve(bad, sol).status, SolveStatus::NanInData);
   // An empty box in the second block: infeasible, found before any block iterates.
   bad = qp;
   i = static_cast<int>(bad.stage[3].bu.idx.size()) - 1;
   bad.stage[3].bu.lower[i] = 1.0;
   bad.stage[3].bu.upper[i] = 0.5;
   const SolveInfo inf = solver.solve(bad, sol);
-  EXPECT_EQ(inf.status, SolveStatus::infeasible);
+  EXPECT_EQ(inf.status, SolveStatus::Infeasible);
   EXPECT_EQ(inf.components, 2);
   for (int k = 0; k < qp.dims.N; ++k) EXPECT_EQ(sol.u[k], before.u[k]) << k;
   for (int k = 0; k <= qp.dims.N; ++k) EXPECT_EQ(sol.x[k], before.x[k]) << k;
 }
 
 TEST(Separable, TimeLimitAndIterationLimitAreReportedMerged) {
-  const OcpQp qp = separableProblem(20, {{5, 1, Bounds::mixed}, {2, 1, Bounds::mixed}}, 5);
+  const OcpQp qp = separableProblem(20, {{5, 1, Bounds::Mixed}, {2, 1, Bounds::Mixed}}, 5);
   OcpQpSettings set;
   set.max_iterations = 2;
   OcpQpSolver solver(qp.dims, set);
   OcpQpSolution sol(qp.dims);
   SolveInfo info = solver.solve(qp, sol);
-  EXPECT_EQ(info.status, SolveStatus::max_iterations);
+  EXPECT_EQ(info.status, SolveStatus::MaxIterations);
   EXPECT_EQ(info.iterations, 2);
   EXPECT_EQ(info.components, 2);
   set.max_iterations = 50;
   set.time_limit = 1e-9;
-  ASSERT_TRUE(solver.setSettings(set).ok());
+  ASSERT_TRUE(solver.setSettings(set).empty());
   info = solver.solve(qp, sol);
-  EXPECT_EQ(info.status, SolveStatus::time_limit);
+  EXPECT_EQ(info.status, SolveStatus::TimeLimit);
   EXPECT_TRUE(sol.u[0].allFinite());
 }
 

@@ -38,7 +38,7 @@ TEST_P(ReferenceBothPaths, ObjectiveInputAndActiveSetsMatchHpipm) {
   OcpQpSolver solver(qp.dims, set);
   OcpQpSolution sol(qp.dims);
   const SolveInfo info = solver.solve(qp, sol);
-  ASSERT_EQ(info.status, SolveStatus::solved);
+  ASSERT_EQ(info.status, SolveStatus::Solved);
   EXPECT_EQ(info.components, GetParam() ? 3 : 1);
   EXPECT_NEAR(info.objective, 171825.15252504576, 1e-6 * 171825.15252504576);
   EXPECT_NEAR(ref_->obj_full, 171825.15252504576, 1e-9);
@@ -103,7 +103,7 @@ TEST_P(ReferenceBothPaths, Horizon250Solves) {
   OcpQpSolver solver(q.dims, set);
   OcpQpSolution sol(q.dims);
   const SolveInfo info = solver.solve(q, sol);
-  ASSERT_EQ(info.status, SolveStatus::solved) << toString(info.status);
+  ASSERT_EQ(info.status, SolveStatus::Solved) << toString(info.status);
   const KktResiduals r = kktResiduals(q, sol);
   EXPECT_LT(r.stat, 1e-5);
   EXPECT_LT(r.eq, 1e-7);

@@ -23,106 +23,106 @@ bool allFinite(const OcpQpSolution& s) {
 }
 
 TEST(Status, Names) {
-  EXPECT_STREQ(toString(SolveStatus::solved), "solved");
-  EXPECT_STREQ(toString(SolveStatus::max_iterations), "max_iterations");
-  EXPECT_STREQ(toString(SolveStatus::time_limit), "time_limit");
-  EXPECT_STREQ(toString(SolveStatus::step_failure), "step_failure");
-  EXPECT_STREQ(toString(SolveStatus::nan_in_data), "nan_in_data");
-  EXPECT_STREQ(toString(SolveStatus::infeasible), "infeasible");
-  EXPECT_STREQ(toString(InputError::q_not_psd), "q_not_psd");
+  EXPECT_STREQ(toString(SolveStatus::Solved), "solved");
+  EXPECT_STREQ(toString(SolveStatus::MaxIterations), "max_iterations");
+  EXPECT_STREQ(toString(SolveStatus::TimeLimit), "time_limit");
+  EXPECT_STREQ(toString(SolveStatus::StepFailure), "step_failure");
+  EXPECT_STREQ(toString(SolveStatus::NanInData), "nan_in_data");
+  EXPECT_STREQ(toString(SolveStatus::Infeasible), "infeasible");
+  EXPECT_STREQ(toString(InputError::QNotPsd), "q_not_psd");
 }
 
 TEST(Status, EmptyBoxIsInfeasible) {
-  OcpQp qp = test::randomProblem(6, 4, 2, test::Bounds::hard, 3);
+  OcpQp qp = test::randomProblem(6, 4, 2, test::Bounds::Hard, 3);
   qp.stage[2].bu.lower[1] = 0.5;
   qp.stage[2].bu.upper[1] = 0.4;
   OcpQpSolver solver(qp.dims);
   OcpQpSolution sol(qp.dims);
-  EXPECT_EQ(solver.solve(qp, sol).status, SolveStatus::infeasible);
+  EXPECT_EQ(solver.solve(qp, sol).status, SolveStatus::Infeasible);
   EXPECT_TRUE(allFinite(sol));
 }
 
 TEST(Status, UnreachableStateBoxIsInfeasible) {
   // x_1 = A x0 + B u0 + b with |u0| ≤ 0.3 cannot reach a box far away: a Farkas certificate.
-  OcpQp qp = test::randomProblem(6, 4, 2, test::Bounds::hard, 4);
+  OcpQp qp = test::randomProblem(6, 4, 2, test::Bounds::Hard, 4);
   qp.stage[1].bx.lower[0] = 100.0;
   qp.stage[1].bx.upper[0] = 101.0;
   OcpQpSolver solver(qp.dims);
   OcpQpSolution sol(qp.dims);
   const SolveInfo info = solver.solve(qp, sol);
-  EXPECT_EQ(info.status, SolveStatus::infeasible) << toString(info.status);
+  EXPECT_EQ(info.status, SolveStatus::Infeasible) << toString(info.status);
   EXPECT_TRUE(allFinite(sol));
 }
 
 TEST(Status, NanInDataIsReportedAndSolutionStaysFinite) {
-  OcpQp qp = test::randomProblem(6, 4, 2, test::Bounds::mixed, 5);
+  OcpQp qp = test::randomProblem(6, 4, 2, test::Bounds::Mixed, 5);
   OcpQpSolver solver(qp.dims);
   OcpQpSolution sol(qp.dims);
-  ASSERT_EQ(solver.solve(qp, sol).status, SolveStatus::solved);
+  ASSERT_EQ(solver.solve(qp, sol).status, SolveStatus::Solved);
   for (int which = 0; which < 4; ++which) {
     OcpQp bad = qp;
     if (which == 0) bad.stage[3].A(1, 2) = kNan;
     if (which == 1) bad.x0[0] = kNan;
     if (which == 2) bad.stage[2].bu.upper[0] = kNan;
     if (which == 3) bad.stage[4].sx.Zl[0] = kNan;
-    EXPECT_EQ(solver.solve(bad, sol).status, SolveStatus::nan_in_data) << which;
-    EXPECT_EQ(solver.solveWarm(bad, sol).status, SolveStatus::nan_in_data) << which;
+    EXPECT_EQ(solver.solve(bad, sol).status, SolveStatus::NanInData) << which;
+    EXPECT_EQ(solver.solveWarm(bad, sol).status, SolveStatus::NanInData) << which;
     EXPECT_TRUE(allFinite(sol));
-    EXPECT_EQ(checkData(bad).error, InputError::not_finite) << which;
+    EXPECT_EQ(checkData(bad).error, InputError::NotFinite) << which;
   }
 }
 
 TEST(Status, TimeLimitStopsEarlyWithFiniteIterate) {
-  const OcpQp qp = test::randomProblem(40, 8, 3, test::Bounds::mixed, 6);
+  const OcpQp qp = test::randomProblem(40, 8, 3, test::Bounds::Mixed, 6);
   OcpQpSettings set;
   set.time_limit = 1e-9;
   OcpQpSolver solver(qp.dims, set);
   OcpQpSolution sol(qp.dims);
   const SolveInfo info = solver.solve(qp, sol);
-  EXPECT_EQ(info.status, SolveStatus::time_limit);
+  EXPECT_EQ(info.status, SolveStatus::TimeLimit);
   EXPECT_EQ(info.iterations, 1);
   EXPECT_TRUE(allFinite(sol));
 }
 
 TEST(Status, IterationLimit) {
-  const OcpQp qp = test::randomProblem(10, 4, 2, test::Bounds::mixed, 7);
+  const OcpQp qp = test::randomProblem(10, 4, 2, test::Bounds::Mixed, 7);
   OcpQpSettings set;
   set.max_iterations = 2;
   OcpQpSolver solver(qp.dims, set);
   OcpQpSolution sol(qp.dims);
   const SolveInfo info = solver.solve(qp, sol);
-  EXPECT_EQ(info.status, SolveStatus::max_iterations);
+  EXPECT_EQ(info.status, SolveStatus::MaxIterations);
   EXPECT_EQ(info.iterations, 2);
   EXPECT_TRUE(allFinite(sol));
 }
 
 TEST(Status, WrongSizesAreInvalidInput) {
-  OcpQp qp = test::randomProblem(5, 4, 2, test::Bounds::hard, 8);
+  OcpQp qp = test::randomProblem(5, 4, 2, test::Bounds::Hard, 8);
   OcpQpSolver solver(qp.dims);
   OcpQpSolution sol(qp.dims);
   OcpQp bad = qp;
   bad.stage[2].B.resize(4, 3);
   bad.stage[2].B.setZero();
-  EXPECT_EQ(solver.solve(bad, sol).status, SolveStatus::invalid_input);
+  EXPECT_EQ(solver.solve(bad, sol).status, SolveStatus::InvalidInput);
   OcpQpSolution wrong(OcpQpDims::uniform(5, 3, 2));
-  EXPECT_EQ(solver.solve(qp, wrong).status, SolveStatus::invalid_input);
+  EXPECT_EQ(solver.solve(qp, wrong).status, SolveStatus::InvalidInput);
 }
 
 TEST(InputErrors, NameTheField) {
-  const OcpQp good = test::randomProblem(5, 4, 2, test::Bounds::mixed, 9);
+  const OcpQp good = test::randomProblem(5, 4, 2, test::Bounds::Mixed, 9);
   ASSERT_TRUE(checkData(good).ok());
   {
     OcpQp q = good;
     q.stage[2].Q.resize(3, 4);
     const InputCheck c = checkData(q);
-    EXPECT_EQ(c.error, InputError::size_mismatch);
+    EXPECT_EQ(c.error, InputError::SizeMismatch);
     EXPECT_THAT(c.message, HasSubstr("stage 2: Q is 3x4, needs 4x4"));
   }
   {
     OcpQp q = good;
     q.stage[1].Q(0, 0) = -5.0;
     const InputCheck c = checkData(q);
-    EXPECT_EQ(c.error, InputError::q_not_psd);
+    EXPECT_EQ(c.error, InputError::QNotPsd);
     EXPECT_THAT(c.message, HasSubstr("stage 1"));
   }
   {
@@ -130,42 +130,44 @@ TEST(InputErrors, NameTheField) {
     q.stage[3].R = Eigen::MatrixXd::Zero(2, 2);
     q.stage[3].S.setZero();
     const InputCheck c = checkData(q);
-    EXPECT_EQ(c.error, InputError::r_not_pd);
+    EXPECT_EQ(c.error, InputError::RNotPd);
     EXPECT_THAT(c.message, HasSubstr("stage 3: R not positive definite"));
   }
   {
     OcpQp q = good;
     q.stage[1].bx.idx[0] = 7;
     const InputCheck c = checkData(q);
-    EXPECT_EQ(c.error, InputError::index_out_of_range);
+    EXPECT_EQ(c.error, InputError::IndexOutOfRange);
     EXPECT_THAT(c.message, HasSubstr("stage 1: bx.idx[0] = 7, allowed 0..3"));
   }
   {
     OcpQp q = good;
     q.stage[2].sx.Zu[0] = -1.0;
     const InputCheck c = checkData(q);
-    EXPECT_EQ(c.error, InputError::negative_weight);
+    EXPECT_EQ(c.error, InputError::NegativeWeight);
     EXPECT_THAT(c.message, HasSubstr("sx.Zu[0]"));
   }
   {
     OcpQp q = good;
     q.stage[1].R(0, 1) += 1.0;
-    EXPECT_EQ(checkData(q).error, InputError::not_symmetric);
+    EXPECT_EQ(checkData(q).error, InputError::NotSymmetric);
   }
   {
     OcpQpDims d = OcpQpDims::uniform(5, 4, 2, 2, 2);
     d.nbx[0] = 1;
     const InputCheck c = checkDims(d);
-    EXPECT_EQ(c.error, InputError::invalid_dims);
+    EXPECT_EQ(c.error, InputError::InvalidDims);
     EXPECT_THAT(c.message, HasSubstr("dims.nbx[0] = 1, allowed 0..0 (x_0 is fixed)"));
     EXPECT_THROW(OcpQpSolver s(d), std::invalid_argument);
   }
   {
     OcpQpSettings s;
     s.mu0 = -1.0;
-    const InputCheck c = checkSettings(s);
-    EXPECT_EQ(c.error, InputError::invalid_settings);
-    EXPECT_THAT(c.message, HasSubstr("settings.mu0 = -1"));
+    const FieldErrors errors = validate(s);
+    ASSERT_EQ(errors.size(), 1u);
+    EXPECT_EQ(errors[0].field, "mu0");
+    EXPECT_THAT(errors[0].message, HasSubstr("mu0 = -1"));
+    EXPECT_THROW(OcpQpSolver(OcpQpDims::uniform(5, 4, 2, 2, 2), s), ValidationError);
   }
 }
 

@@ -24,10 +24,10 @@ Eigen::MatrixXd lqrFirstGain(const OcpQp& qp) {
 }
 
 TEST(Unconstrained, EqualsCondensedClosedForm) {
-  const OcpQp qp = test::randomProblem(15, 6, 2, test::Bounds::none, 7);
+  const OcpQp qp = test::randomProblem(15, 6, 2, test::Bounds::None, 7);
   OcpQpSolver solver(qp.dims);
   OcpQpSolution sol(qp.dims);
-  ASSERT_EQ(solver.solve(qp, sol).status, SolveStatus::solved);
+  ASSERT_EQ(solver.solve(qp, sol).status, SolveStatus::Solved);
   const Eigen::VectorXd U = condensedUnconstrainedInputs(qp);
   for (int k = 0; k < qp.dims.N; ++k)
     EXPECT_LT((sol.u[k] - U.segment(k * 2, 2)).lpNorm<Eigen::Infinity>(), 1e-7) << k;
@@ -35,7 +35,7 @@ TEST(Unconstrained, EqualsCondensedClosedForm) {
 
 TEST(Unconstrained, EqualsLqrStateFeedback) {
   // Pure regulation problem: u_0 = −K_LQR x0 and the solver's K0 = −K_LQR.
-  OcpQp qp = test::randomProblem(30, 5, 2, test::Bounds::none, 11);
+  OcpQp qp = test::randomProblem(30, 5, 2, test::Bounds::None, 11);
   for (int k = 0; k <= qp.dims.N; ++k) {
     auto& s = qp.stage[k];
     s.q.setZero();
@@ -52,7 +52,7 @@ TEST(Unconstrained, EqualsLqrStateFeedback) {
   const Eigen::MatrixXd K = lqrFirstGain(qp);
   OcpQpSolver solver(qp.dims);
   OcpQpSolution sol(qp.dims);
-  ASSERT_EQ(solver.solve(qp, sol).status, SolveStatus::solved);
+  ASSERT_EQ(solver.solve(qp, sol).status, SolveStatus::Solved);
   EXPECT_LT((sol.u[0] + K * qp.x0).lpNorm<Eigen::Infinity>(), 1e-7);
   EXPECT_LT((sol.K0 + K).lpNorm<Eigen::Infinity>(), 1e-7);
   // The condensed closed form gives the same first input.

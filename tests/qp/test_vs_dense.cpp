@@ -35,7 +35,7 @@ TEST_P(VsDense, SameSolutionAsDenseKkt) {
   OcpQpSolver solver(qp.dims, set);
   OcpQpSolution sol(qp.dims);
   const SolveInfo info = solver.solve(qp, sol);
-  ASSERT_EQ(info.status, SolveStatus::solved) << toString(info.status);
+  ASSERT_EQ(info.status, SolveStatus::Solved) << toString(info.status);
 
   for (int k = 0; k < c.N; ++k)
     EXPECT_LT((sol.u[k] - ref.u[k]).lpNorm<Eigen::Infinity>(), 1e-6) << "u_" << k;
@@ -60,14 +60,14 @@ TEST_P(VsDense, SameSolutionAsDenseKkt) {
   EXPECT_LT(r.comp, 1e-9);  // max lam·t
 
   // The bounds are really active in the bounded cases (else the test proves little).
-  if (c.bounds != Bounds::none) {
+  if (c.bounds != Bounds::None) {
     int active = 0;
     for (int k = 0; k <= c.N; ++k)
       active += static_cast<int>((sol.lam_lb[k].array() > 1e-6).count() +
                                  (sol.lam_ub[k].array() > 1e-6).count());
     EXPECT_GT(active, 0);
   }
-  if (c.bounds == Bounds::soft || c.bounds == Bounds::mixed) {
+  if (c.bounds == Bounds::Soft || c.bounds == Bounds::Mixed) {
     double slack = 0.0;
     for (int k = 0; k <= c.N; ++k)
       if (sol.sl[k].size()) slack = std::max({slack, sol.sl[k].maxCoeff(), sol.su[k].maxCoeff()});
@@ -77,11 +77,11 @@ TEST_P(VsDense, SameSolutionAsDenseKkt) {
 
 INSTANTIATE_TEST_SUITE_P(
     Random, VsDense,
-    ::testing::Combine(::testing::Values(Case{1, 2, 1, Bounds::none}, Case{5, 3, 2, Bounds::none},
-                                         Case{8, 4, 2, Bounds::hard}, Case{12, 5, 3, Bounds::hard},
-                                         Case{6, 4, 1, Bounds::soft}, Case{10, 6, 3, Bounds::soft},
-                                         Case{10, 5, 2, Bounds::mixed}, Case{8, 12, 3, Bounds::mixed},
-                                         Case{10, 12, 3, Bounds::hard}),
+    ::testing::Combine(::testing::Values(Case{1, 2, 1, Bounds::None}, Case{5, 3, 2, Bounds::None},
+                                         Case{8, 4, 2, Bounds::Hard}, Case{12, 5, 3, Bounds::Hard},
+                                         Case{6, 4, 1, Bounds::Soft}, Case{10, 6, 3, Bounds::Soft},
+                                         Case{10, 5, 2, Bounds::Mixed}, Case{8, 12, 3, Bounds::Mixed},
+                                         Case{10, 12, 3, Bounds::Hard}),
                        ::testing::Values(1u, 2u, 3u)));
 
 }  // namespace

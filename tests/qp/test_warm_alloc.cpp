@@ -16,7 +16,7 @@ TEST(Allocation, SolveAndWarmSolveAllocateNothing) {
   // prepare() (decomposed) or with decompose = false, no solve allocates — the first included.
   for (const bool decompose : {true, false}) {
     for (const OcpQp& qp : {json::loadProblem(kProblem),
-                            test::randomProblem(10, 5, 2, test::Bounds::mixed, 1)}) {
+                            test::randomProblem(10, 5, 2, test::Bounds::Mixed, 1)}) {
       OcpQpSettings set;
       set.decompose = decompose;
       OcpQpSolver solver(qp.dims, set);
@@ -30,8 +30,8 @@ TEST(Allocation, SolveAndWarmSolveAllocateNothing) {
         warm = solver.solveWarm(qp, sol);
         EXPECT_EQ(scope.count(), 0u) << decompose;
       }
-      EXPECT_EQ(cold.status, SolveStatus::solved);
-      EXPECT_EQ(warm.status, SolveStatus::solved);
+      EXPECT_EQ(cold.status, SolveStatus::Solved);
+      EXPECT_EQ(warm.status, SolveStatus::Solved);
       EXPECT_EQ(cold.components, decompose && qp.dims.nx == 12 ? 3 : 1);
     }
   }
@@ -43,15 +43,15 @@ TEST(WarmStart, RecedingHorizonConvergesInFewIterations) {
   OcpQp qp = json::loadProblem(kProblem);
   OcpQpSolver solver(qp.dims);
   OcpQpSolution warm(qp.dims), cold(qp.dims);
-  ASSERT_EQ(solver.solve(qp, warm).status, SolveStatus::solved);
+  ASSERT_EQ(solver.solve(qp, warm).status, SolveStatus::Solved);
   int warmIters = 0, coldIters = 0;
   for (int step = 0; step < 10; ++step) {
     qp.x0 = qp.stage[0].A * qp.x0 + qp.stage[0].B * warm.u[0];
     shiftSolution(warm);
     const SolveInfo w = solver.solveWarm(qp, warm);
     const SolveInfo c = solver.solve(qp, cold);
-    ASSERT_EQ(w.status, SolveStatus::solved) << step;
-    ASSERT_EQ(c.status, SolveStatus::solved) << step;
+    ASSERT_EQ(w.status, SolveStatus::Solved) << step;
+    ASSERT_EQ(c.status, SolveStatus::Solved) << step;
     EXPECT_NEAR(w.objective, c.objective, 1e-7 * std::abs(c.objective)) << step;
     EXPECT_LT((warm.u[0] - cold.u[0]).lpNorm<Eigen::Infinity>(), 1e-6) << step;
     warmIters += w.iterations;
@@ -61,12 +61,12 @@ TEST(WarmStart, RecedingHorizonConvergesInFewIterations) {
 }
 
 TEST(WarmStart, FromTheSolutionItselfConvergesAtOnce) {
-  const OcpQp qp = test::randomProblem(12, 5, 2, test::Bounds::mixed, 2);
+  const OcpQp qp = test::randomProblem(12, 5, 2, test::Bounds::Mixed, 2);
   OcpQpSolver solver(qp.dims);
   OcpQpSolution sol(qp.dims);
-  ASSERT_EQ(solver.solve(qp, sol).status, SolveStatus::solved);
+  ASSERT_EQ(solver.solve(qp, sol).status, SolveStatus::Solved);
   const SolveInfo w = solver.solveWarm(qp, sol);
-  EXPECT_EQ(w.status, SolveStatus::solved);
+  EXPECT_EQ(w.status, SolveStatus::Solved);
   EXPECT_LE(w.iterations, 3);
 }
 
@@ -96,8 +96,8 @@ TEST(WarmStart, FailedWarmStartRestartsColdWithoutAllocating) {
     SolveStatus warm_status;
   };
   for (const bool decompose : {true, false}) {
-    for (const Bad& bad : {Bad{1e-9, 1e-9, SolveStatus::step_failure},
-                           Bad{1e8, 1e8, SolveStatus::max_iterations}}) {
+    for (const Bad& bad : {Bad{1e-9, 1e-9, SolveStatus::StepFailure},
+                           Bad{1e8, 1e8, SolveStatus::MaxIterations}}) {
       OcpQpSettings set;
       set.decompose = decompose;
       set.max_iterations = 20;
@@ -105,11 +105,11 @@ TEST(WarmStart, FailedWarmStartRestartsColdWithoutAllocating) {
       if (decompose) solver.prepare(qp);
       OcpQpSolution cold(qp.dims), sol(qp.dims);
       const SolveInfo c = solver.solve(qp, cold);
-      ASSERT_EQ(c.status, SolveStatus::solved);
+      ASSERT_EQ(c.status, SolveStatus::Solved);
       EXPECT_FALSE(c.cold_restart);
 
       set.cold_restart = false;
-      ASSERT_TRUE(solver.setSettings(set).ok());
+      ASSERT_TRUE(solver.setSettings(set).empty());
       sol = cold;
       spoil(sol, bad.lam, bad.t);
       const SolveInfo failed = solver.solveWarm(qp, sol);
@@ -117,7 +117,7 @@ TEST(WarmStart, FailedWarmStartRestartsColdWithoutAllocating) {
       EXPECT_FALSE(failed.cold_restart);
 
       set.cold_restart = true;
-      ASSERT_TRUE(solver.setSettings(set).ok());
+      ASSERT_TRUE(solver.setSettings(set).empty());
       sol = cold;
       spoil(sol, bad.lam, bad.t);
       SolveInfo w;
@@ -126,7 +126,7 @@ TEST(WarmStart, FailedWarmStartRestartsColdWithoutAllocating) {
         w = solver.solveWarm(qp, sol);
         EXPECT_EQ(scope.count(), 0u) << decompose;
       }
-      EXPECT_EQ(w.status, SolveStatus::solved) << decompose << " " << bad.lam;
+      EXPECT_EQ(w.status, SolveStatus::Solved) << decompose << " " << bad.lam;
       EXPECT_TRUE(w.cold_restart);
       EXPECT_EQ(w.iterations, failed.iterations + c.iterations) << decompose << " " << bad.lam;
       EXPECT_NEAR(w.objective, c.objective, 1e-9 * std::abs(c.objective));

@@ -30,7 +30,7 @@ TEST(Scenario, ShippedScenariosLoad) {
     const ScenarioFile f = loadScenario(kScenarios + "/" + name + ".yaml");
     EXPECT_EQ(f.scenario.name, name);
     EXPECT_EQ(f.scenario.controller, "se3");
-    EXPECT_NO_THROW(f.scenario.validate());
+    EXPECT_NO_THROW(requireValid(f.scenario));
   }
   const ScenarioFile f8 = loadScenario(kScenarios + "/figure8.yaml");
   // The fixed figure-8: x = 10·sin(2πt/20), y = 5·sin(4πt/20) at constant height.

@@ -68,7 +68,7 @@ struct MpcInput {
 struct MpcOutput {
   Command command;
   Status status = Status::NotInitialised;
-  qp::SolveStatus solver_status = qp::SolveStatus::max_iterations;
+  qp::SolveStatus solver_status = qp::SolveStatus::MaxIterations;
   int iterations = 0;
   double solve_time_us = 0.0;  ///< QP wall time [µs]
   model::State x_ref = model::State::Zero();  ///< reference at now (world frame)
@@ -78,7 +78,8 @@ struct MpcOutput {
 
 class MpcController {
  public:
-  /// Throws std::invalid_argument with checkSettings' message when the settings are invalid.
+  /// Throws ValidationError (slung/common/validation.hpp) when the settings or the vehicle are
+  /// invalid.
   MpcController(const model::VehicleParams& vehicle, const MpcSettings& settings = {});
 
   /// One tick. noexcept, allocation-free, always a finite command.
@@ -90,7 +91,7 @@ class MpcController {
   const MpcTuning& tuning() const noexcept { return tuning_; }
 
   /// Solver settings (e.g. max_iterations 1 or a tiny time_limit to test fallbacks).
-  qp::InputCheck setSolverSettings(const qp::OcpQpSettings& s) { return solver_.setSettings(s); }
+  FieldErrors setSolverSettings(const qp::OcpQpSettings& s) { return solver_.setSettings(s); }
   const qp::OcpQpSettings& solverSettings() const { return solver_.settings(); }
 
   const MpcSettings& settings() const noexcept { return settings_; }

@@ -4,12 +4,11 @@
 //
 // MpcTuning (weights + limits) may be changed while the controller runs (thesis 6.6, see
 // MpcController::setTuning); the rest is fixed at construction because it sizes the problem.
+#include "slung/common/validation.hpp"
 #include "slung/model/state.hpp"
 #include "slung/model/vehicle_params.hpp"
 
 #include <Eigen/Core>
-
-#include <string>
 
 namespace slung::control {
 
@@ -35,8 +34,12 @@ struct MpcLimits {
   /// Default 0.3–1.5: the simulated F450 gives 38 N at most, 1.55 × its 24.5 N hover thrust.
   double thrust_min_ratio = 0.3;
   double thrust_max_ratio = 1.5;
-  double soft_quadratic = 1e3;  ///< Z of every soft row, > 0 (1e4 made the interior point stall on long steps)
-  double soft_linear = 1e3;     ///< z of every soft row (exact penalty when larger than the multiplier), ≥ 0
+  /// Quadratic weight Z of every soft row's slack, > 0; default 1e3 (1e4 made the interior
+  /// point stall on long steps).
+  double soft_quadratic = 1e3;
+  /// Linear weight z of every soft row's slack, ≥ 0; default 1e3 (an exact penalty when larger
+  /// than the row's multiplier).
+  double soft_linear = 1e3;
 };
 
 /// What can change while running (MpcController::setTuning).
@@ -46,29 +49,37 @@ struct MpcTuning {
 };
 
 struct MpcSettings {
-  int horizon = 100;  ///< N, stages; in [2, 400]
-  /// Model step T_d [s] for stages 1..N−1; 0 → thesis rule T_d = clamp(2.5·T_l/N, 20 ms, 150 ms).
+  int horizon = 100;  ///< N, stages [-], in [2, 400]; default 100
+  /// Model step T_d [s] for stages 1..N−1: 0 or in [0.001, 1]; default 0, the thesis rule
+  /// T_d = clamp(2.5·T_l/N, 20 ms, 150 ms).
   double step = 0.0;
-  /// Controller tick [s] (100 Hz). Stage 0 lasts exactly one tick, so u_0 is the input that is
-  /// applied until the next solve; the rest of the horizon uses T_d. In (0, 0.1].
+  /// Controller tick [s], in (0, 0.1]; default 0.01 (100 Hz). Stage 0 lasts exactly one tick,
+  /// so u_0 is the input applied until the next solve; the rest of the horizon uses T_d.
   double tick = 0.01;
-  MpcTuning tuning;
-  /// Put the disturbance estimate d̂ into the prediction (affine term b_k): offset-free tracking.
+  MpcTuning tuning;  ///< weights and limits (the part that may change while running)
+  /// Put the disturbance estimate d̂ into the prediction (affine term b_k) for offset-free
+  /// tracking; default true.
   bool use_disturbance = true;
-  /// Warm-start each solve from the previous solution (false: cold start every tick).
+  /// Warm-start each solve from the previous solution; default false (cold start every tick).
   bool warm_start = false;
-  int max_iterations = 30;     ///< QP iterations per tick, ≥ 1
-  double time_limit = 0.008;   ///< QP wall-time budget per tick [s] (thesis: 9 ms incl. filter), > 0
-  double tolerance = 1e-6;     ///< QP KKT tolerances (stationarity, dynamics, bounds, complementarity), > 0
+  int max_iterations = 30;    ///< QP iterations per tick [-], in [1, 1000]; default 30
+  /// QP wall-time budget per tick [s], > 0 (inf: none); default 0.008 (thesis: 9 ms incl. filter).
+  double time_limit = 0.008;
+  /// QP KKT tolerances (stationarity, dynamics, bounds, complementarity), in (0, 1); default 1e-6.
+  double tolerance = 1e-6;
   /// How long the previous plan may stand in for failed solves (SolverFallback) before the
-  /// hover-safe command takes over (HoverFallback) [s]; in [0, horizon length].
+  /// hover-safe command takes over (HoverFallback) [s], in [0, 10]; default 0.5.
   double fallback_max_age = 0.5;
 };
 
-/// Empty when `t` is usable, otherwise a message naming the field, its value and the range.
-std::string checkTuning(const MpcTuning& t);
-/// Same for the settings (and the tuning inside them).
-std::string checkSettings(const MpcSettings& s);
+/// Every weight or limit outside its range (slung/common/validation.hpp); empty when valid.
+/// Fields: "weights.q.<state>", "weights.r.<input>", "weights.terminal_scale", "limits.<name>".
+FieldErrors validate(const MpcTuning& t);
+/// Same for the settings; the tuning's fields under "tuning.".
+FieldErrors validate(const MpcSettings& s);
+/// Throw ValidationError when validate() is not empty; return the argument.
+const MpcTuning& requireValid(const MpcTuning& t);
+const MpcSettings& requireValid(const MpcSettings& s);
 /// The step T_d the settings give for this vehicle [s].
 double mpcStepFor(const MpcSettings& s, const model::VehicleParams& p) noexcept;
 

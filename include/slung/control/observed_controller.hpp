@@ -17,7 +17,7 @@ namespace slung::control {
 class ObservedController final : public Controller {
  public:
   /// Takes ownership of `inner` (not null). Throws std::invalid_argument for a null controller,
-  /// model::InvalidParameters / estimation::InvalidEstimatorSettings for bad parameters.
+  /// ValidationError for bad parameters or settings.
   ObservedController(std::unique_ptr<Controller> inner, const model::VehicleParams& vehicle,
                      const estimation::EstimatorSettings& settings = {});
 

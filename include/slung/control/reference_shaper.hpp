@@ -33,24 +33,27 @@
 #include <string>
 #include <vector>
 
+#include "slung/common/validation.hpp"
 #include "slung/control/controller.hpp"
 
 namespace slung::control {
 
 /// Limits and tuning of the reference shaper. Defaults: agile flight of the thesis's 2 kg UAV
 /// with a 0.5 kg payload (speed as the thesis's MPC soft limit, acceleration ≈ 22° of tilt).
-struct ReferenceShaperParams {
-  double v_max = 5.0;         ///< speed limit |v| [m/s], > 0
-  double a_max = 4.0;         ///< acceleration limit |a| [m/s²], > 0
-  double j_max = 20.0;        ///< jerk limit |j| [m/s³], > 0
-  double yaw_rate_max = 1.5;  ///< heading rate limit [rad/s], > 0
-  double bandwidth = 6.0;     ///< ω [rad/s] of the unsaturated regime (triple pole), in [0.1, 50]
-  double step = 0.001;        ///< internal integration step [s], in [1e-5, 0.05]
+struct ReferenceShaperSettings {
+  double v_max = 5.0;         ///< speed limit |v| [m/s], > 0; default 5
+  double a_max = 4.0;         ///< acceleration limit |a| [m/s²], > 0; default 4
+  double j_max = 20.0;        ///< jerk limit |j| [m/s³], > 0; default 20
+  double yaw_rate_max = 1.5;  ///< heading rate limit [rad/s], > 0; default 1.5
+  double bandwidth = 6.0;     ///< ω of the unsaturated regime (triple pole) [rad/s], in [0.1, 50]; default 6
+  /// Internal integration step [s], in [1e-5, 0.05] and ≤ 1/(3·bandwidth); default 0.001.
+  double step = 0.001;
 };
 
-/// "" when the parameters are valid, otherwise a message naming the field, its value and the
-/// allowed range.
-std::string validationError(const ReferenceShaperParams& p);
+/// Every setting outside its range (slung/common/validation.hpp); empty when valid.
+FieldErrors validate(const ReferenceShaperSettings& s);
+/// Throws ValidationError when validate(s) is not empty; returns s.
+const ReferenceShaperSettings& requireValid(const ReferenceShaperSettings& s);
 
 /// The shaped reference at time t (all in W, SI).
 struct ReferenceState {
@@ -65,8 +68,8 @@ struct ReferenceState {
 
 class ReferenceShaper {
  public:
-  /// Throws std::invalid_argument with validationError(params) when the parameters are invalid.
-  explicit ReferenceShaper(const ReferenceShaperParams& params = {});
+  /// Throws ValidationError when the settings are invalid.
+  explicit ReferenceShaper(const ReferenceShaperSettings& settings = {});
 
   /// Replaces the waypoints (setup path: allocates). Rejects an empty list, non-finite values,
   /// times that do not strictly increase and times before `earliest_time` [s] (pass the current
@@ -91,7 +94,7 @@ class ReferenceShaper {
 
   /// Number of waypoints in use.
   std::size_t waypointCount() const { return waypoints_.size(); }
-  const ReferenceShaperParams& params() const { return params_; }
+  const ReferenceShaperSettings& settings() const { return settings_; }
 
  private:
   void anchor() noexcept;
@@ -102,7 +105,7 @@ class ReferenceShaper {
   // The waypoint where the target's current segment ends, and the target speed after it.
   void segmentEnd(double t, Eigen::Vector3d& end, double& speed_after) const noexcept;
 
-  ReferenceShaperParams params_;
+  ReferenceShaperSettings settings_;
   double k_p_, k_v_, k_a_;  // cascade gains from the bandwidth
   std::vector<Waypoint> waypoints_;
   // Anchor of the target path: where the shaper was when the current waypoints took effect.

@@ -9,10 +9,10 @@
 //
 //   #include "slung/control/se3_controller.hpp"
 //   slung::model::VehicleParams vehicle;             // 2 kg UAV + 0.5 kg payload by default
-//   slung::control::Se3Params params;                // documented defaults, agile flight
-//   params.reference.v_max = 4.0;                    // e.g. change a limit
-//   slung::control::Se3Controller ctrl(vehicle, params);  // throws std::invalid_argument on bad
-//                                                          // params (message: field, value, range)
+//   slung::control::Se3Settings settings;            // documented defaults, agile flight
+//   settings.reference.v_max = 4.0;                  // e.g. change a limit
+//   slung::control::Se3Controller ctrl(vehicle, settings);  // throws ValidationError on bad
+//                                                            // settings (field, value, range)
 //   std::vector<slung::control::Waypoint> wps = {{/*t*/ 1.0, {5, 0, 2}, /*yaw*/ 0.0}};
 //   if (!ctrl.setWaypoints(wps)) std::cerr << ctrl.lastError() << '\n';
 //   // every tick (any rate; 100 Hz typical):
@@ -51,38 +51,43 @@
 
 namespace slung::control {
 
-/// Parameters of the SE(3) baseline. Defaults: agile flight of the thesis's vehicle (2 kg UAV,
+/// Settings of the SE(3) baseline. Defaults: agile flight of the thesis's vehicle (2 kg UAV,
 /// 0.5 kg payload, inner attitude loop with T ≈ 0.15 s), tuned on the nonlinear model.
-struct Se3Params {
-  /// k_x [1/s²] per world axis (x, y, z), ≥ 0: position error → acceleration.
+struct Se3Settings {
+  /// k_x per world axis (x, y, z): position error → acceleration [1/s²], each ≥ 0; default (4, 4, 8).
   Eigen::Vector3d kx = Eigen::Vector3d(4.0, 4.0, 8.0);
-  /// k_v [1/s] per world axis, ≥ 0: velocity error → acceleration.
+  /// k_v per world axis: velocity error → acceleration [1/s], each ≥ 0; default (3.5, 3.5, 5).
   Eigen::Vector3d kv = Eigen::Vector3d(3.5, 3.5, 5.0);
-  /// k_i [1/s³] per world axis, ≥ 0 (0: no integrator, Lee's original law).
+  /// k_i per world axis [1/s³], each ≥ 0; default 0 (no integrator, Lee's original law).
   Eigen::Vector3d ki = Eigen::Vector3d::Zero();
-  /// |k_i∘∫e_x| per axis is clamped to this [m/s²], ≥ 0 (anti-windup).
+  /// Clamp of |k_i∘∫e_x| per axis (anti-windup) [m/s²], ≥ 0; default 2.
   double integral_limit = 2.0;
-  /// τ_j [s] ≥ 0, ≤ 1: jerk feed-forward lead (≈ the inner loop's time constant; 0 = off).
+  /// τ_j: jerk feed-forward lead [s], in [0, 1]; default 0.15 (≈ the inner loop's time
+  /// constant; 0 = off).
   double jerk_lead = 0.15;
-  /// Largest angle between the commanded body z axis and vertical [rad], in (0, 1.4].
+  /// Largest angle between the commanded body z axis and vertical [rad], in (0, 1.4]; default 0.6.
   double tilt_max = 0.6;
-  double thrust_min = 1.0;   ///< [N], ≥ 0, below hover thrust
-  double thrust_max = 38.0;  ///< [N], > hover thrust (F450 class: 4 × 9.5 N, as the simulator)
+  double thrust_min = 1.0;   ///< [N], in [0, hover thrust); default 1
+  /// [N], > hover thrust; default 38 (F450 class: 4 × 9.5 N, as the simulator).
+  double thrust_max = 38.0;
   /// Consecutive unusable ticks (bad time stamp) that repeat the last command before it is
-  /// replaced by a level hover command, ≥ 0.
+  /// replaced by a level hover command [-], ≥ 0; default 10.
   int bad_measurement_hold_ticks = 10;
-  ReferenceShaperParams reference;          ///< v/a/j limits of the shaped reference
-  Se3VelocityEstimatorParams estimator;     ///< velocity estimate from position fixes
+  ReferenceShaperSettings reference;       ///< v/a/j limits of the shaped reference
+  Se3VelocityEstimatorSettings estimator;  ///< velocity estimate from position fixes
 };
 
-/// "" when valid, else a message naming the field, its value and the allowed range. Checks the
-/// vehicle too (masses, gravity, thrust limits against the hover thrust M_t·g).
-std::string validationError(const Se3Params& p, const model::VehicleParams& vehicle);
+/// Every setting outside its range (slung/common/validation.hpp); empty when valid. Checks the
+/// vehicle's masses and gravity too ("vehicle.uav_mass") and the thrust limits against the
+/// hover thrust M_t·g; the nested settings' fields under "reference." and "estimator.".
+FieldErrors validate(const Se3Settings& s, const model::VehicleParams& vehicle);
+/// Throws ValidationError when validate(s, vehicle) is not empty; returns s.
+const Se3Settings& requireValid(const Se3Settings& s, const model::VehicleParams& vehicle);
 
 class Se3Controller final : public Controller {
  public:
-  /// Setup: validates and sizes everything. Throws std::invalid_argument(validationError(...)).
-  explicit Se3Controller(const model::VehicleParams& vehicle, const Se3Params& params = {});
+  /// Setup: validates and sizes everything. Throws ValidationError on bad settings.
+  explicit Se3Controller(const model::VehicleParams& vehicle, const Se3Settings& settings = {});
 
   /// Replaces the reference (setup path: allocates). Rejects an empty list, non-finite values,
   /// non-increasing times and times before the last measurement; then returns false, keeps the
@@ -101,13 +106,13 @@ class Se3Controller final : public Controller {
   const Eigen::Vector3d& estimatedVelocity() const { return estimator_.velocity(); }
   /// Estimated UAV position in W [m] at the last tick.
   const Eigen::Vector3d& estimatedPosition() const { return estimator_.position(); }
-  const Se3Params& params() const { return params_; }
+  const Se3Settings& settings() const { return settings_; }
 
  private:
   Command control(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double dt) noexcept;
   Command levelHover() const noexcept;
 
-  Se3Params params_;
+  Se3Settings settings_;
   double mass_;     // M_t [kg]: UAV + payload, the payload as extra mass only
   double gravity_;  // [m/s²]
   ReferenceShaper shaper_;

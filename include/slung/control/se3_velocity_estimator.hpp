@@ -7,30 +7,35 @@
 // driven by white acceleration noise of spectral density q (everything the model ignores: cable
 // pull, drag, wind, thrust error), and y = p + noise (σ_p). Noise is isotropic and the axes are
 // decoupled, so one 2×2 covariance serves all three axes. Fixed-size maths: no allocation.
-#include <Eigen/Core>
+#include "slung/common/validation.hpp"
 
-#include <string>
+#include <Eigen/Core>
 
 namespace slung::control {
 
-struct Se3VelocityEstimatorParams {
-  double position_noise_std = 0.02;  ///< σ_p [m] of a position fix (RTK GPS class), > 0
-  /// q [m²/s³]: spectral density of the unmodelled acceleration, > 0. Larger → less lag, more
-  /// noise. Default: the cable's pull during a swing (≈ m_l·g·sin θ_l / m_uav ≈ 1 m/s²) is
-  /// tracked within ≈ 0.1 s (filter bandwidth (q/(σ_p²·dt))^¼ ≈ 19 rad/s at 100 Hz fixes).
+struct Se3VelocityEstimatorSettings {
+  double position_std = 0.02;  ///< σ_p of a position fix [m], > 0; default 0.02 (RTK GPS class)
+  /// q: spectral density of the unmodelled acceleration [m²/s³], > 0; default 0.5. Larger →
+  /// less lag, more noise. The default tracks the cable's pull during a swing (≈ m_l·g·sin θ_l /
+  /// m_uav ≈ 1 m/s²) within ≈ 0.1 s (filter bandwidth (q/(σ_p²·dt))^¼ ≈ 19 rad/s at 100 Hz).
   double accel_noise_psd = 0.5;
-  /// σ_v [m/s] at the first fix, > 0: the vehicle is expected to be about still when the
-  /// controller starts; larger values let the first noisy fixes kick the velocity estimate.
+  /// σ_v at the first fix [m/s], > 0; default 0.3: the vehicle is expected to be about still
+  /// when the controller starts; larger values let the first noisy fixes kick the estimate.
   double initial_velocity_std = 0.3;
-  bool use_thrust_input = true;  ///< false: constant-velocity model (input a_k ignored)
+  /// Drive the prediction with the commanded thrust's acceleration; default true (false: a
+  /// constant-velocity model).
+  bool use_thrust_input = true;
 };
 
-/// "" when valid, else a message naming the field, its value and the allowed range.
-std::string validationError(const Se3VelocityEstimatorParams& p);
+/// Every setting outside its range (slung/common/validation.hpp); empty when valid.
+FieldErrors validate(const Se3VelocityEstimatorSettings& s);
+/// Throws ValidationError when validate(s) is not empty; returns s.
+const Se3VelocityEstimatorSettings& requireValid(const Se3VelocityEstimatorSettings& s);
 
 class Se3VelocityEstimator {
  public:
-  explicit Se3VelocityEstimator(const Se3VelocityEstimatorParams& params = {});
+  /// Throws ValidationError when the settings are invalid.
+  explicit Se3VelocityEstimator(const Se3VelocityEstimatorSettings& settings = {});
 
   /// Starts at position p [m] with zero velocity.
   void reset(const Eigen::Vector3d& p) noexcept;
@@ -47,7 +52,7 @@ class Se3VelocityEstimator {
   const Eigen::Matrix2d& covariance() const { return P_; }
 
  private:
-  Se3VelocityEstimatorParams params_;
+  Se3VelocityEstimatorSettings settings_;
   Eigen::Vector3d p_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_ = Eigen::Vector3d::Zero();
   Eigen::Matrix2d P_ = Eigen::Matrix2d::Identity();

@@ -37,22 +37,31 @@
 namespace slung::control {
 
 struct SlungControllerSettings {
-  MpcSettings mpc;
-  TrajectoryGeneratorSettings generator;
-  /// Threaded for a deployment; the simulator uses Synchronous (same seed → same log).
+  MpcSettings mpc;                          ///< the tracking MPC
+  TrajectoryGeneratorSettings generator;    ///< the sway-free trajectory generator
+  /// Where the generator runs; default Threaded (a deployment); the simulator uses Synchronous
+  /// (same seed → same log).
   PlannerSettings planner;
-  estimation::EstimatorSettings estimator;
-  /// Fly on the true state handed over through GroundTruthInput (thesis 6.4) instead of x̂.
+  estimation::EstimatorSettings estimator;  ///< the swing estimator
+  /// Fly on the true state handed over through GroundTruthInput (thesis 6.4) instead of x̂;
+  /// default false.
   bool use_ground_truth = false;
   /// Receding re-plans start from the tracked plan's own state at t while the vehicle is within
   /// this distance of it [m] and its swing within replan_from_plan_swing [rad] of the plan's,
-  /// else from x̂ (the first plan always from x̂). Planning from the plan keeps consecutive plans
-  /// consistent: from x̂ every plan re-started from the filter's noise (swing estimate ±0.02 rad)
-  /// and the plan wandered by ~9 cm around a reached target (2.5 m cable); the MPC corrects the
-  /// deviation from the plan. 0 (or any value not > 0): always from x̂.
+  /// else from x̂ (the first plan always from x̂); defaults 0.3 m and 0.1 rad; any value not
+  /// > 0: always from x̂. Planning from the plan keeps consecutive plans consistent: from x̂
+  /// every plan re-started from the filter's noise (swing estimate ±0.02 rad) and the plan
+  /// wandered by ~9 cm around a reached target (2.5 m cable); the MPC corrects the deviation
+  /// from the plan.
   double replan_from_plan_radius = 0.3;
-  double replan_from_plan_swing = 0.1;
+  double replan_from_plan_swing = 0.1;  ///< [rad], see replan_from_plan_radius; default 0.1
 };
+
+/// Every setting outside its range (slung/common/validation.hpp), the parts' fields under
+/// "mpc.", "generator.", "planner." and "estimator."; empty when valid.
+FieldErrors validate(const SlungControllerSettings& s);
+/// Throws ValidationError when validate(s) is not empty; returns s.
+const SlungControllerSettings& requireValid(const SlungControllerSettings& s);
 
 /// Diagnostics of the last tick (for logs, metrics and tests).
 struct SlungTickInfo {
@@ -65,8 +74,7 @@ struct SlungTickInfo {
 
 class SlungController final : public Controller, public GroundTruthInput {
  public:
-  /// Throws std::invalid_argument / model::InvalidParameters / InvalidEstimatorSettings with a
-  /// message naming the bad field.
+  /// Throws ValidationError naming every bad field of the vehicle or the settings.
   SlungController(const model::VehicleParams& vehicle, const SlungControllerSettings& settings = {});
 
   /// Checked at once (TrajectoryGenerator::checkWaypoints: finite, increasing, not in the past);

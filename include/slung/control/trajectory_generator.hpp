@@ -9,8 +9,8 @@
 //   #include "slung/control/trajectory_generator.hpp"
 //   slung::model::VehicleParams vehicle;                 // validated in the constructor
 //   slung::control::TrajectoryGeneratorSettings s;       // thesis defaults (Table 5.3, 5.4)
-//   s.q_diag(ix::PHI_L) = s.q_diag(ix::THETA_L) = 1.0;    // e.g. the figure-8's lighter swing weights
-//   slung::control::TrajectoryGenerator tg(vehicle, s);  // throws std::invalid_argument (field,
+//   s.q(ix::PHI_L) = s.q(ix::THETA_L) = 1.0;    // e.g. the figure-8's lighter swing weights
+//   slung::control::TrajectoryGenerator tg(vehicle, s);  // throws ValidationError (field,
 //                                                         // value, allowed range); allocates
 //   std::vector<Waypoint> wps = {{0.0, {0, 0, 2}, 0.0}, {7.5, {2, 0, 2}, 0.0}};
 //   if (!tg.setWaypoints(wps, t_now)) std::cerr << tg.lastError() << '\n';   // setup path
@@ -34,7 +34,7 @@
 //   the cable at rest), seen through a per-axis rate limit of speed_max starting at x0's
 //   position: a far target then pulls no harder than the speed limit allows (without it a 30 m
 //   step makes the position cost swamp the swing weight and the limits' multipliers exceed any
-//   well-conditioned exact penalty); u_h = hover input (0, 0, M_t·g). Q = diag(q_diag), R = diag(r_diag)
+//   well-conditioned exact penalty); u_h = hover input (0, 0, M_t·g). Q = diag(q), R = diag(r)
 //   (thesis Table 5.3 defaults), Q_N = terminal_scale·Q + terminal velocity weights (plan ends
 //   at rest).
 // Preview (5.3.8): a waypoint is where the UAV should BE at its time. The step target alone
@@ -74,51 +74,66 @@
 
 namespace slung::control {
 
-/// Settings of the generator. Every field is validated in the constructor (validationError).
+/// Settings of the generator; the constructor validates them (validate()).
 struct TrajectoryGeneratorSettings {
-  int horizon = 250;  ///< N, knots 0..N [-], in [10, 2000] (thesis Table 5.2: 250)
-  /// T [s]: > 0 a fixed step in [0.01, 0.5] (default 0.1 s: N·T = 25 s covers a 30 m step at
-  /// 4 m/s with time to settle); 0 = automatic, T = clamp((t'_last − t + settle)/N, step_min,
-  /// step_max) with settle = retime_settle·T_l + 2·T_l so the horizon covers all waypoints.
+  int horizon = 250;  ///< N, knots 0..N [-], in [10, 2000]; default 250 (thesis Table 5.2)
+  /// T [s]: 0 (automatic) or a fixed step in [0.01, 0.5]; default 0.1 (N·T = 25 s covers a 30 m
+  /// step at 4 m/s with time to settle). Automatic: T = clamp((t'_last − t + settle)/N,
+  /// step_min, step_max) with settle = retime_settle·T_l + 2·T_l, so the horizon covers every
+  /// waypoint.
   double step = 0.1;
-  double step_min = 0.04;  ///< [s] lower clamp of the automatic step, > 0
-  double step_max = 0.2;   ///< [s] upper clamp of the automatic step, ≥ step_min, ≤ 0.5
-  /// Diagonal of Q on x = [x, y, z, φ_l, θ_l, ẋ, ẏ, ż, φ̇_l, θ̇_l, θ, φ] (Table 5.3: 1 1 100 100 100 0…).
-  /// ≥ 0. The figure-8 of the thesis used 1 instead of 100 on φ_l, θ_l.
-  Eigen::Matrix<double, model::ix::N, 1> q_diag =
+  double step_min = 0.04;  ///< lower clamp of the automatic step [s], in (0, 0.5]; default 0.04
+  double step_max = 0.2;   ///< upper clamp of the automatic step [s], in [step_min, 0.5]; default 0.2
+  /// Diagonal of Q in state order [x, y, z, φ_l, θ_l, ẋ, ẏ, ż, φ̇_l, θ̇_l, θ, φ], each ≥ 0;
+  /// default (1 1 100 100 100 0…) (Table 5.3; the thesis's figure-8 used 1 on φ_l, θ_l).
+  Eigen::Matrix<double, model::ix::N, 1> q =
       (Eigen::Matrix<double, model::ix::N, 1>() << 1, 1, 100, 100, 100, 0, 0, 0, 0, 0, 0, 0).finished();
-  /// Diagonal of R on (θ_d, φ_d, F − M_t·g) (Table 5.3: 0.01 0.01 0.001), > 0.
-  Eigen::Vector3d r_diag{0.01, 0.01, 0.001};
-  double terminal_scale = 10.0;  ///< Q_N = terminal_scale·Q + terminal_rate_weight on rates, ≥ 0
-  /// Weight on the velocities, cable rates and tilt at the last knot, ≥ 0: the plan ends at rest.
+  /// Diagonal of R on (θ_d, φ_d, F − M_t·g), each > 0; default (0.01 0.01 0.001) (Table 5.3).
+  Eigen::Vector3d r{0.01, 0.01, 0.001};
+  /// Q_N = terminal_scale·Q + terminal_rate_weight on the rates [-], ≥ 0; default 10.
+  double terminal_scale = 10.0;
+  /// Weight on the velocities, cable rates and tilt at the last knot, ≥ 0; default 100 (the
+  /// plan ends at rest).
   double terminal_rate_weight = 100.0;
-  double arrival_weight = 30.0;   ///< w_a [1/m²] on the position at each waypoint's arrival knot, ≥ 0
-  double tilt_max = 0.3;          ///< hard on |θ_d|, |φ_d|, soft on |θ|, |φ| [rad], in (0, 1.2]
-  double speed_max = 4.0;         ///< soft limit on |ẋ|, |ẏ| [m/s], > 0
-  /// Soft limit on the cable angles |φ_l|, |θ_l| [rad], in (0, 1.2]. Not in the thesis: without
-  /// it a far target (30 m) makes the position cost swamp the swing weight and the plan lets the
-  /// load swing past the UAV's tilt; tilt_max keeps the load hanging along the thrust axis.
+  /// w_a [1/m²] on the position at each waypoint's arrival knot, ≥ 0; default 30.
+  double arrival_weight = 30.0;
+  /// Hard limit on |θ_d|, |φ_d| and soft limit on |θ|, |φ| [rad], in (0, 1.2]; default 0.3.
+  double tilt_max = 0.3;
+  double speed_max = 4.0;  ///< soft limit on |ẋ|, |ẏ| [m/s], > 0; default 4
+  /// Soft limit on the cable angles |φ_l|, |θ_l| [rad], in (0, 1.2]; default 0.3. Not in the
+  /// thesis: without it a far target (30 m) makes the position cost swamp the swing weight and
+  /// the plan lets the load swing past the UAV's tilt; tilt_max keeps the load hanging along
+  /// the thrust axis.
   double swing_max = 0.3;
-  double thrust_min_ratio = 0.5;  ///< hard F ≥ ratio·M_t·g, in [0, 1)
-  double thrust_max_ratio = 1.5;  ///< hard F ≤ ratio·M_t·g, > 1
-  /// Exact-penalty slack weights of every soft row: linear (ℓ1, must exceed the row's multiplier)
-  /// and quadratic (ℓ2, keeps the slack problem strictly convex), ≥ 0.
-  double slack_linear = 1e3;
-  double slack_quadratic = 1e2;
-  double retime_accel = 0.5;    ///< fraction of g·tan(tilt_max) used for re-timing, in (0, 1]
-  double retime_settle = 0.5;   ///< swing settling margin in pendulum periods T_l, ≥ 0
-  double vz_nominal = 1.5;      ///< vertical speed used for re-timing [m/s], > 0
-  double yaw_rate_max = 1.0;    ///< heading reference rate limit [rad/s], > 0
+  double thrust_min_ratio = 0.5;  ///< hard F ≥ ratio·M_t·g [-], in [0, 1); default 0.5
+  double thrust_max_ratio = 1.5;  ///< hard F ≤ ratio·M_t·g [-], > 1; default 1.5
+  /// Linear (ℓ1) weight of every soft row's slack, ≥ 0; default 1e3 (an exact penalty when it
+  /// exceeds the row's multiplier). Same meaning as MpcLimits::soft_linear.
+  double soft_linear = 1e3;
+  /// Quadratic (ℓ2) weight of every soft row's slack, ≥ 0; default 1e2 (keeps the slack problem
+  /// strictly convex). Same meaning as MpcLimits::soft_quadratic.
+  double soft_quadratic = 1e2;
+  /// Fraction of g·tan(tilt_max) used as the acceleration when re-timing [-], in (0, 1]; default 0.5.
+  double retime_accel = 0.5;
+  /// Swing settling margin when re-timing [pendulum periods T_l], ≥ 0; default 0.5.
+  double retime_settle = 0.5;
+  double vz_nominal = 1.5;    ///< vertical speed used for re-timing [m/s], > 0; default 1.5
+  double yaw_rate_max = 1.0;  ///< heading reference rate limit [rad/s], > 0; default 1
+  /// How the hover model is discretised; default model::kDefaultDiscretization.
   model::Discretization discretization = model::kDefaultDiscretization;
-  qp::OcpQpSettings solver{};   ///< interior-point settings (max_iterations raised to 100)
-  /// Waypoints kept at most (setWaypoints rejects longer lists), in [1, 100000].
+  /// Interior-point settings; default OcpQpSettings with max_iterations raised to 100.
+  qp::OcpQpSettings solver{};
+  /// Waypoints kept at most [-] (setWaypoints rejects longer lists), in [1, 100000]; default 10000.
   int max_waypoints = 10000;
 
   TrajectoryGeneratorSettings() { solver.max_iterations = 100; }
 };
 
-/// "" when valid, else a message naming the field, its value and the allowed range.
-std::string validationError(const TrajectoryGeneratorSettings& s);
+/// Every setting outside its range (slung/common/validation.hpp); empty when valid. q and r
+/// entries are named by state and input ("q.phi_l"), the solver's under "solver.".
+FieldErrors validate(const TrajectoryGeneratorSettings& s);
+/// Throws ValidationError when validate(s) is not empty; returns s.
+const TrajectoryGeneratorSettings& requireValid(const TrajectoryGeneratorSettings& s);
 
 /// Outcome of plan().
 enum class PlanStatus {
@@ -133,7 +148,7 @@ std::string_view toString(PlanStatus s) noexcept;
 /// What a plan() call did.
 struct PlanInfo {
   PlanStatus status = PlanStatus::NoWaypoints;
-  qp::SolveStatus solver_status = qp::SolveStatus::max_iterations;
+  qp::SolveStatus solver_status = qp::SolveStatus::MaxIterations;
   int iterations = 0;
   double solve_time = 0.0;   ///< wall time of the QP solve [s]
   double plan_time = 0.0;    ///< wall time of the whole plan() (set-up + solve + output) [s]
@@ -146,7 +161,7 @@ struct PlanInfo {
 
 class TrajectoryGenerator {
  public:
-  /// Throws model::InvalidParameters / std::invalid_argument on bad vehicle or settings.
+  /// Throws ValidationError on a bad vehicle or bad settings.
   /// Allocates every buffer (QP data, solver workspace, two trajectories of N+1 knots).
   explicit TrajectoryGenerator(const model::VehicleParams& vehicle,
                                const TrajectoryGeneratorSettings& settings = {});

@@ -44,22 +44,24 @@ enum class PlannerMode {
 };
 
 struct PlannerSettings {
-  PlannerMode mode = PlannerMode::Threaded;
-  /// Receding re-plan period [s] from the current estimate, ≥ 0 (0: plan only on new waypoints).
-  /// On by default: one plan spans only N·T (25 s by default), so a longer mission flown on a
-  /// single plan would end up tracking the plan's last knot.
+  PlannerMode mode = PlannerMode::Threaded;  ///< where plans are computed; default Threaded
+  /// Receding re-plan period from the current estimate [s], ≥ 0 (0: plan only on new
+  /// waypoints); default 1. On by default: one plan spans only N·T (25 s by default), so a
+  /// longer mission flown on a single plan would end up tracking the plan's last knot.
   double replan_period = 1.0;
-  /// Synchronous mode: simulated planning delay [s] before a plan becomes visible, ≥ 0.
+  /// Synchronous mode: simulated planning delay before a plan becomes visible [s], ≥ 0; default 0.
   double latency = 0.0;
 };
 
-/// "" when valid, else a message naming the field, its value and the allowed range.
-std::string validationError(const PlannerSettings& s);
+/// Every setting outside its range (slung/common/validation.hpp); empty when valid.
+FieldErrors validate(const PlannerSettings& s);
+/// Throws ValidationError when validate(s) is not empty; returns s.
+const PlannerSettings& requireValid(const PlannerSettings& s);
 
 class Planner {
  public:
   /// Builds the generator (allocates) and, in threaded mode, starts the worker. Throws
-  /// std::invalid_argument on bad settings.
+  /// ValidationError on bad settings.
   Planner(const model::VehicleParams& vehicle, const TrajectoryGeneratorSettings& tg_settings,
           const PlannerSettings& settings = {});
   ~Planner();  ///< stops and joins the worker

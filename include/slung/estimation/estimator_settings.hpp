@@ -8,13 +8,11 @@
 // noise as continuous-time white-noise intensities Q_c = diag(std²) on each state's derivative
 // (units per √s), so the tuning does not depend on the step (thesis 5.2.1 tuned a per-step Q;
 // its Table 5.1 ratios are the starting point: velocities and swing rates carry the noise).
+#include "slung/common/validation.hpp"
 #include "slung/model/discretization.hpp"
 #include "slung/model/state.hpp"
 
 #include <Eigen/Core>
-
-#include <string>
-#include <vector>
 
 namespace slung::estimation {
 
@@ -123,14 +121,10 @@ struct EstimatorSettings {
   model::Discretization discretization = model::Discretization::ZeroOrderHold;
 };
 
-/// One rejected field: e.g. {"position_std[2]", -1, "position_std[2] = -1 is out of range: must be > 0 m"}.
-struct SettingsError {
-  std::string field;
-  double value;
-  std::string message;
-};
-
-/// Every violation of the ranges above (empty: valid). Setup path (allocates).
-std::vector<SettingsError> validate(const EstimatorSettings& s);
+/// Every violation of the ranges above (slung/common/validation.hpp); empty when valid, e.g.
+/// {"position_std[2]", -1, "position_std[2] = -1 is out of range: must be > 0 m"}.
+FieldErrors validate(const EstimatorSettings& s);
+/// Throws ValidationError when validate(s) is not empty; returns s.
+const EstimatorSettings& requireValid(const EstimatorSettings& s);
 
 }  // namespace slung::estimation

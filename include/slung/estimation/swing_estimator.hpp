@@ -56,16 +56,6 @@ enum : int { FX = model::ix::N, FY, FZ, B_THETA, B_PHI, N };
 }  // namespace iz
 inline constexpr int kNumStates = iz::N;  ///< 17
 
-/// Thrown by the constructor; what() lists every message.
-class InvalidEstimatorSettings : public std::invalid_argument {
- public:
-  explicit InvalidEstimatorSettings(std::vector<SettingsError> errors);
-  const std::vector<SettingsError>& errors() const noexcept { return errors_; }
-
- private:
-  std::vector<SettingsError> errors_;
-};
-
 /// Counts of every status returned since construction (for logs and health checks).
 struct EstimatorCounters {
   long ok = 0, initialised = 0, rejected_non_finite = 0, rejected_time_backwards = 0,
@@ -80,8 +70,7 @@ class SwingEstimator {
   using Covariance = Eigen::Matrix<double, kNumStates, kNumStates>;
   using ForceMatrix = Eigen::Matrix<double, model::ix::N, 3>;
 
-  /// Validates params (model::requireValid) and settings; throws model::InvalidParameters or
-  /// InvalidEstimatorSettings naming each bad field.
+  /// Validates params and settings; throws ValidationError naming each bad field.
   SwingEstimator(const model::VehicleParams& params, const EstimatorSettings& settings = {});
 
   /// Back to the state after construction (not ready, no time, hover input held).

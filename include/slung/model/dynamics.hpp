@@ -51,7 +51,7 @@ inline constexpr double kSingularCos = 1e-4;
 /// The nonlinear model for one vehicle. Parameters are validated once, at construction.
 class Dynamics {
  public:
-  /// Throws InvalidParameters (validation.hpp) when `p` is out of range.
+  /// Throws ValidationError (validation.hpp) when `p` is out of range.
   explicit Dynamics(const VehicleParams& p);
 
   const VehicleParams& params() const noexcept { return p_; }

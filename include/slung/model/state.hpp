@@ -2,6 +2,8 @@
 // State and input layout shared by every module (DESIGN.md, "Conventions"). SI units.
 #include <Eigen/Core>
 
+#include <array>
+
 namespace slung::model {
 
 /// Controller state x = [x, y, z, φ_l, θ_l, ẋ, ẏ, ż, φ̇_l, θ̇_l, θ, φ]:
@@ -27,6 +29,12 @@ enum : int { X = 0, Y, Z, THETA, PHI, N };
 inline constexpr int PSI = N;
 inline constexpr int N_YAW = N + 1;
 }  // namespace iy
+
+/// Names of the state and input entries in the order above: the keys of the YAML files'
+/// state- and input-ordered weights and the field names of their validation messages.
+inline constexpr std::array<const char*, ix::N> kStateNames = {
+    "x", "y", "z", "phi_l", "theta_l", "vx", "vy", "vz", "dphi_l", "dtheta_l", "theta", "phi"};
+inline constexpr std::array<const char*, iu::N> kInputNames = {"theta_d", "phi_d", "thrust"};
 
 using State = Eigen::Matrix<double, ix::N, 1>;
 using Input = Eigen::Matrix<double, iu::N, 1>;

@@ -117,16 +117,15 @@ void shiftSolution(OcpQpSolution& sol);
 
 /// What is wrong with the input, if anything (separate from the solver's outcome).
 enum class InputError {
-  none,
-  invalid_dims,        ///< N, nx, nu < 1, count vectors of the wrong length, negative counts
-  size_mismatch,       ///< a matrix/vector does not have the size the dimensions give
-  index_out_of_range,  ///< a bound index outside 0..n-1
-  not_finite,          ///< NaN or ±∞ in matrices, vectors or weights (bounds may be ±∞, never NaN)
-  not_symmetric,       ///< Q or R not symmetric
-  q_not_psd,           ///< the stage Hessian [Q Sᵀ; S R] not positive semidefinite
-  r_not_pd,            ///< R not positive definite
-  negative_weight,     ///< a soft-bound weight Zl, Zu, zl, zu below 0
-  invalid_settings,    ///< a solver setting outside its range (see checkSettings)
+  None,
+  InvalidDims,         ///< N, nx, nu < 1, count vectors of the wrong length, negative counts
+  SizeMismatch,        ///< a matrix/vector does not have the size the dimensions give
+  IndexOutOfRange,     ///< a bound index outside 0..n-1
+  NotFinite,           ///< NaN or ±∞ in matrices, vectors or weights (bounds may be ±∞, never NaN)
+  NotSymmetric,        ///< Q or R not symmetric
+  QNotPsd,             ///< the stage Hessian [Q Sᵀ; S R] not positive semidefinite
+  RNotPd,              ///< R not positive definite
+  NegativeWeight,      ///< a soft-bound weight Zl, Zu, zl, zu below 0
 };
 
 /// Name of an input error, e.g. "q_not_psd".
@@ -134,9 +133,9 @@ const char* toString(InputError e);
 
 /// Result of a check: the error and a message naming the field, the value and the allowed range.
 struct InputCheck {
-  InputError error = InputError::none;
+  InputError error = InputError::None;
   std::string message;  ///< e.g. "stage 3: R not positive definite (smallest eigenvalue -1e-3, needs > 0)"
-  bool ok() const { return error == InputError::none; }
+  bool ok() const { return error == InputError::None; }
 };
 
 /// Checks dimensions alone.

@@ -15,6 +15,7 @@
 // Use: construct once from the dimensions (allocates the workspace), call prepare(qp) once the
 // data are filled (sizes the sub-problem workspaces), then call solve() every tick; solve()
 // allocates nothing, never throws and never writes NaN into the solution.
+#include "slung/common/validation.hpp"
 #include "slung/qp/ocp_qp.hpp"
 
 #include <limits>
@@ -24,60 +25,62 @@ namespace slung::qp {
 
 /// Outcome of a solve.
 enum class SolveStatus {
-  solved,          ///< all KKT residuals below the tolerances
-  max_iterations,  ///< iteration limit reached; solution holds the last (finite) iterate
-  time_limit,      ///< wall-time limit reached; solution holds the last (finite) iterate
-  step_failure,    ///< step length collapsed or the Riccati factorisation broke down
-  nan_in_data,     ///< NaN in the problem data (or x0); solution left at its previous values
-  infeasible,      ///< hard bounds inconsistent (lower > upper, or no trajectory meets them)
-  invalid_input,   ///< data sizes do not match the solver's dimensions (see checkData)
+  Solved,         ///< all KKT residuals below the tolerances
+  MaxIterations,  ///< iteration limit reached; solution holds the last (finite) iterate
+  TimeLimit,      ///< wall-time limit reached; solution holds the last (finite) iterate
+  StepFailure,    ///< step length collapsed or the Riccati factorisation broke down
+  NanInData,      ///< NaN in the problem data (or x0); solution left at its previous values
+  Infeasible,     ///< hard bounds inconsistent (lower > upper, or no trajectory meets them)
+  InvalidInput,   ///< data sizes do not match the solver's dimensions (see checkData)
 };
 
 /// Name of a status, e.g. "max_iterations".
 const char* toString(SolveStatus s);
 
-/// Settings; every default is what the benchmarks use. checkSettings() gives the allowed ranges.
+/// Solver settings (validate() gives the allowed ranges). Every default is what the benchmarks
+/// and the MPC use unless they say otherwise.
 struct OcpQpSettings {
-  int max_iterations = 50;     ///< ≥ 1
-  double tol_stat = 1e-8;      ///< stationarity residual (max-norm), > 0
-  double tol_eq = 1e-8;        ///< dynamics residual (max-norm), > 0
-  double tol_ineq = 1e-8;      ///< bound residual (max-norm), > 0
-  double tol_comp = 1e-8;      ///< mean complementarity lam·t (the barrier mu), > 0
-  /// Initial barrier for a cold start: slacks and multipliers start at t·lam = mu0 (≈ HPIPM's
-  /// mu0). On the reference MPC problem 1e3 takes 12 iterations, 1e2 16; > 0.
+  int max_iterations = 50;  ///< iteration limit per solve (per attempt), ≥ 1; default 50
+  double tol_stat = 1e-8;   ///< stationarity residual tolerance (max-norm), > 0; default 1e-8
+  double tol_eq = 1e-8;     ///< dynamics residual tolerance (max-norm), > 0; default 1e-8
+  double tol_ineq = 1e-8;   ///< bound residual tolerance (max-norm), > 0; default 1e-8
+  double tol_comp = 1e-8;   ///< mean complementarity lam·t (the barrier mu), > 0; default 1e-8
+  /// Initial barrier of a cold start: slacks and multipliers start at t·lam = mu0 (≈ HPIPM's
+  /// mu0); > 0, finite; default 1e3 (fewer iterations than 1e2 on the reference MPC problem).
   double mu0 = 1e3;
-  /// Warm start: multipliers and slacks closer than this to 0 are pushed to it; > 0. On the
-  /// reference receding-horizon loop 1e-5 takes 3.5 iterations per step, 1e-4 4.2.
+  /// Warm start: multipliers and slacks closer than this to 0 are pushed to it; > 0, finite;
+  /// default 1e-5 (fewer iterations per receding step than 1e-4).
   double warm_start_min = 1e-5;
-  /// Smallest fraction of the way to the boundary of t, lam > 0 a step takes; (0, 1). The
-  /// fraction used is max(this, 1 − mu) (IPOPT's rule), so the last iterations are not held to
-  /// a 200× reduction each: on the reference problem cold 12 → 11 iterations, the receding
-  /// loop 3.48 → 2.24 per step. Should the larger fraction break the next factorisation, the
-  /// solve steps back to this one and keeps it.
+  /// Smallest fraction of the way to the boundary of t, lam > 0 a step takes; in (0, 1);
+  /// default 0.995. The fraction used is max(this, 1 − mu) (IPOPT's rule), so the last
+  /// iterations are not held to a 200× reduction each. Should the larger fraction break the
+  /// next factorisation, the solve steps back to this one and keeps it.
   double fraction_to_boundary = 0.995;
-  double min_step = 1e-10;     ///< step length below this → step_failure; (0, 1)
-  double reg = 1e-12;          ///< added to the reduced input Hessians' diagonal; ≥ 0
-  /// Wall-time limit per solve [s]; the solve stops after the iteration that crosses it.
-  double time_limit = std::numeric_limits<double>::infinity();  ///< > 0
+  double min_step = 1e-10;  ///< step length below this → StepFailure; in (0, 1); default 1e-10
+  double reg = 1e-12;       ///< added to the reduced input Hessians' diagonal, ≥ 0; default 1e-12
+  /// Wall-time limit per solve [s], > 0 (inf: none); default inf. The solve stops after the
+  /// iteration that crosses it.
+  double time_limit = std::numeric_limits<double>::infinity();
   /// Split the problem into its independent sub-problems (connected components of the union
-  /// sparsity of A_k, B_k, Q_k, S_k, R_k over all stages) and solve each on its own; every
-  /// solve checks that the data still have no coupling entry across the split and otherwise
-  /// solves the coupled problem. false: always the coupled problem (one IPM on all variables).
+  /// sparsity of A_k, B_k, Q_k, S_k, R_k over all stages) and solve each on its own; default
+  /// true. Every solve checks that the data still have no coupling entry across the split and
+  /// otherwise solves the coupled problem. false: always the coupled problem.
   bool decompose = true;
-  /// A warm-started solve (solveWarm) whose warm start ends in step_failure or max_iterations
-  /// is repeated once from a cold start (mu0), in the same workspace (no allocation), within
-  /// what is left of time_limit; SolveInfo::cold_restart reports it. With decompose, only the
+  /// Repeat a warm-started solve (solveWarm) that ends in StepFailure or MaxIterations once from
+  /// a cold start (mu0), in the same workspace (no allocation), within what is left of
+  /// time_limit; default true. SolveInfo::cold_restart reports it. With decompose, only the
   /// sub-problems that failed restart. The worst case is then 2·max_iterations iterations.
-  /// false: solveWarm returns the warm attempt as it ended.
   bool cold_restart = true;
 };
 
-/// Checks the settings' ranges; the message names the field, its value and the allowed range.
-InputCheck checkSettings(const OcpQpSettings& s);
+/// Every setting outside its range (slung/common/validation.hpp); empty when valid.
+FieldErrors validate(const OcpQpSettings& s);
+/// Throws ValidationError when validate(s) is not empty; returns s.
+const OcpQpSettings& requireValid(const OcpQpSettings& s);
 
 /// What a solve did.
 struct SolveInfo {
-  SolveStatus status = SolveStatus::max_iterations;
+  SolveStatus status = SolveStatus::MaxIterations;
   int iterations = 0;
   KktResiduals residuals;  ///< at the returned point
   double objective = 0.0;  ///< objective at the returned point (incl. OcpQp::constant)
@@ -93,7 +96,7 @@ struct SolveInfo {
 class OcpQpSolver {
  public:
   /// Sizes the workspace for these dimensions. Throws std::invalid_argument with the message of
-  /// checkDims / checkSettings if they are invalid (call those first to avoid the exception).
+  /// checkDims, or ValidationError for invalid settings (check them first to avoid it).
   explicit OcpQpSolver(const OcpQpDims& dims, const OcpQpSettings& settings = {});
   ~OcpQpSolver();
   OcpQpSolver(OcpQpSolver&&) noexcept;
@@ -103,8 +106,9 @@ class OcpQpSolver {
 
   const OcpQpDims& dims() const;
   const OcpQpSettings& settings() const;
-  /// Replaces the settings (not allocating); returns the check, settings unchanged if invalid.
-  InputCheck setSettings(const OcpQpSettings& settings);
+  /// Replaces the settings (not allocating when they are valid); returns validate(settings),
+  /// the settings unchanged if it is not empty.
+  FieldErrors setSettings(const OcpQpSettings& settings);
 
   /// Finds the independent sub-problems of qp (see OcpQpSettings::decompose) and sizes their
   /// workspaces; allocates. Call it at setup with representative data (the sparsity the later

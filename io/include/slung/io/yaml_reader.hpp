@@ -17,6 +17,9 @@
 //   if (m > 10) v.fail("uav_mass", "must be <= 10 kg");  // a loader's own check, same format
 //
 // yaml-cpp stays out of this header.
+#include "slung/common/validation.hpp"
+
+#include <functional>
 #include <initializer_list>
 #include <memory>
 #include <optional>
@@ -84,6 +87,10 @@ class YamlMap {
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
   /// Throws YamlError at this mapping's line.
   [[noreturn]] void failHere(const std::string& message) const;
+  /// Throws YamlError at `key_path`, a dotted path below this mapping ("weights.q.phi_l"), or
+  /// at the deepest mapping of it the file has (a range check may fail on a default combined
+  /// with a value the file set).
+  [[noreturn]] void failAtPath(std::string_view key_path, const std::string& message) const;
 
   /// Dotted path of `key` in this mapping, e.g. "vehicle.pitch" + "gain".
   std::string path(std::string_view key) const;
@@ -105,6 +112,14 @@ class YamlMap {
   std::string path_;
   int line_;  // of the key that opened this mapping (1 for the root)
 };
+
+/// Throws YamlError for the validation errors (slung/common/validation.hpp) of the values read
+/// from `section`: every message, at the first error's key. `key_of` maps a field of the
+/// validated struct to its key path below `section` ("tuning.weights.q.phi_l" →
+/// "weights.q.phi_l"; identity when empty); the messages name the fields by their key paths,
+/// and a vector entry's "[i]" is dropped from the location. `errors` must not be empty.
+[[noreturn]] void failValidation(const YamlMap& section, const FieldErrors& errors,
+                                 const std::function<std::string(const std::string&)>& key_of = {});
 
 /// A parsed YAML file whose root is a mapping.
 class YamlFile {

@@ -14,24 +14,31 @@
 
 namespace slung::sim {
 
-struct InnerLoopParams {
-  double rate_hz = 500.0;  ///< loop rate [Hz], 250–1000 like PX4's rate loop
-  Eigen::Vector3d attitude_p{6.5, 6.5, 2.8};  ///< angle error → rate set-point [1/s] (PX4 MC_*_P)
-  Eigen::Vector3d max_rate{3.8, 3.8, 3.5};    ///< rate set-point limit [rad/s] (≈ 220°/s)
+/// Gains of the simulated flight controller (PX4 parameter names in brackets).
+struct InnerLoopSettings {
+  double rate_hz = 500.0;  ///< loop rate [Hz], in [250, 1000] like PX4's rate loop; default 500
+  /// Angle error → rate set-point [1/s] (MC_*_P), each > 0; default (6.5, 6.5, 2.8).
+  Eigen::Vector3d attitude_p{6.5, 6.5, 2.8};
+  /// Rate set-point limit [rad/s], each > 0; default (3.8, 3.8, 3.5) (≈ 220°/s).
+  Eigen::Vector3d max_rate{3.8, 3.8, 3.5};
   /// Rate PID on angular acceleration: α = Kp·e + Ki·∫e − Kd·ω̇; torque = J·α + ω×Jω.
-  Eigen::Vector3d rate_p{20.0, 20.0, 10.0};  ///< [1/s]
-  Eigen::Vector3d rate_i{10.0, 10.0, 5.0};   ///< [1/s²]
-  Eigen::Vector3d rate_d{0.02, 0.02, 0.0};   ///< [-]
-  Eigen::Vector3d integrator_limit{3.0, 3.0, 2.0};  ///< |Ki·∫e| limit [rad/s²]
-  double derivative_cutoff_hz = 40.0;  ///< low-pass on the D term [Hz]
-  /// Throws std::invalid_argument naming the field, value and allowed range.
-  void validate() const;
+  Eigen::Vector3d rate_p{20.0, 20.0, 10.0};  ///< Kp [1/s], each > 0; default (20, 20, 10)
+  Eigen::Vector3d rate_i{10.0, 10.0, 5.0};   ///< Ki [1/s²], each ≥ 0; default (10, 10, 5)
+  Eigen::Vector3d rate_d{0.02, 0.02, 0.0};   ///< Kd [-], each ≥ 0; default (0.02, 0.02, 0)
+  /// |Ki·∫e| limit [rad/s²], each ≥ 0; default (3, 3, 2).
+  Eigen::Vector3d integrator_limit{3.0, 3.0, 2.0};
+  double derivative_cutoff_hz = 40.0;  ///< low-pass on the D term [Hz], > 0; default 40
 };
+
+/// Every setting outside its range (slung/common/validation.hpp); empty when valid.
+FieldErrors validate(const InnerLoopSettings& s);
+/// Throws ValidationError when validate(s) is not empty; returns s.
+const InnerLoopSettings& requireValid(const InnerLoopSettings& s);
 
 class InnerLoop {
  public:
   /// `airframe` supplies the inertia and the rotor layout the flight controller is tuned for.
-  InnerLoop(const InnerLoopParams& params, const PlantParams& airframe);
+  InnerLoop(const InnerLoopSettings& settings, const PlantParams& airframe);
 
   /// Clears integrators and filters.
   void reset();
@@ -43,10 +50,10 @@ class InnerLoop {
                                const Eigen::Vector3d& body_rates);
 
   double dt() const { return dt_; }
-  const InnerLoopParams& params() const { return params_; }
+  const InnerLoopSettings& settings() const { return settings_; }
 
  private:
-  InnerLoopParams params_;
+  InnerLoopSettings settings_;
   Mixer mixer_;
   Eigen::Vector3d inertia_;
   double dt_;

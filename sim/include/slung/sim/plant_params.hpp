@@ -1,6 +1,8 @@
 #pragma once
 // Physical description of the simulated vehicle: an F450-class quadrotor (thesis 6.1), its four
 // rotors, the cable and the payload. Everything the MJCF model is generated from.
+#include "slung/common/validation.hpp"
+
 #include <Eigen/Core>
 
 #include <array>
@@ -39,10 +41,10 @@ struct PlantParams {
   /// tendons joined by n−1 point masses sharing rope_mass).
   int cable_segments = 1;
   double rope_mass = 0.02;  ///< total mass of the joints of a multi-segment rope [kg]
-  /// Stiffness of the one-sided length limit (MuJoCo solreflimit: time constant [s] and damping
-  /// ratio). Small time constant = the cable snaps taut almost rigidly.
-  double cable_timeconst = 0.01;
-  double cable_dampratio = 1.0;
+  /// Stiffness of the cable's one-sided length limit (MuJoCo solreflimit's time constant) [s],
+  /// ≥ 2·timestep; default 0.01. Small: the cable snaps taut almost rigidly.
+  double cable_time_constant = 0.01;
+  double cable_damping_ratio = 1.0;  ///< damping ratio of that limit [-], > 0; default 1
   double payload_radius = 0.05;    ///< sphere radius [m], > 0
   double payload_drag_coeff = 0.47;  ///< sphere drag coefficient C_d [-], ≥ 0
   double air_density = 1.225;      ///< ρ [kg/m³], ≥ 0
@@ -60,8 +62,11 @@ struct PlantParams {
   double rotorMinThrust() const { return rotor_thrust_coeff * rotor_min_speed * rotor_min_speed; }
   /// Mass hanging from the UAV: payload plus rope joints [kg].
   double suspendedMass() const;
-  /// Throws std::invalid_argument naming the field, its value and the allowed range.
-  void validate() const;
 };
+
+/// Every parameter outside its range (slung/common/validation.hpp); empty when valid.
+FieldErrors validate(const PlantParams& p);
+/// Throws ValidationError when validate(p) is not empty; returns p.
+const PlantParams& requireValid(const PlantParams& p);
 
 }  // namespace slung::sim

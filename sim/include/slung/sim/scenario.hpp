@@ -26,7 +26,7 @@ struct Scenario {
   /// The physical plant. Its uav_mass, payload_mass and cable_length follow `vehicle` unless the
   /// scenario sets a plant mismatch on purpose (see syncPlantWithVehicle).
   PlantParams plant;
-  InnerLoopParams inner_loop;
+  InnerLoopSettings inner_loop;
   std::string controller = "se3";  ///< a name known to makeController (controller_factory.hpp)
   /// Kalman filter tuning: the vehicle file's `estimator:` section, then the scenario's own
   /// `estimator:` keys on top.
@@ -48,12 +48,17 @@ struct Scenario {
 
   /// Copies uav_mass, payload_mass and cable_length from `vehicle` into `plant`.
   void syncPlantWithVehicle();
-  /// Throws std::invalid_argument naming the field, value and allowed range: rates (controller
-  /// rate divides the inner-loop rate, which divides the physics rate), duration, params.
-  void validate() const;
   /// Number of physics steps per inner-loop tick and per controller tick.
   int physicsStepsPerInnerTick() const;
   int physicsStepsPerControllerTick() const;
 };
+
+/// Every field outside its range (slung/common/validation.hpp): the vehicle, plant and inner
+/// loop under "vehicle.", "plant.", "inner_loop."; the rates (the controller rate divides the
+/// inner-loop rate, which divides the physics rate), duration, sensors, disturbances and the
+/// initial state under their YAML key paths. Empty when valid.
+FieldErrors validate(const Scenario& s);
+/// Throws ValidationError when validate(s) is not empty; returns s.
+const Scenario& requireValid(const Scenario& s);
 
 }  // namespace slung::sim
