@@ -25,7 +25,7 @@ Eigen::Matrix3d rotationFromEuler(const Eigen::Vector3d& rpy) {
       .toRotationMatrix();
 }
 
-Plant::Plant(const PlantParams& params) : params_(params) {
+Plant::Plant(const PlantParams& params) : params_(requireValid(params)) {
   const std::string xml = buildMjcf(params_);
   // Load from memory through MuJoCo's virtual file system (mjVFS is ~2 MB: heap, not stack).
   auto vfs = std::make_unique<mjVFS>();

@@ -44,9 +44,10 @@ void FieldChecker::checkNotNan(std::string_view field, double value, bool ok,
 
 void FieldChecker::inRange(std::string_view field, double v, double lo, double hi,
                            std::string_view unit) {
+  if (std::isfinite(v) && v >= lo && v <= hi) return;
   std::ostringstream range;
   range << "in [" << lo << ", " << hi << "]";
-  check(field, v, v >= lo && v <= hi, range.str(), unit);
+  add(field, v, true, range.str(), unit);
 }
 
 void FieldChecker::nested(std::string_view prefix, FieldErrors errors) {

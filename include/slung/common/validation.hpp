@@ -17,6 +17,7 @@
 // of this allocates.
 #include <Eigen/Core>
 
+#include <cmath>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -53,7 +54,8 @@ class ValidationError : public std::invalid_argument {
 void throwIfInvalid(std::string_view what_struct, FieldErrors errors);
 
 /// Collects FieldErrors in the one message format. A value must be finite unless the check says
-/// otherwise; a non-finite value gets "must be a finite number <range>".
+/// otherwise; a non-finite value gets "must be a finite number <range>". Allocates only for a
+/// rejected field, so a runtime setter (MpcController::setTuning) can validate on the tick.
 class FieldChecker {
  public:
   /// `value` must be finite and `ok`; `range` e.g. "> 0", "in [2, 400]"; `unit` e.g. "m/s".
@@ -75,32 +77,38 @@ class FieldChecker {
   /// In the closed interval [lo, hi].
   void inRange(std::string_view field, double v, double lo, double hi, std::string_view unit = {});
 
-  /// Every entry of v, named "<field>[i]", > 0 (positive) or ≥ 0.
+  /// Every entry of v, named "<field>[i]", > 0 (positive) or ≥ 0 (the name is built only for a
+  /// rejected entry: checking valid settings allocates nothing).
   template <class Derived>
   void eachPositive(std::string_view field, const Eigen::DenseBase<Derived>& v,
                     std::string_view unit = {}) {
-    for (Eigen::Index i = 0; i < v.size(); ++i) positive(indexed(field, i), v(i), unit);
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+      if (!(v(i) > 0.0) || !std::isfinite(v(i))) positive(indexed(field, i), v(i), unit);
   }
   template <class Derived>
   void eachNonNegative(std::string_view field, const Eigen::DenseBase<Derived>& v,
                        std::string_view unit = {}) {
-    for (Eigen::Index i = 0; i < v.size(); ++i) nonNegative(indexed(field, i), v(i), unit);
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+      if (!(v(i) >= 0.0) || !std::isfinite(v(i))) nonNegative(indexed(field, i), v(i), unit);
   }
   template <class Derived>
   void eachFinite(std::string_view field, const Eigen::DenseBase<Derived>& v,
                   std::string_view unit = {}) {
-    for (Eigen::Index i = 0; i < v.size(); ++i) finite(indexed(field, i), v(i), unit);
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+      if (!std::isfinite(v(i))) finite(indexed(field, i), v(i), unit);
   }
   /// Entry i of v is named "<field>.<names[i]>" (a vector in state or input order).
   template <class Derived>
   void eachPositive(std::string_view field, const Eigen::DenseBase<Derived>& v,
                     std::span<const char* const> names, std::string_view unit = {}) {
-    for (Eigen::Index i = 0; i < v.size(); ++i) positive(named(field, names, i), v(i), unit);
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+      if (!(v(i) > 0.0) || !std::isfinite(v(i))) positive(named(field, names, i), v(i), unit);
   }
   template <class Derived>
   void eachNonNegative(std::string_view field, const Eigen::DenseBase<Derived>& v,
                        std::span<const char* const> names, std::string_view unit = {}) {
-    for (Eigen::Index i = 0; i < v.size(); ++i) nonNegative(named(field, names, i), v(i), unit);
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+      if (!(v(i) >= 0.0) || !std::isfinite(v(i))) nonNegative(named(field, names, i), v(i), unit);
   }
 
   /// Appends the errors of a nested struct, "<prefix>." put before each field and message.
