@@ -165,7 +165,7 @@ void Vehicle::onFrame(const mav::Frame& f, double t, const sim::TruthState& trut
 }
 
 SimVehicleResult Vehicle::run() {
-  s_.validate();
+  requireValid(s_);
   const Eigen::Vector3d start = s_.initial_position.value_or(s_.reference.initialPosition());
   plant_.reset(start, s_.reference.yaw(0.0), s_.initial_payload_angles);
   hold_->setWaypoints(std::vector<control::Waypoint>{{0.0, start, s_.reference.yaw(0.0)}});

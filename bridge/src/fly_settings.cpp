@@ -1,36 +1,30 @@
 #include "slung/bridge/fly_settings.hpp"
 
-#include <cmath>
-#include <sstream>
 
 namespace slung::bridge {
-namespace {
-std::string range(const char* field, double v, const char* allowed) {
-  std::ostringstream s;
-  s << "autopilot." << field << " = " << v << " is out of range: must be " << allowed;
-  return s.str();
+FieldErrors validate(const AutopilotSettings& s) {
+  FieldChecker c;
+  const double mode = static_cast<double>(static_cast<int>(s.mode));
+  if (s.type == AutopilotType::Px4 && s.mode != OffboardMode::Offboard)
+    c.fail("mode", mode, "mode: PX4 takes attitude set-points in offboard only (mode: offboard)");
+  if (s.type == AutopilotType::ArduPilot && s.mode == OffboardMode::Offboard)
+    c.fail("mode", mode, "mode: ArduPilot takes attitude set-points in guided_nogps or guided");
+  c.inRange("position_rate_hz", s.position_rate_hz, 0.0, 1000.0, "Hz");
+  c.inRange("attitude_rate_hz", s.attitude_rate_hz, 0.0, 1000.0, "Hz");
+  c.inRange("imu_rate_hz", s.imu_rate_hz, 0.0, 1000.0, "Hz");
+  c.inRange("position_timeout", s.position_timeout, 0.01, 5.0, "s");
+  c.inRange("attitude_timeout", s.attitude_timeout, 0.01, 5.0, "s");
+  c.inRange("fallback_time", s.fallback_time, 0.0, 10.0, "s");
+  c.inRange("setpoint_warmup", s.setpoint_warmup, 0.0, 60.0, "s");
+  if (s.type == AutopilotType::Px4)
+    c.check("setpoint_warmup", s.setpoint_warmup, s.setpoint_warmup >= 1.0,
+            ">= 1 for PX4 (it needs 1 s of set-points first)", "s");
+  return c.take();
 }
-bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
-}  // namespace
 
-std::string validationError(const AutopilotSettings& s) {
-  if (s.type == AutopilotType::Px4 && s.mode != OffboardMode::Offboard) {
-    return "autopilot.mode: PX4 takes attitude set-points in offboard only (mode: offboard)";
-  }
-  if (s.type == AutopilotType::ArduPilot && s.mode == OffboardMode::Offboard) {
-    return "autopilot.mode: ArduPilot takes attitude set-points in guided_nogps or guided";
-  }
-  if (!in(s.position_rate_hz, 0.0, 1000.0)) return range("position_rate_hz", s.position_rate_hz, "in [0, 1000] Hz");
-  if (!in(s.attitude_rate_hz, 0.0, 1000.0)) return range("attitude_rate_hz", s.attitude_rate_hz, "in [0, 1000] Hz");
-  if (!in(s.imu_rate_hz, 0.0, 1000.0)) return range("imu_rate_hz", s.imu_rate_hz, "in [0, 1000] Hz");
-  if (!in(s.position_timeout, 0.01, 5.0)) return range("position_timeout", s.position_timeout, "in [0.01, 5] s");
-  if (!in(s.attitude_timeout, 0.01, 5.0)) return range("attitude_timeout", s.attitude_timeout, "in [0.01, 5] s");
-  if (!in(s.fallback_time, 0.0, 10.0)) return range("fallback_time", s.fallback_time, "in [0, 10] s");
-  if (!in(s.setpoint_warmup, 0.0, 60.0)) return range("setpoint_warmup", s.setpoint_warmup, "in [0, 60] s");
-  if (s.type == AutopilotType::Px4 && s.setpoint_warmup < 1.0) {
-    return range("setpoint_warmup", s.setpoint_warmup, ">= 1 s for PX4 (it needs 1 s of set-points first)");
-  }
-  return "";
+const AutopilotSettings& requireValid(const AutopilotSettings& s) {
+  throwIfInvalid("AutopilotSettings", validate(s));
+  return s;
 }
 
 std::uint32_t customModeOf(AutopilotType type, OffboardMode mode) noexcept {

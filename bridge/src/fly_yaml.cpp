@@ -59,12 +59,7 @@ VehicleFileBridge loadBridgeSettings(const std::string& vehicle_file) {
   a.read("fallback_time", s.fallback_time);
   a.read("setpoint_warmup", s.setpoint_warmup);
   a.read("angle_boost_compensation", s.angle_boost_compensation);
-  if (const std::string why = validationError(s); !why.empty()) {
-    const auto colon = why.find(' ');
-    const std::string field = why.substr(std::string("autopilot.").size(), colon - std::string("autopilot.").size());
-    const auto end = field.find_first_of(": ");
-    a.fail(field.substr(0, end), why);
-  }
+  if (const FieldErrors errors = validate(s); !errors.empty()) io::failValidation(a, errors);
 
   const io::YamlMap t = root.map("thrust_model");
   t.allowOnly({"hover_throttle", "curve", "min", "max", "estimate_hover", "hover_min", "hover_max",
@@ -79,10 +74,7 @@ VehicleFileBridge loadBridgeSettings(const std::string& vehicle_file) {
   t.read("hover_min", m.hover_min);
   t.read("hover_max", m.hover_max);
   t.read("hover_time_constant", m.hover_time_constant);
-  if (const std::string why = validationError(m); !why.empty()) {
-    const std::string rest = why.substr(std::string("thrust_model.").size());
-    t.fail(rest.substr(0, rest.find(' ')), why);
-  }
+  if (const FieldErrors errors = validate(m); !errors.empty()) io::failValidation(t, errors);
   return out;
 }
 

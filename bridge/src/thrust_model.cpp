@@ -2,39 +2,30 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace slung::bridge {
-namespace {
-std::string outOfRange(const char* field, double v, const char* range) {
-  std::ostringstream s;
-  s << "thrust_model." << field << " = " << v << " is out of range: must be " << range;
-  return s.str();
-}
-bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
-}  // namespace
-
-std::string validationError(const ThrustModelSettings& s) {
-  if (!(in(s.hover_throttle, 0.0, 1.0) && s.hover_throttle > 0.0 && s.hover_throttle < 1.0)) {
-    return outOfRange("hover_throttle", s.hover_throttle, "in (0, 1)");
-  }
-  if (!in(s.curve, 0.0, 1.0)) return outOfRange("curve", s.curve, "in [0, 1]");
-  if (!in(s.min, 0.0, 1.0)) return outOfRange("min", s.min, "in [0, 1]");
-  if (!in(s.max, 0.0, 1.0) || s.max <= s.min) return outOfRange("max", s.max, "in (min, 1]");
-  if (!in(s.hover_min, 0.0, 1.0) || s.hover_min <= 0.0) return outOfRange("hover_min", s.hover_min, "in (0, 1)");
-  if (!in(s.hover_max, 0.0, 1.0) || s.hover_max <= s.hover_min || s.hover_max >= 1.0) {
-    return outOfRange("hover_max", s.hover_max, "in (hover_min, 1)");
-  }
-  if (!(std::isfinite(s.hover_time_constant) && s.hover_time_constant > 0.0)) {
-    return outOfRange("hover_time_constant", s.hover_time_constant, "> 0 s");
-  }
-  return "";
+FieldErrors validate(const ThrustModelSettings& s) {
+  FieldChecker c;
+  c.check("hover_throttle", s.hover_throttle, s.hover_throttle > 0.0 && s.hover_throttle < 1.0,
+          "in (0, 1)");
+  c.inRange("curve", s.curve, 0.0, 1.0);
+  c.inRange("min", s.min, 0.0, 1.0);
+  c.check("max", s.max, s.max > s.min && s.max <= 1.0, "in (min, 1]");
+  c.check("hover_min", s.hover_min, s.hover_min > 0.0 && s.hover_min < 1.0, "in (0, 1)");
+  c.check("hover_max", s.hover_max, s.hover_max > s.hover_min && s.hover_max < 1.0,
+          "in (hover_min, 1)");
+  c.positive("hover_time_constant", s.hover_time_constant, "s");
+  return c.take();
 }
 
-ThrustModel::ThrustModel(const ThrustModelSettings& settings, double hover_force) : settings_(settings) {
-  const std::string why = validationError(settings_);
-  if (!why.empty()) throw std::invalid_argument(why);
+const ThrustModelSettings& requireValid(const ThrustModelSettings& s) {
+  throwIfInvalid("ThrustModelSettings", validate(s));
+  return s;
+}
+
+ThrustModel::ThrustModel(const ThrustModelSettings& settings, double hover_force)
+    : settings_(requireValid(settings)) {
   if (!(std::isfinite(hover_force) && hover_force > 0.0)) {
     throw std::invalid_argument("thrust model: hover force must be > 0 N");
   }

@@ -50,6 +50,10 @@ void FieldChecker::inRange(std::string_view field, double v, double lo, double h
   add(field, v, true, range.str(), unit);
 }
 
+void FieldChecker::fail(std::string_view field, double value, std::string message) {
+  errors_.push_back({std::string(field), value, std::move(message)});
+}
+
 void FieldChecker::nested(std::string_view prefix, FieldErrors errors) {
   const std::string p = std::string(prefix) + ".";
   for (auto& e : errors) {

@@ -33,10 +33,10 @@ TEST(ThrustModel, HoverForceGivesTheHoverThrottleAndTheCurveInverts) {
 TEST(ThrustModel, BadSettingsNameTheField) {
   ThrustModelSettings s;
   s.hover_throttle = 1.2;
-  EXPECT_NE(validationError(s).find("thrust_model.hover_throttle = 1.2"), std::string::npos);
+  EXPECT_NE(joinMessages(validate(s)).find("hover_throttle = 1.2"), std::string::npos);
   s = {};
   s.max = s.min;
-  EXPECT_NE(validationError(s).find("thrust_model.max"), std::string::npos);
+  EXPECT_NE(joinMessages(validate(s)).find("max = "), std::string::npos);
   EXPECT_THROW(ThrustModel(s, 10.0), std::invalid_argument);
 }
 

@@ -111,6 +111,9 @@ class FieldChecker {
       if (!(v(i) >= 0.0) || !std::isfinite(v(i))) nonNegative(named(field, names, i), v(i), unit);
   }
 
+  /// A rule that is no range (e.g. a combination of choices): `message` starts with the field.
+  void fail(std::string_view field, double value, std::string message);
+
   /// Appends the errors of a nested struct, "<prefix>." put before each field and message.
   void nested(std::string_view prefix, FieldErrors errors);
 

@@ -2,6 +2,7 @@
 // What `slung fly` needs to know about the autopilot, from the vehicle file's `autopilot:`
 // section (bridge/src/fly_yaml.cpp), and the thrust model from its `thrust_model:` section.
 #include "slung/bridge/thrust_model.hpp"
+#include "slung/common/validation.hpp"
 
 #include <cstdint>
 #include <string>
@@ -40,8 +41,10 @@ struct AutopilotSettings {
   bool angle_boost_compensation = true;
 };
 
-/// "" when valid, else a message naming the field, its value and the allowed range.
-std::string validationError(const AutopilotSettings& s);
+/// Every setting outside its range (slung/common/validation.hpp); empty when valid.
+FieldErrors validate(const AutopilotSettings& s);
+/// Throws ValidationError when validate(s) is not empty; returns s.
+const AutopilotSettings& requireValid(const AutopilotSettings& s);
 
 /// The custom mode number of `mode` (PX4: main mode 6 in bits 16–23; ArduPilot: the number).
 std::uint32_t customModeOf(AutopilotType type, OffboardMode mode) noexcept;

@@ -8,27 +8,32 @@
 // that the hover throttle h holds the whole suspended mass: F(u) = M_t·g₀·g(u)/g(h). h is
 // PX4's MPC_THR_HOVER / ArduPilot's MOT_THST_HOVER as a seed; HoverThrottleEstimator refines it
 // from the measured vertical acceleration. Everything here is allocation-free and noexcept.
+#include "slung/common/validation.hpp"
+
 #include <string>
 
 namespace slung::bridge {
 
 struct ThrustModelSettings {
-  double hover_throttle = 0.5;  ///< h: normalised thrust at hover of M_t [-], in (0, 1)
-  double curve = 0.0;           ///< k [-], in [0, 1]
-  double min = 0.05;            ///< lowest normalised thrust sent [-]
-  double max = 0.95;            ///< highest normalised thrust sent [-]
-  bool estimate_hover = true;   ///< refine h online from the vertical acceleration
-  double hover_min = 0.15;      ///< the estimate's clamp [-]
-  double hover_max = 0.85;
-  double hover_time_constant = 2.0;  ///< [s] of the estimate's low-pass
+  double hover_throttle = 0.5;  ///< h: normalised thrust at hover of M_t [-], in (0, 1); default 0.5
+  double curve = 0.0;           ///< k [-], in [0, 1]; default 0
+  double min = 0.05;            ///< lowest normalised thrust sent [-], in [0, 1]; default 0.05
+  double max = 0.95;            ///< highest normalised thrust sent [-], in (min, 1]; default 0.95
+  bool estimate_hover = true;   ///< refine h online from the vertical acceleration; default true
+  double hover_min = 0.15;      ///< lower clamp of the estimate [-], in (0, 1); default 0.15
+  double hover_max = 0.85;      ///< upper clamp of the estimate [-], in (hover_min, 1); default 0.85
+  double hover_time_constant = 2.0;  ///< time constant of the estimate's low-pass [s], > 0; default 2
 };
 
-/// "" when valid, else a message naming the field, its value and the allowed range.
-std::string validationError(const ThrustModelSettings& s);
+/// Every setting outside its range (slung/common/validation.hpp); empty when valid.
+FieldErrors validate(const ThrustModelSettings& s);
+/// Throws ValidationError when validate(s) is not empty; returns s.
+const ThrustModelSettings& requireValid(const ThrustModelSettings& s);
 
 class ThrustModel {
  public:
-  /// `hover_force` = M_t·g₀ [N]. Throws std::invalid_argument on bad settings.
+  /// `hover_force` = M_t·g₀ [N]. Throws ValidationError on bad settings, std::invalid_argument
+  /// on a hover force that is not > 0.
   ThrustModel(const ThrustModelSettings& settings, double hover_force);
 
   /// Normalised thrust for `force` [N], clamped to [min, max]; a non-finite force gives the
