@@ -15,7 +15,7 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
   if (warm) initWarm(qp, sol, set);
   else initCold(qp, set);
 
-  SolveStatus status = SolveStatus::max_iterations;
+  SolveStatus status = SolveStatus::MaxIterations;
   bool factorized = false;
   bool adaptive_tau = true;
   double overshoot = 0.0;  // step length the last step took beyond τ_min's
@@ -35,14 +35,14 @@ SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
         adaptive_tau = false;
         continue;
       }
-      status = SolveStatus::step_failure;
+      status = SolveStatus::StepFailure;
       break;
     }
     factorized = true;
     const StepLength s = predictorCorrector(qp, set, adaptive_tau);
     // A collapsed step, or a non-finite one (it would put NaN in the output), ends the solve.
     if (!(s.alpha >= set.min_step) || !stepFinite()) {
-      status = SolveStatus::step_failure;
+      status = SolveStatus::StepFailure;
       break;
     }
     move(s.alpha);
@@ -70,12 +70,12 @@ std::optional<SolveStatus> Core<NX, NU>::stopStatus(const OcpQp& qp, const OcpQp
   // decades further than the other residuals need.
   if (res_stat_ <= set.tol_stat && res_eq_ <= set.tol_eq && res_ineq_ <= set.tol_ineq &&
       mu_avg_ <= set.tol_comp)
-    return SolveStatus::solved;
+    return SolveStatus::Solved;
   if (it >= set.max_iterations)
-    return infeasibilityCertificate(qp) ? SolveStatus::infeasible : SolveStatus::max_iterations;
+    return infeasibilityCertificate(qp) ? SolveStatus::Infeasible : SolveStatus::MaxIterations;
   if (it > 0 && now(set) - start > set.time_limit)
-    return SolveStatus::time_limit;
-  if (it > 0 && nrows_ > nsoft_ && infeasibilityCertificate(qp)) return SolveStatus::infeasible;
+    return SolveStatus::TimeLimit;
+  if (it > 0 && nrows_ > nsoft_ && infeasibilityCertificate(qp)) return SolveStatus::Infeasible;
   return std::nullopt;
 }
 
