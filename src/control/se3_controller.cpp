@@ -36,8 +36,8 @@ FieldErrors validate(const Se3Settings& s, const model::VehicleParams& vehicle) 
     h << hover;
     c.check("thrust_min", s.thrust_min, s.thrust_min >= 0.0 && s.thrust_min < hover,
             "in [0, hover thrust M_t*g = " + h.str() + ")", "N");
-    c.check("thrust_max", s.thrust_max, s.thrust_max > hover,
-            "> hover thrust M_t*g = " + h.str(), "N");
+    c.checkNotNan("thrust_max", s.thrust_max, s.thrust_max > hover,
+                  "> hover thrust M_t*g = " + h.str() + " (inf: the vehicle's capacity)", "N");
   }
   c.check("bad_measurement_hold_ticks", s.bad_measurement_hold_ticks,
           s.bad_measurement_hold_ticks >= 0, ">= 0");

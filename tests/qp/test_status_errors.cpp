@@ -93,7 +93,7 @@ TEST(Status, TimeLimitStopsEarlyWithFiniteIterate) {
   // The same tiny limit on a clock that does not move: the solve runs to convergence.
   set.time_limit = 1e-9;
   set.clock = frozenClock;
-  ASSERT_TRUE(solver.setSettings(set).ok());
+  ASSERT_TRUE(solver.setSettings(set).empty());
   const SolveInfo frozen = solver.solve(qp, sol);
   EXPECT_EQ(frozen.status, SolveStatus::Solved);
   EXPECT_GT(frozen.iterations, 1);
