@@ -14,6 +14,7 @@ FieldErrors validate(const AutopilotSettings& s) {
   c.inRange("imu_rate_hz", s.imu_rate_hz, 0.0, 1000.0, "Hz");
   c.inRange("position_timeout", s.position_timeout, 0.01, 5.0, "s");
   c.inRange("attitude_timeout", s.attitude_timeout, 0.01, 5.0, "s");
+  c.inRange("link_timeout", s.link_timeout, 0.05, 5.0, "s");
   c.inRange("fallback_time", s.fallback_time, 0.0, 10.0, "s");
   c.inRange("setpoint_warmup", s.setpoint_warmup, 0.0, 60.0, "s");
   if (s.type == AutopilotType::Px4)
