@@ -6,6 +6,10 @@
 #
 #   scripts/flake_check.sh [BUILD_DIR]        # default build; e.g. build-asan for the sanitizers
 #   REPEAT=200 SUITE_RUNS=3 JOBS=2 HOGS=1 scripts/flake_check.sh   # the defaults
+#   ONLY=regex / EXCEPT=regex: of the flaky-prone tests, only those matching / all but those
+#   (ctest -R / -E), e.g. to repeat the slow MAVLink end-to-end tests fewer times:
+#   EXCEPT=MavlinkEndToEnd SUITE_RUNS=0 scripts/flake_check.sh
+#   ONLY=MavlinkEndToEnd REPEAT=20 SUITE_RUNS=3 scripts/flake_check.sh
 set -eu
 
 build=${1:-build}
@@ -13,6 +17,11 @@ repeat=${REPEAT:-200}
 suite_runs=${SUITE_RUNS:-3}
 jobs=${JOBS:-2}
 hog_count=${HOGS:-1}
+only=${ONLY:-}
+except=${EXCEPT:-}
+set -- -L flaky-prone
+[ -n "$only" ] && set -- "$@" -R "$only"
+[ -n "$except" ] && set -- "$@" -E "$except"
 
 if [ ! -f "$build/CTestTestfile.cmake" ]; then
   echo "flake_check: $build is not a configured build directory (cmake -S . -B $build first)" >&2
@@ -33,15 +42,15 @@ stop_hogs() {
 }
 trap stop_hogs EXIT INT TERM
 
-count=$(ctest --test-dir "$build" -N -L flaky-prone | sed -n 's/^Total Tests: //p')
+count=$(ctest --test-dir "$build" -N "$@" | sed -n 's/^Total Tests: //p')
 if [ "${count:-0}" -eq 0 ]; then
-  echo "flake_check: no test in $build carries the label flaky-prone" >&2
+  echo "flake_check: no test in $build carries the label flaky-prone (ONLY='$only' EXCEPT='$except')" >&2
   exit 2
 fi
 
 start=$(date +%s)
 echo "== $count flaky-prone tests, up to $repeat runs each, beside $hog_count CPU hog(s)"
-ctest --test-dir "$build" -L flaky-prone --repeat "until-fail:$repeat" -j"$jobs" --output-on-failure
+ctest --test-dir "$build" "$@" --repeat "until-fail:$repeat" -j"$jobs" --output-on-failure
 echo "== $count flaky-prone tests passed $repeat runs each ($((count * repeat)) runs, 0 failures)"
 
 run=1
