@@ -179,6 +179,7 @@ class FlySession::Impl {
   FlySummary s_;
   control::Command sent_{};
   double last_tick_ = -1.0;
+  double last_disarmed_note_ = -10.0;
   TimeSync sync_;
   Telemetry tel_;
   Phase phase_ = Phase::Waiting;
@@ -505,10 +506,15 @@ void FlySession::Impl::logRow(double t, const control::Measurement& m, const con
 
 void FlySession::Impl::handBack() {
   if (!s_.took_over || !have_previous_mode_) return;
-  // Streaming has stopped; ask for the mode the vehicle flew in before, for up to 1.5 s (30
-  // waits of 50 ms, so a clock that stands still cannot hold it up).
-  for (int i = 0; i < 30; ++i) {
-    if (i % 10 == 0) requestMode(previous_mode_);
+  // Streaming has stopped; ask for the mode the vehicle flew in before, every 0.5 s for up to
+  // 1.5 s (and at most 10000 reads, so a clock that stands still cannot hold it up).
+  const double start = now();
+  double last = -1.0;
+  for (int i = 0; i < 10000 && now() - start < 1.5; ++i) {
+    if (last < 0.0 || now() - last >= 0.5) {
+      last = now();
+      requestMode(previous_mode_);
+    }
     link_->waitReadable(0.05);
     drain();
     if (tel_.custom_mode == previous_mode_) {
@@ -636,7 +642,8 @@ bool FlySession::Impl::tick() {
         last_mode_request_ = t;
         requestMode(customModeOf(ap_.type, ap_.mode));
       }
-      if (!tel_.armed && !opt_.arm && t - stream_start_ > 0 && std::fmod(t - stream_start_, 5.0) < period) {
+      if (!tel_.armed && !opt_.arm && t - last_disarmed_note_ >= 5.0) {
+        last_disarmed_note_ = t;
         say("the vehicle is disarmed: slung waits (arm it, or give --arm)");
       }
       break;
