@@ -22,7 +22,6 @@
 #include <limits>
 #include <ostream>
 #include <stdexcept>
-#include <thread>
 
 namespace slung::bridge {
 namespace mav = slung::mavlink;
@@ -46,8 +45,8 @@ struct Sample {
   bool fresh = false;
 };
 
-/// Takes a stamp into `s` unless it is not newer (out of order: false). A stamp more than 1 s
-/// older than the last is an autopilot reboot and is taken.
+/// True when `stamp` is newer than the stream's last sample (else it is out of order), or more
+/// than 1 s older (the autopilot rebooted).
 bool newer(const Sample& s, double stamp) noexcept { return stamp > s.stamp || stamp < s.stamp - 1.0; }
 
 /// The autopilot's side of the conversation: what it told us last.
@@ -574,6 +573,7 @@ bool FlySession::Impl::tick() {
   tel_.pos.fresh = tel_.att.fresh = tel_.imu.fresh = false;
   if (live_pending_ && phase_ == Phase::InControl) {
     live_pending_ = false;
+    live_.front().t = std::max(live_.front().t, t + 1.0);  // one sent before the take-over waited
     if (controller_->setWaypoints(live_)) {
       active_ = live_;
       say("live position target: x " + std::to_string(live_.front().position.x()) + ", y " +

@@ -18,6 +18,13 @@
 #include <filesystem>
 #include <sstream>
 
+namespace slung::control {
+// gtest prints a parameter with this (the test's name in ctest), not as its bytes.
+inline void PrintTo(PlannerMode m, std::ostream* os) {
+  *os << (m == PlannerMode::Threaded ? "threaded" : "synchronous");
+}
+}  // namespace slung::control
+
 namespace slung::bridge {
 namespace {
 namespace mav = slung::mavlink;
