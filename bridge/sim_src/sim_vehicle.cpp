@@ -4,6 +4,7 @@
 #include "slung/bridge/link.hpp"
 #include "slung/control/se3_controller.hpp"
 #include "slung/mavlink/frame.hpp"
+#include "slung/model/attitude.hpp"
 #include "slung/mavlink/parser.hpp"
 #include "slung/sim/disturbances.hpp"
 #include "slung/sim/inner_loop.hpp"
@@ -273,7 +274,7 @@ SimVehicleResult Vehicle::run() {
   const int inner_every = s_.physicsStepsPerInnerTick();
   const int ctrl_every = s_.physicsStepsPerControllerTick();
   const auto steps = static_cast<long>(std::llround(s_.duration / dt));
-  const Eigen::Matrix3d offset = sim::rotationFromEuler(s_.sensors.attitude_offset);
+  const Eigen::Matrix3d offset = model::rotationFromEuler(s_.sensors.attitude_offset);
   control::Command command{0.0, 0.0, s_.reference.yaw(0.0), s_.plant.uav_mass * s_.plant.gravity};
   Eigen::Vector3d f_uav, f_payload;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -285,7 +286,7 @@ SimVehicleResult Vehicle::run() {
     const sim::TruthState truth = plant_.truth();
     const Eigen::Quaterniond fc_attitude(truth.uav_orientation.toRotationMatrix() * offset);
     const Eigen::Matrix3d fc_rotation = fc_attitude.toRotationMatrix();
-    sensors_.sample(t, truth.uav_position, truth.uav_velocity, sim::eulerFromRotation(fc_rotation), fc_rotation,
+    sensors_.sample(t, truth.uav_position, truth.uav_velocity, model::eulerFromRotation(fc_rotation), fc_rotation,
                     s_.plant.gravity);
 
     if (k % ctrl_every == 0) {

@@ -1,5 +1,6 @@
 #include "slung/sim/inner_loop.hpp"
 
+#include "slung/model/attitude.hpp"
 #include "slung/sim/plant.hpp"
 
 #include <algorithm>
@@ -56,7 +57,7 @@ std::array<double, 4> InnerLoop::update(const control::Command& command,
   if (finiteCommand(command)) last_good_ = command;
   const control::Command& c = last_good_;
   // Attitude: rotation error q_e = q⁻¹·q_d in the body frame; the shorter way round (w ≥ 0).
-  const Eigen::Quaterniond qd(rotationFromEuler(Eigen::Vector3d(c.roll, c.pitch, c.yaw)));
+  const Eigen::Quaterniond qd(model::rotationFromEuler(Eigen::Vector3d(c.roll, c.pitch, c.yaw)));
   Eigen::Quaterniond qe = attitude.conjugate() * qd;
   if (qe.w() < 0.0) qe.coeffs() = -qe.coeffs();
   Eigen::Vector3d rate_sp = 2.0 * settings_.attitude_p.cwiseProduct(qe.vec());

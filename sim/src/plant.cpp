@@ -1,5 +1,6 @@
 #include "slung/sim/plant.hpp"
 
+#include "slung/model/attitude.hpp"
 #include "slung/sim/mjcf.hpp"
 
 #include <mujoco/mujoco.h>
@@ -12,19 +13,6 @@
 #include <string>
 
 namespace slung::sim {
-
-Eigen::Vector3d eulerFromRotation(const Eigen::Matrix3d& R) {
-  // θ = asin(−R31) clamped: rounding can push |R31| a hair above 1.
-  const double theta = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  return {std::atan2(R(2, 1), R(2, 2)), theta, std::atan2(R(1, 0), R(0, 0))};
-}
-
-Eigen::Matrix3d rotationFromEuler(const Eigen::Vector3d& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
 
 namespace {
 /// Payload drag coefficient c of f = c·|v_a|·v_a [N/(m/s)²] (v_a: the air's velocity relative
@@ -51,14 +39,13 @@ RestingState restingState(const PlantParams& params, const Eigen::Vector3d& wind
   if (params.payload_mass > 0.0) {
     // Attachment → payload direction ∝ drag + gravity; angles as in TruthState::payload_angles.
     const Eigen::Vector3d r = drag_payload + Eigen::Vector3d(0.0, 0.0, -params.payload_mass * params.gravity);
-    rest.payload_angles = {std::atan2(r.y(), -r.z()), std::atan2(-r.x(), std::hypot(r.y(), r.z()))};
+    rest.payload_angles = model::cableAngles(r);
   }
   // The thrust holds the whole weight and both drags; its axis in the heading frame is
   // Ry(θ)·Rx(φ)·e_z = (sin θ cos φ, −sin φ, cos θ cos φ).
-  const Eigen::Vector3d thrust = Eigen::Vector3d(0.0, 0.0, (params.uav_mass + params.suspendedMass()) * params.gravity) -
+  const Eigen::Vector3d thrust = Eigen::Vector3d(0.0, 0.0, params.hoverThrust()) -
                                  params.uav_drag_coeff * wind.norm() * wind - drag_payload;
-  const Eigen::Vector3d b = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()) * thrust.normalized();
-  rest.uav_tilt = {std::asin(std::clamp(-b.y(), -1.0, 1.0)), std::atan2(b.x(), b.z())};
+  rest.uav_tilt = model::attitudeFromThrustVector(thrust, yaw).head<2>();
   return rest;
 }
 
@@ -106,7 +93,7 @@ void Plant::reset(const Eigen::Vector3d& position, double yaw, const Eigen::Vect
   mj_resetData(model_, data_);
   const bool level = tilt.x() == 0.0 && tilt.y() == 0.0;
   const Eigen::Quaterniond q = level ? Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()))
-                                     : Eigen::Quaterniond(rotationFromEuler(Eigen::Vector3d(tilt.x(), tilt.y(), yaw)));
+                                     : Eigen::Quaterniond(model::rotationFromEuler(Eigen::Vector3d(tilt.x(), tilt.y(), yaw)));
   double* qp = data_->qpos + uav_qpos_;
   qp[0] = position.x(); qp[1] = position.y(); qp[2] = position.z();
   qp[3] = q.w(); qp[4] = q.x(); qp[5] = q.y(); qp[6] = q.z();
@@ -129,7 +116,7 @@ void Plant::reset(const Eigen::Vector3d& position, double yaw, const Eigen::Vect
     pp[3] = 1.0; pp[4] = pp[5] = pp[6] = 0.0;
   }
   // Each rotor's share of the thrust whose vertical part carries the weight at this tilt.
-  const double hover = (params_.uav_mass + params_.suspendedMass()) * params_.gravity / 4.0 /
+  const double hover = params_.hoverThrust() / 4.0 /
                        (std::cos(tilt.x()) * std::cos(tilt.y()));
   const double w = std::sqrt(hover / params_.rotor_thrust_coeff);
   rotor_speed_.fill(std::clamp(w, params_.rotor_min_speed, params_.rotor_max_speed));
@@ -208,7 +195,7 @@ TruthState Plant::truth() const {
   s.uav_position = Eigen::Map<const Eigen::Vector3d>(data_->qpos + uav_qpos_);
   s.uav_velocity = Eigen::Map<const Eigen::Vector3d>(data_->qvel + uav_qvel_);
   s.uav_orientation = orientation();
-  s.uav_attitude = eulerFromRotation(s.uav_orientation.toRotationMatrix());
+  s.uav_attitude = model::eulerFromRotation(s.uav_orientation.toRotationMatrix());
   s.uav_body_rates = bodyRates();
   for (std::size_t i = 0; i < 4; ++i) s.rotor_thrust[i] = data_->ctrl[i];
   if (!hasPayload()) return s;
@@ -224,7 +211,7 @@ TruthState Plant::truth() const {
   s.cable_distance = r.norm();
   const double rho2 = r.y() * r.y() + r.z() * r.z();
   const double rho = std::sqrt(rho2);
-  s.payload_angles = {std::atan2(r.y(), -r.z()), std::atan2(-r.x(), rho)};
+  s.payload_angles = model::cableAngles(r);
   if (rho2 > 1e-12 && s.cable_distance > 1e-9) {
     const double rho_dot = (r.y() * rd.y() + r.z() * rd.z()) / rho;
     s.payload_angle_rates = {(r.y() * rd.z() - r.z() * rd.y()) / rho2,

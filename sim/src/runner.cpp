@@ -1,6 +1,7 @@
 #include "slung/sim/runner.hpp"
 
 #include "slung/control/mpc_ground_truth.hpp"
+#include "slung/model/attitude.hpp"
 
 #include "slung/sim/disturbances.hpp"
 #include "slung/sim/inner_loop.hpp"
@@ -68,10 +69,10 @@ Result runScenario(const Scenario& scenario, control::Controller& controller,
   result.log.reserve(static_cast<std::size_t>(steps / ctrl_every + 2));
 
   // The flight controller flies on its own estimate: true attitude rotated by the offset.
-  const Eigen::Matrix3d offset = rotationFromEuler(scenario.sensors.attitude_offset);
+  const Eigen::Matrix3d offset = model::rotationFromEuler(scenario.sensors.attitude_offset);
   // Hover set-point until the controller's first tick (which comes at t = 0).
   control::Command command{0.0, 0.0, scenario.reference.yaw(0.0),
-                           (scenario.plant.uav_mass + scenario.plant.suspendedMass()) * scenario.plant.gravity};
+                           scenario.plant.hoverThrust()};
   control::Output out;
   Eigen::Vector3d f_uav, f_payload;
   int progress_decile = 0;
@@ -81,7 +82,7 @@ Result runScenario(const Scenario& scenario, control::Controller& controller,
     const TruthState truth = plant.truth();
     const Eigen::Quaterniond fc_attitude(truth.uav_orientation.toRotationMatrix() * offset);
     const Eigen::Matrix3d fc_rotation = fc_attitude.toRotationMatrix();
-    sensors.sample(t, truth.uav_position, truth.uav_velocity, eulerFromRotation(fc_rotation), fc_rotation,
+    sensors.sample(t, truth.uav_position, truth.uav_velocity, model::eulerFromRotation(fc_rotation), fc_rotation,
                    scenario.plant.gravity);
 
     if (k % ctrl_every == 0) {

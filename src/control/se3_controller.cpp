@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "slung/control/se3_attitude.hpp"
+#include "slung/model/attitude.hpp"
 
 namespace slung::control {
 namespace {
@@ -100,13 +100,13 @@ Command Se3Controller::control(const Eigen::Vector3d& p, const Eigen::Vector3d& 
     f.y() *= h_max / h;
   }
 
-  const Eigen::Vector3d att = attitudeFromThrustVector(f, ref.yaw);
+  const Eigen::Vector3d att = model::attitudeFromThrustVector(f, ref.yaw);
   Command c;
   c.roll = att.x();
   c.pitch = att.y();
   c.yaw = att.z();
   // Lee's thrust: the projection of f onto the measured body z axis.
-  const double thrust = f.dot(bodyZFromRollPitchYaw(attitude_));
+  const double thrust = f.dot(model::thrustDirection(attitude_));
   c.thrust = std::clamp(thrust, settings_.thrust_min, thrust_max_);
   return c;
 }
@@ -140,7 +140,7 @@ Output Se3Controller::update(const Measurement& m) noexcept {
   if (estimator_.initialised()) {
     Eigen::Vector3d a = Eigen::Vector3d::Zero();
     if (have_command_)
-      a = last_command_.thrust / mass_ * bodyZFromRollPitchYaw(attitude_) -
+      a = last_command_.thrust / mass_ * model::thrustDirection(attitude_) -
           Eigen::Vector3d(0.0, 0.0, gravity_);
     estimator_.predict(dt, a);
   }

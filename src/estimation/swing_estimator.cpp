@@ -1,6 +1,7 @@
 #include "slung/estimation/swing_estimator.hpp"
 
 #include "slung/estimation/heading.hpp"
+#include "slung/model/attitude.hpp"
 #include "slung/model/helpers.hpp"
 #include "slung/model/linearization.hpp"
 #include "slung/model/validation.hpp"
@@ -369,11 +370,8 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   if (t - t_ready_ < settings_.specific_force_start_delay ||
       std::max(std::abs(z_(ix::THETA)), std::abs(z_(ix::PHI))) > settings_.specific_force_max_tilt)
     return count(s);
-  // R = Rz(ψ)·Ry(θ)·Rx(φ) (controller.hpp): body → W.
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                                .toRotationMatrix();
+  // R = Rz(ψ)·Ry(θ)·Rx(φ): body → W.
+  const Eigen::Matrix3d R = model::rotationFromEuler({roll, pitch, yaw});
   // Horizontal axes only: the swing shows there; vertically the reading is mostly thrust/mass
   // error and motor lag (a 50 % mass error fused on z cost 0.45 m of altitude, measured).
   const Eigen::Vector2d y = (R * f_body).head<2>();

@@ -44,13 +44,6 @@ InputYaw hoverInputYaw(const VehicleParams& p, double yaw) noexcept {
   return {0.0, 0.0, p.hoverThrust(), yaw};
 }
 
-Eigen::Vector3d thrustDirection(double roll, double pitch, double yaw) noexcept {
-  const double sr = std::sin(roll), cr = std::cos(roll);
-  const double sq = std::sin(pitch), cq = std::cos(pitch);
-  const double sy = std::sin(yaw), cy = std::cos(yaw);
-  return {cy * sq * cr + sy * sr, sy * sq * cr - cy * sr, cq * cr};
-}
-
 double mechanicalEnergy(const VehicleParams& p, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
   const Eigen::Vector3d v_l = payloadVelocity(p, x);
   const double z_l = payloadPosition(p, x).z();

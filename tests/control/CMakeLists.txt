@@ -1,11 +1,10 @@
 # Control tests. One executable per controller; add yours below with slung_add_gtest.
 
-# SE(3) baseline: reference shaper, attitude conversion, velocity estimator, controller ticks
+# SE(3) baseline: reference shaper, velocity estimator, controller ticks
 # (NaN/bad input, no allocation) and closed loops on the nonlinear model (slung::model::Dynamics).
 slung_add_gtest(se3_baseline_test
   SOURCES
     reference_shaper_test.cpp
-    se3_attitude_test.cpp
     se3_velocity_estimator_test.cpp
     se3_controller_test.cpp
     se3_closed_loop_test.cpp

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "slung/control/se3_attitude.hpp"
+#include "slung/model/attitude.hpp"
 
 namespace slung::control {
 namespace {
@@ -127,7 +127,7 @@ TEST(Se3Controller, CommandStaysInsideTheTiltConeAndThrustLimits) {
     const Output out = c.update(at(0.01 * k, {0, 0, 2}));
     ASSERT_TRUE(finite(out.command));
     const Eigen::Vector3d b3 =
-        bodyZFromRollPitchYaw({out.command.roll, out.command.pitch, out.command.yaw});
+        model::thrustDirection(Eigen::Vector3d{out.command.roll, out.command.pitch, out.command.yaw});
     max_tilt = std::max(max_tilt, std::acos(std::clamp(b3.z(), -1.0, 1.0)));
     max_thrust = std::max(max_thrust, out.command.thrust);
     min_thrust = std::min(min_thrust, out.command.thrust);

@@ -24,7 +24,7 @@
 // (∘: per-axis gains). τ_j·j_d leads the attitude loop's first-order lag with the reference
 // jerk. f is limited to the tilt cone (horizontal part scaled so that the angle to vertical is
 // at most tilt_max, vertical part kept ≥ thrust_min) and then converted to the attitude set-point
-// whose body z is f/|f| and whose yaw is the reference heading (attitudeFromThrustVector). The
+// whose body z is f/|f| and whose yaw is the reference heading (model::attitudeFromThrustVector). The
 // collective thrust is Lee's projection F = f·R·e3 onto the measured body z axis (less thrust
 // while the attitude is still turning), clamped to [thrust_min, thrust_max].
 //

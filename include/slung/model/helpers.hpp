@@ -2,6 +2,7 @@
 // Small quantities every module needs: payload position and velocity, swing, pendulum period,
 // the thesis's MPC step rule, hover input, thrust direction and mechanical energy.
 // All noexcept, allocation-free; SI units, world frame W (z up).
+#include "slung/model/attitude.hpp"  // thrustDirection
 #include "slung/model/state.hpp"
 #include "slung/model/vehicle_params.hpp"
 
@@ -36,9 +37,6 @@ inline constexpr double kMpcStepMax = 0.150;  ///< [s]
 Input hoverInput(const VehicleParams& p) noexcept;
 /// Hover input of the yaw variant, u = (0, 0, M_t·g, ψ_d).
 InputYaw hoverInputYaw(const VehicleParams& p, double yaw = 0.0) noexcept;
-
-/// Body z axis in W, R·e_z with R = Rz(ψ)Ry(θ)Rx(φ): the thrust direction.
-Eigen::Vector3d thrustDirection(double roll, double pitch, double yaw) noexcept;
 
 /// Kinetic + gravitational potential energy of UAV and payload [J] (zero at z = 0).
 double mechanicalEnergy(const VehicleParams& p, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;

@@ -34,11 +34,6 @@ struct TruthState {
   std::array<double, 4> rotor_thrust{};  ///< actual thrust of each rotor [N]
 };
 
-/// Converts R = Rz(ψ)·Ry(θ)·Rx(φ) to (φ, θ, ψ) [rad].
-Eigen::Vector3d eulerFromRotation(const Eigen::Matrix3d& R);
-/// R = Rz(ψ)·Ry(θ)·Rx(φ) from (φ, θ, ψ) [rad].
-Eigen::Matrix3d rotationFromEuler(const Eigen::Vector3d& rpy);
-
 /// The vehicle at rest in a steady wind: nothing moves, every force balances.
 struct RestingState {
   /// Cable angles (φ_l, θ_l) [rad]: the payload's gravity and drag ½ρC_dA|w|w along the cable.

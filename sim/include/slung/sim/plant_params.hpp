@@ -65,6 +65,8 @@ struct PlantParams {
   double rotorMinThrust() const { return rotor_thrust_coeff * rotor_min_speed * rotor_min_speed; }
   /// Mass hanging from the UAV: payload plus rope joints [kg].
   double suspendedMass() const;
+  /// Thrust that holds UAV and suspended mass at rest, (uav_mass + suspendedMass())·gravity [N].
+  double hoverThrust() const { return (uav_mass + suspendedMass()) * gravity; }
 };
 
 /// Every parameter outside its range (slung/common/validation.hpp); empty when valid.
