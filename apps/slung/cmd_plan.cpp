@@ -48,7 +48,7 @@ int run(const Options& o) {
     in.start = {o.start[0], o.start[1], o.start[2]};
   }
   if (o.swing_weight >= 0.0)
-    in.settings.q_diag(ix::PHI_L) = in.settings.q_diag(ix::THETA_L) = o.swing_weight;
+    in.settings.q(ix::PHI_L) = in.settings.q(ix::THETA_L) = o.swing_weight;
   if (in.waypoints.empty())
     throw std::invalid_argument("no waypoints: give a plan file (plans/*.yaml) or --waypoint t,x,y,z");
 

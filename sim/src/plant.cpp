@@ -62,8 +62,7 @@ RestingState restingState(const PlantParams& params, const Eigen::Vector3d& wind
   return rest;
 }
 
-Plant::Plant(const PlantParams& params) : params_(params) {
-  params_.validate();
+Plant::Plant(const PlantParams& params) : params_(requireValid(params)) {
   const std::string xml = buildMjcf(params_);
   // Load from memory through MuJoCo's virtual file system (mjVFS is ~2 MB: heap, not stack).
   auto vfs = std::make_unique<mjVFS>();
