@@ -22,7 +22,6 @@
 #include <limits>
 #include <ostream>
 #include <stdexcept>
-#include <thread>
 
 namespace slung::bridge {
 namespace mav = slung::mavlink;
@@ -46,8 +45,8 @@ struct Sample {
   bool fresh = false;
 };
 
-/// Takes a stamp into `s` unless it is not newer (out of order: false). A stamp more than 1 s
-/// older than the last is an autopilot reboot and is taken.
+/// True when `stamp` is newer than the stream's last sample (else it is out of order), or more
+/// than 1 s older (the autopilot rebooted).
 bool newer(const Sample& s, double stamp) noexcept { return stamp > s.stamp || stamp < s.stamp - 1.0; }
 
 /// The autopilot's side of the conversation: what it told us last.
@@ -179,6 +178,7 @@ class FlySession::Impl {
   FlySummary s_;
   control::Command sent_{};
   double last_tick_ = -1.0;
+  double last_disarmed_note_ = -10.0;
   TimeSync sync_;
   Telemetry tel_;
   Phase phase_ = Phase::Waiting;
@@ -505,10 +505,15 @@ void FlySession::Impl::logRow(double t, const control::Measurement& m, const con
 
 void FlySession::Impl::handBack() {
   if (!s_.took_over || !have_previous_mode_) return;
-  // Streaming has stopped; ask for the mode the vehicle flew in before, for up to 1.5 s (30
-  // waits of 50 ms, so a clock that stands still cannot hold it up).
-  for (int i = 0; i < 30; ++i) {
-    if (i % 10 == 0) requestMode(previous_mode_);
+  // Streaming has stopped; ask for the mode the vehicle flew in before, every 0.5 s for up to
+  // 1.5 s (and at most 10000 reads, so a clock that stands still cannot hold it up).
+  const double start = now();
+  double last = -1.0;
+  for (int i = 0; i < 10000 && now() - start < 1.5; ++i) {
+    if (last < 0.0 || now() - last >= 0.5) {
+      last = now();
+      requestMode(previous_mode_);
+    }
     link_->waitReadable(0.05);
     drain();
     if (tel_.custom_mode == previous_mode_) {
@@ -568,6 +573,7 @@ bool FlySession::Impl::tick() {
   tel_.pos.fresh = tel_.att.fresh = tel_.imu.fresh = false;
   if (live_pending_ && phase_ == Phase::InControl) {
     live_pending_ = false;
+    live_.front().t = std::max(live_.front().t, t + 1.0);  // one sent before the take-over waited
     if (controller_->setWaypoints(live_)) {
       active_ = live_;
       say("live position target: x " + std::to_string(live_.front().position.x()) + ", y " +
@@ -636,7 +642,8 @@ bool FlySession::Impl::tick() {
         last_mode_request_ = t;
         requestMode(customModeOf(ap_.type, ap_.mode));
       }
-      if (!tel_.armed && !opt_.arm && t - stream_start_ > 0 && std::fmod(t - stream_start_, 5.0) < period) {
+      if (!tel_.armed && !opt_.arm && t - last_disarmed_note_ >= 5.0) {
+        last_disarmed_note_ = t;
         say("the vehicle is disarmed: slung waits (arm it, or give --arm)");
       }
       break;

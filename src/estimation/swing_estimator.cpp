@@ -1,6 +1,7 @@
 #include "slung/estimation/swing_estimator.hpp"
 
 #include "slung/estimation/heading.hpp"
+#include "slung/model/attitude.hpp"
 #include "slung/model/helpers.hpp"
 #include "slung/model/linearization.hpp"
 #include "slung/model/validation.hpp"
@@ -17,26 +18,8 @@ namespace slung::estimation {
 namespace ix = model::ix;
 namespace iu = model::iu;
 
-namespace {
-
-std::string joinMessages(const std::vector<SettingsError>& errors) {
-  std::string out = "invalid estimator settings: ";
-  for (std::size_t i = 0; i < errors.size(); ++i) {
-    if (i) out += "; ";
-    out += errors[i].message;
-  }
-  return out;
-}
-
-}  // namespace
-
-InvalidEstimatorSettings::InvalidEstimatorSettings(std::vector<SettingsError> errors)
-    : std::invalid_argument(joinMessages(errors)), errors_(std::move(errors)) {}
-
 SwingEstimator::SwingEstimator(const model::VehicleParams& params, const EstimatorSettings& settings)
-    : params_(params), settings_(settings) {
-  model::requireValid(params);
-  if (auto errors = validate(settings); !errors.empty()) throw InvalidEstimatorSettings(std::move(errors));
+    : params_(model::requireValid(params)), settings_(requireValid(settings)) {
 
   const double m_uav = params.uav_mass, l = params.cable_length, m_t = params.totalMass();
   // A force f on the UAV at hover (Lagrange equations, generalised force [f; 0] on q = [s; φ_l, θ_l]):
@@ -399,11 +382,8 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   if (!ready()) return count(s);
   const double tilt = std::max(std::abs(z_(ix::THETA)), std::abs(z_(ix::PHI)));
   if (tilt > settings_.specific_force_max_tilt) return count(s);
-  // R = Rz(ψ)·Ry(θ)·Rx(φ) (controller.hpp): body → W.
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                                .toRotationMatrix();
+  // R = Rz(ψ)·Ry(θ)·Rx(φ): body → W.
+  const Eigen::Matrix3d R = model::rotationFromEuler({roll, pitch, yaw});
   // The acceleration in W: specific force plus gravity (0, 0, −g).
   Eigen::Vector3d y = R * f_body;
   y.z() -= params_.gravity;

@@ -26,21 +26,21 @@ bool badIndex(const Eigen::VectorXi& idx, int n) {
 
 template <int NX, int NU>
 Load Core<NX, NU>::load(const OcpQp& qp) {
-  if (std::isnan(qp.constant)) return Load::nan;
+  if (std::isnan(qp.constant)) return Load::Nan;
   if (!full_) gatherSlice(qp);
-  if (x0v(qp).hasNaN()) return Load::nan;
+  if (x0v(qp).hasNaN()) return Load::Nan;
   npairs_ = 0;
   RowCursor c;
   // Stage by stage, so the first bad stage decides between invalid and nan.
   for (int k = 0; k <= N_; ++k) {
-    if (stageHasNaN(qp, k)) return Load::nan;
-    if (const Load l = loadStageRows(qp, k, c); l != Load::ok) return l;
+    if (stageHasNaN(qp, k)) return Load::Nan;
+    if (const Load l = loadStageRows(qp, k, c); l != Load::Ok) return l;
   }
   off_[N_ + 1] = c.row;
   soff_[N_ + 1] = c.srow;
   nrows_ = c.row;
   nsoft_ = c.srow;
-  return c.infeasible ? Load::infeasible : Load::ok;
+  return c.infeasible ? Load::Infeasible : Load::Ok;
 }
 
 template <int NX, int NU>
@@ -80,12 +80,12 @@ Load Core<NX, NU>::loadStageRows(const OcpQp& qp, int k, RowCursor& c) {
                   addRows(s.bx.idx, s.bx.lower, s.bx.upper, d.nbx[k], dims_.nx, false, nullptr, c) &&
                   addRows(s.su.idx, s.su.lower, s.su.upper, d.nsu[k], nu, true, &s.su, c) &&
                   addRows(s.sx.idx, s.sx.lower, s.sx.upper, d.nsx[k], dims_.nx, false, &s.sx, c);
-  if (ok) return Load::ok;
+  if (ok) return Load::Ok;
   // A false return is a bad index (invalid) or NaN; tell them apart.
   if (badIndex(s.bu.idx, nu) || badIndex(s.su.idx, nu) || badIndex(s.bx.idx, dims_.nx) ||
       badIndex(s.sx.idx, dims_.nx))
-    return Load::invalid;
-  return Load::nan;
+    return Load::Invalid;
+  return Load::Nan;
 }
 
 template <int NX, int NU>

@@ -17,7 +17,7 @@ class ShippedScenario : public ::testing::TestWithParam<std::string> {};
 TEST_P(ShippedScenario, LoadsAndFlies) {
   const ScenarioFile f = loadScenario(test::shippedDir("scenarios") + "/" + GetParam() + ".yaml");
   EXPECT_EQ(f.scenario.name, GetParam()) << "name: should match the file";
-  ASSERT_NO_THROW(f.scenario.validate());
+  EXPECT_TRUE(validate(f.scenario).empty()) << joinMessages(validate(f.scenario));
   test::expectShortFlightIsSane(f);
 }
 
