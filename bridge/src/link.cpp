@@ -114,7 +114,24 @@ speed_t baudConstant(int baud) {
   }
 }
 
-class SerialLink final : public Link {
+/// A byte stream on a file descriptor (a tty or a pseudo-terminal): no datagram boundaries.
+class FdStreamLink : public Link {
+ public:
+  std::size_t receive(std::span<std::uint8_t> buffer, bool& datagram) noexcept override {
+    datagram = false;
+    const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
+    return n > 0 ? static_cast<std::size_t>(n) : 0;
+  }
+  bool send(std::span<const std::uint8_t> bytes) noexcept override {
+    return ::write(fd_, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size());
+  }
+  bool waitReadable(double timeout_s) noexcept override { return pollFd(fd_, timeout_s); }
+
+ protected:
+  int fd_ = -1;
+};
+
+class SerialLink final : public FdStreamLink {
  public:
   SerialLink(const std::string& url, const std::string& device, int baud) : url_(url) {
     const speed_t speed = baudConstant(baud);
@@ -143,26 +160,16 @@ class SerialLink final : public Link {
     }
   }
   ~SerialLink() override { ::close(fd_); }
-  std::size_t receive(std::span<std::uint8_t> buffer, bool& datagram) noexcept override {
-    datagram = false;
-    const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
-    return n > 0 ? static_cast<std::size_t>(n) : 0;
-  }
-  bool send(std::span<const std::uint8_t> bytes) noexcept override {
-    return ::write(fd_, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size());
-  }
-  bool waitReadable(double timeout_s) noexcept override { return pollFd(fd_, timeout_s); }
   std::string describe() const override { return url_; }
 
  private:
   std::string url_;
-  int fd_ = -1;
 };
 
 /// The vehicle's end of a new pseudo-terminal pair: what it writes, a program that opens the
 /// other end (`serial://SLAVE:BAUD`) reads, as over a serial cable. The slave is held open, in
 /// raw mode, so the pair lives (and stays byte-transparent) until someone opens it.
-class PtyLink final : public Link {
+class PtyLink final : public FdStreamLink {
  public:
   explicit PtyLink(const std::string& url) {
     fd_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
@@ -190,19 +197,10 @@ class PtyLink final : public Link {
     ::close(slave_);
     ::close(fd_);
   }
-  std::size_t receive(std::span<std::uint8_t> buffer, bool& datagram) noexcept override {
-    datagram = false;
-    const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
-    return n > 0 ? static_cast<std::size_t>(n) : 0;
-  }
-  bool send(std::span<const std::uint8_t> bytes) noexcept override {
-    return ::write(fd_, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size());
-  }
-  bool waitReadable(double timeout_s) noexcept override { return pollFd(fd_, timeout_s); }
   std::string describe() const override { return "serial://" + slave_name_ + ":115200"; }
 
  private:
-  int fd_ = -1, slave_ = -1;
+  int slave_ = -1;
   std::string slave_name_;
 };
 
