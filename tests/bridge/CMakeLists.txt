@@ -10,4 +10,7 @@ if(TARGET slung_sim_vehicle AND TARGET slung)
     FLAKY_PRONE MavlinkEndToEnd.*)  # two processes on the wall clock, sockets, temp files
   target_compile_definitions(slung_bridge_e2e_tests PRIVATE SLUNG_EXECUTABLE="$<TARGET_FILE:slung>")
   add_dependencies(slung_bridge_e2e_tests slung)
+  if(SLUNG_SANITIZE)
+    target_compile_definitions(slung_bridge_e2e_tests PRIVATE SLUNG_SANITIZED)  # a larger QP budget
+  endif()
 endif()

@@ -126,12 +126,17 @@ fs::path testDir() {
 
 /// The vehicle file for `slung fly`: config/f450.yaml as shipped (its staleness limits too:
 /// they are judged on the vehicle's stamps, so a loaded machine that delays both processes does
-/// not trip them), with `edits` (from → to) applied to its text.
-std::string vehicleFile(const fs::path& dir, const std::vector<std::pair<std::string, std::string>>& edits = {}) {
+/// not trip them), with `edits` (from → to) applied to its text. Under AddressSanitizer a QP
+/// solve takes about 9 ms, over the shipped 8 ms budget, and every tick would fall back to hover;
+/// there the budget is 50 ms (the loop then runs late, which the stamps tolerate).
+std::string vehicleFile(const fs::path& dir, std::vector<std::pair<std::string, std::string>> edits = {}) {
   std::ifstream in(kSource / "config" / "f450.yaml");
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
+#ifdef SLUNG_SANITIZED
+  edits.emplace_back("  # time_limit: 0.008", "  time_limit: 0.05 #");
+#endif
   for (const auto& [from, to] : edits) {
     const auto at = text.find(from);
     if (at == std::string::npos) throw std::runtime_error("config/f450.yaml has no '" + from + "'");
