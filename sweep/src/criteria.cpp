@@ -135,7 +135,7 @@ std::string_view criterionValueName(Criterion c) {
     case Criterion::QuietStartEntry: return "first seconds' peak swing minus steady flight's [rad]";
     case Criterion::PeakSwing: return "peak swing [rad]";
     case Criterion::Settling: return "settle time / baseline's [-]";
-    case Criterion::OnTime: return "worst |arrival - waypoint time| [s]";
+    case Criterion::OnTime: return "worst lateness, arrival - waypoint time [s]";
     case Criterion::SteadyError: return "mean |p - target| over the final window [m]";
     case Criterion::Thrust: return "peak commanded thrust [N]";
   }
@@ -390,13 +390,15 @@ Verdicts evaluateRun(const sim::Scenario& s, const sim::Result& result, const Li
             break;
           }
         }
-        const double off = std::abs(reached - e.t1);
-        if (off > worst) { worst = off; worst_index = e.index; }
+        // Lateness only: a smooth rest-to-rest approach enters the band before t_i (its last
+        // 0.1 m at a gentle deceleration take longer than the limit), which is not early.
+        const double late = reached - e.t1;
+        if (late > worst) { worst = late; worst_index = e.index; }
       }
       if (worst_index >= 0) {
         judge(x, worst, cs.lateness);
         if (x.outcome == Outcome::Fail) {
-          x.note = std::isfinite(worst) ? fmt("waypoint %.0f reached %.2f s off its time", worst_index, worst)
+          x.note = std::isfinite(worst) ? fmt("waypoint %.0f reached %.2f s late", worst_index, worst)
                                         : fmt("waypoint %.0f never reached", worst_index);
         }
       } else {

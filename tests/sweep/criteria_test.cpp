@@ -173,8 +173,10 @@ TEST(Criteria, OnTimeAtAFeasibleWaypoint) {
   const Verdict late = judge(s, ramp({0, 0, 5}, {10, 0, 5}, 2, 9), Criterion::OnTime);
   EXPECT_EQ(late.outcome, Outcome::Fail);
   EXPECT_NEAR(late.value, 1.0 - 0.1 / 10 * 7, 0.011);  // within 0.1 m of the waypoint at 8.93 s
+  // Lateness only: in the band before its time passes (a gentle approach enters it early).
   const Verdict early = judge(s, ramp({0, 0, 5}, {10, 0, 5}, 2, 6), Criterion::OnTime);
-  EXPECT_EQ(early.outcome, Outcome::Fail);
+  EXPECT_EQ(early.outcome, Outcome::Pass);
+  EXPECT_NEAR(early.value, -2.0 - 0.1 / 10 * 4, 0.011);
   const Verdict never = judge(s, ramp({0, 0, 5}, {9, 0, 5}, 2, 8), Criterion::OnTime);
   EXPECT_EQ(never.outcome, Outcome::Fail);
   EXPECT_THAT(never.note, HasSubstr("never reached"));
