@@ -45,9 +45,7 @@ class Vehicle {
     if (url.rfind("udpin://", 0) != 0 && url != "pty://") {
       throw std::runtime_error("--serve-mavlink '" + o.url + "': use udp://127.0.0.1:PORT or pty://");
     }
-    if (o.guid_options < 0 || o.guid_options > 0xFFFF) {
-      throw std::invalid_argument("GUID_OPTIONS " + std::to_string(o.guid_options) + " is out of range: [0, 65535]");
-    }
+    requireValid(o);
     link_ = openLink(url);
     f_max_ = 4.0 * s.plant.rotorMaxThrust();
     mode_ = ap_ ? kApLoiter : kPosctl;
@@ -456,6 +454,26 @@ SimVehicleResult Vehicle::run() {
 }
 
 }  // namespace
+
+FieldErrors validate(const SimVehicleOptions& o) {
+  FieldChecker c;
+  c.inRange("guid_options", o.guid_options, 0.0, 65535.0);
+  if (o.pilot_mode_at) c.inRange("pilot_mode_at", *o.pilot_mode_at, 0.0, 86400.0, "s");
+  if (o.gcs_target) {
+    c.inRange("gcs_target.after_takeover", o.gcs_target->after_takeover, 0.0, 86400.0, "s");
+    c.eachFinite("gcs_target.position", o.gcs_target->position, "m");
+  }
+  c.check("offboard_loss_timeout", o.offboard_loss_timeout,
+          o.offboard_loss_timeout > 0.0 && o.offboard_loss_timeout <= 60.0, "in (0, 60]", "s");
+  c.check("guided_timeout", o.guided_timeout, o.guided_timeout > 0.0 && o.guided_timeout <= 60.0, "in (0, 60]", "s");
+  c.inRange("boot_time", o.boot_time, 0.0, 1e6, "s");
+  return c.take();
+}
+
+const SimVehicleOptions& requireValid(const SimVehicleOptions& o) {
+  throwIfInvalid("SimVehicleOptions", validate(o));
+  return o;
+}
 
 SimVehicleResult serveMavlink(const sim::Scenario& scenario, const SimVehicleOptions& options) {
   Vehicle v(scenario, options);

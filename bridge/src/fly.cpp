@@ -83,7 +83,7 @@ double median(std::vector<double> v) {
 class FlySession::Impl {
  public:
   Impl(const FlyOptions& o, std::unique_ptr<Link> link, std::function<double()> clock)
-      : opt_(o),
+      : opt_(requireValid(o)),
         vehicle_(io::loadVehicleParams(o.vehicle_file)),
         bridge_(loadBridgeSettings(o.vehicle_file)),
         ap_(bridge_.autopilot),
@@ -97,9 +97,6 @@ class FlySession::Impl {
     s.planner.mode = o.planner;
     controller_ = std::make_unique<control::SlungController>(vehicle_, s);
     if (!o.mission_file.empty()) mission_ = loadMission(o.mission_file);
-    if (!(std::isfinite(o.rate_hz) && o.rate_hz >= 10.0 && o.rate_hz <= 1000.0)) {
-      throw std::invalid_argument("fly rate " + std::to_string(o.rate_hz) + " Hz is out of range: must be in [10, 1000] Hz");
-    }
     period_ = 1.0 / o.rate_hz;
     link_ = std::move(link);
     clock_ = std::move(clock);
@@ -143,6 +140,13 @@ class FlySession::Impl {
   /// [s] by which the autopilot's newest telemetry is newer than this stream's last sample.
   double streamAge(const Sample& x) const { return x.stamp >= 0 ? tel_.remote_latest - x.stamp : kNaN; }
   void telemetry(Sample& sample, double stamp, double t);
+  /// A message's stamp [s, autopilot clock]; 0 means "not stamped" (MAVLink's convention), and
+  /// such a sample is stamped on arrival, `t` mapped onto the autopilot's clock — once the clocks
+  /// are synchronised (TIMESYNC or a stamped stream); before that it is NaN and the sample waits.
+  double stampOf(double stamp, double t) const noexcept {
+    if (stamp > 0.0) return stamp;
+    return sync_.valid() ? t - sync_.offset() : kNaN;
+  }
   void takeOver(double t);
   void housekeeping(double t);
   void requestMode(std::uint32_t custom_mode);
@@ -253,7 +257,8 @@ void FlySession::Impl::onFrame(const mav::Frame& f) {
       if (ap_.position_source != PositionSource::LocalPositionNed) break;
       mav::LocalPositionNed lp;
       mav::decode(f, lp);
-      const double stamp = lp.time_boot_ms * 1e-3;
+      const double stamp = stampOf(lp.time_boot_ms * 1e-3, t);
+      if (std::isnan(stamp)) break;
       if (!newer(tel_.pos, stamp)) { ++tel_.out_of_order; break; }
       const Eigen::Vector3d p = enuFromNed(Eigen::Vector3d(lp.x, lp.y, lp.z));
       if (!p.allFinite()) break;
@@ -268,7 +273,8 @@ void FlySession::Impl::onFrame(const mav::Frame& f) {
       mav::decode(f, od);
       // The pose must be in a north-east-down frame: LOCAL_NED, or the older ESTIM_NED (18).
       if (od.frame_id != mav::mav_frame::kLocalNed && od.frame_id != 18) break;
-      const double stamp = static_cast<double>(od.time_usec) * 1e-6;
+      const double stamp = stampOf(static_cast<double>(od.time_usec) * 1e-6, t);
+      if (std::isnan(stamp)) break;
       if (!newer(tel_.pos, stamp)) { ++tel_.out_of_order; break; }
       const Eigen::Vector3d p = enuFromNed(Eigen::Vector3d(od.x, od.y, od.z));
       if (!p.allFinite()) break;
@@ -290,7 +296,8 @@ void FlySession::Impl::onFrame(const mav::Frame& f) {
     case mav::AttitudeQuaternion::kId: {
       mav::AttitudeQuaternion aq;
       mav::decode(f, aq);
-      const double stamp = aq.time_boot_ms * 1e-3;
+      const double stamp = stampOf(aq.time_boot_ms * 1e-3, t);
+      if (std::isnan(stamp)) break;
       if (!newer(tel_.att, stamp)) { ++tel_.out_of_order; break; }
       Eigen::Quaterniond q(aq.q1, aq.q2, aq.q3, aq.q4);
       if (!q.coeffs().allFinite() || std::abs(q.norm() - 1.0) > 0.01) break;
@@ -303,7 +310,8 @@ void FlySession::Impl::onFrame(const mav::Frame& f) {
     case mav::HighresImu::kId: {
       mav::HighresImu imu;
       mav::decode(f, imu);
-      const double stamp = static_cast<double>(imu.time_usec) * 1e-6;
+      const double stamp = stampOf(static_cast<double>(imu.time_usec) * 1e-6, t);
+      if (std::isnan(stamp)) break;
       if (!newer(tel_.imu, stamp)) { ++tel_.out_of_order; break; }
       const Eigen::Vector3d a = fluFromFrd(Eigen::Vector3d(imu.xacc, imu.yacc, imu.zacc));
       if (!a.allFinite() || (imu.fields_updated & 7) == 0) break;
@@ -360,7 +368,7 @@ void FlySession::Impl::onFrame(const mav::Frame& f) {
 
 void FlySession::Impl::telemetry(Sample& sample, double stamp, double t) {
   if (stamp < tel_.remote_latest - 1.0) tel_.remote_latest = -1.0;  // the autopilot rebooted
-  sync_.addStamp(stamp, t);
+  sync_.addStamp(stamp, t);  // a stamp stampOf made on arrival leaves the offset as it is
   sample = {sync_.toLocal(stamp), t, stamp, true};
   tel_.remote_latest = std::max(tel_.remote_latest, stamp);
   tel_.last_telemetry = t;
@@ -424,8 +432,7 @@ void FlySession::Impl::sendSetpoint(const control::Command& c, double t) {
   const Eigen::Quaterniond q = nedFrdFromEnuFlu(q_enu);
   double u = thrust_.normalised(c.thrust);
   if (ap_.type == AutopilotType::ArduPilot && ap_.angle_boost_compensation) {
-    // ArduPilot multiplies by 1/cos(tilt) again; cancel it (within the clamp).
-    u = std::clamp(u * std::cos(c.roll) * std::cos(c.pitch), bridge_.thrust.min, bridge_.thrust.max);
+    u = angleBoostCompensated(u, c.roll, c.pitch, bridge_.thrust.min, bridge_.thrust.max);
   }
   thrust_norm_ = u;
   mav::SetAttitudeTarget sp;
@@ -743,6 +750,22 @@ const char* toString(FlyPhase p) noexcept {
     case FlyPhase::Done: return "done";
   }
   return "?";
+}
+
+FieldErrors validate(const FlyOptions& o) {
+  FieldChecker c;
+  if (o.vehicle_file.empty()) c.fail("vehicle_file", 0.0, "vehicle_file: a vehicle file is required");
+  if (o.log_path.empty()) c.fail("log_path", 0.0, "log_path: a file name is required");
+  c.inRange("duration", o.duration, 0.0, 86400.0, "s");
+  c.inRange("rate_hz", o.rate_hz, 10.0, 1000.0, "Hz");
+  c.check("connect_timeout", o.connect_timeout, o.connect_timeout > 0.0 && o.connect_timeout <= 3600.0,
+          "in (0, 3600]", "s");
+  return c.take();
+}
+
+const FlyOptions& requireValid(const FlyOptions& o) {
+  throwIfInvalid("FlyOptions", validate(o));
+  return o;
 }
 
 FlySession::FlySession(const FlyOptions& options, std::unique_ptr<Link> link, std::function<double()> clock)

@@ -64,4 +64,8 @@ bool HoverThrottleEstimator::update(double u, double cos_tilt, double a_z, doubl
   return true;
 }
 
+double angleBoostCompensated(double u, double roll, double pitch, double u_min, double u_max) noexcept {
+  return std::clamp(u * std::cos(roll) * std::cos(pitch), u_min, u_max);
+}
+
 }  // namespace slung::bridge

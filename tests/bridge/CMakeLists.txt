@@ -6,7 +6,7 @@ slung_add_gtest(slung_bridge_tests SOURCES ${bridge_test_sources} LIBS slung::br
   FLAKY_PRONE Planner/FlyTick.* FlyStaleness.* FlyLog.* FlySettings.* Mission.* Link.*)  # temp files, a thread, sockets
 
 if(TARGET slung_sim_vehicle AND TARGET slung)
-  slung_add_gtest(slung_bridge_e2e_tests SOURCES e2e_test.cpp LIBS slung::sim
+  slung_add_gtest(slung_bridge_e2e_tests SOURCES e2e_test.cpp LIBS slung::sim slung_sim_vehicle
     FLAKY_PRONE MavlinkEndToEnd.*)  # two processes on the wall clock, sockets, temp files
   target_compile_definitions(slung_bridge_e2e_tests PRIVATE SLUNG_EXECUTABLE="$<TARGET_FILE:slung>")
   add_dependencies(slung_bridge_e2e_tests slung)

@@ -3,6 +3,7 @@
 // from the simulator's first line, names its files by test and process, and asserts outcomes
 // (target reached, swing damped, modes changed, fallbacks taken); the timeouts only bound a
 // hang. Run on the wall clock, beside whatever else the machine does.
+#include "slung/bridge/sim_vehicle.hpp"
 #include "slung/sim/log.hpp"
 
 #include <gtest/gtest.h>
@@ -392,6 +393,19 @@ TEST(MavlinkEndToEnd, ArmsOnlyWhenToldTo) {
   EXPECT_TRUE(timeAfter(sim.output(), "armed at t=")) << sim.output();
   EXPECT_TRUE(timeAfter(sim.output(), "mode OFFBOARD at t=")) << sim.output();
   fs::remove_all(dir);
+}
+
+TEST(SimVehicleOptions, BadOptionsNameTheFieldTheValueAndTheRange) {
+  slung::bridge::SimVehicleOptions o;
+  EXPECT_TRUE(validate(o).empty());
+  o.guid_options = 70000;
+  o.pilot_mode_at = -2.0;
+  o.guided_timeout = 0.0;
+  const slung::FieldErrors e = validate(o);
+  ASSERT_EQ(e.size(), 3u) << slung::joinMessages(e);
+  EXPECT_EQ(e[0].message, "guid_options = 70000 is out of range: must be in [0, 65535]");
+  EXPECT_EQ(e[1].message, "pilot_mode_at = -2 is out of range: must be in [0, 86400] s");
+  EXPECT_EQ(e[2].field, "guided_timeout");
 }
 
 }  // namespace

@@ -41,6 +41,19 @@ TEST(ThrustModel, BadSettingsNameTheField) {
   EXPECT_THROW(ThrustModel(s, 10.0), std::invalid_argument);
 }
 
+TEST(ThrustModel, AngleBoostCompensationUndoesArduCoptersBoost) {
+  // ArduCopter's boost as its documentation states it: the throttle over cos(roll)·cos(pitch).
+  const auto boosted = [](double u, double roll, double pitch) { return u / (std::cos(roll) * std::cos(pitch)); };
+  for (const double roll : {0.0, 0.2, -0.35}) {
+    for (const double pitch : {0.0, 0.3}) {
+      const double u = angleBoostCompensated(0.6, roll, pitch, 0.05, 1.0);
+      EXPECT_NEAR(boosted(u, roll, pitch), 0.6, 1e-12) << roll << " " << pitch;
+    }
+  }
+  EXPECT_LT(angleBoostCompensated(0.6, 0.3, 0.0, 0.05, 1.0), 0.6);  // not the identity
+  EXPECT_EQ(angleBoostCompensated(0.06, 1.2, 1.2, 0.05, 1.0), 0.05);  // within the clamp
+}
+
 TEST(HoverThrottleEstimator, ConvergesToTheTrueHoverThrottle) {
   // The vehicle really hovers at 0.55 while the file says 0.65: the commanded 0.65 accelerates
   // it upwards; the estimate must find 0.55 from the acceleration.

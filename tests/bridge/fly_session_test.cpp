@@ -38,6 +38,8 @@ class FakePx4 final : public Link {
   Eigen::Vector3d position{1.0, 2.0, 3.0};
   double boot = 100.0;  // the autopilot's clock minus the test's [s]
   bool send_attitude = true;
+  bool send_position = true;
+  bool stamp_position = true;  // false: LOCAL_POSITION_NED with time_boot_ms 0 ("not stamped")
   std::uint32_t mode = kPosctl;
   long setpoints = 0, mode_requests = 0;
   float last_thrust = 0.0f;
@@ -47,13 +49,14 @@ class FakePx4 final : public Link {
     if (t - last_heartbeat_ >= 1.0) heartbeat(t);
     const double stamp = boot + t;
     mav::LocalPositionNed lp;
-    lp.time_boot_ms = static_cast<std::uint32_t>(std::lround(stamp * 1e3));
+    const auto stamp_ms = static_cast<std::uint32_t>(std::lround(stamp * 1e3));
+    lp.time_boot_ms = stamp_position ? stamp_ms : 0;
     const Eigen::Vector3d p = nedFromEnu(position);
     lp.x = static_cast<float>(p.x()); lp.y = static_cast<float>(p.y()); lp.z = static_cast<float>(p.z());
-    push(lp);
+    if (send_position) push(lp);
     if (send_attitude) {
       mav::AttitudeQuaternion aq;
-      aq.time_boot_ms = lp.time_boot_ms;
+      aq.time_boot_ms = stamp_ms;
       const Eigen::Quaterniond q = nedFrdFromEnuFlu(Eigen::Quaterniond::Identity());
       aq.q1 = static_cast<float>(q.w()); aq.q2 = static_cast<float>(q.x());
       aq.q3 = static_cast<float>(q.y()); aq.q4 = static_cast<float>(q.z());
@@ -233,6 +236,46 @@ TEST(FlyStaleness, ASilentLinkIsStaleAfterTheLinkTimeout) {
   EXPECT_GE(ticks, 30);  // link_timeout 0.3 s
   EXPECT_LE(ticks, 32);
   EXPECT_NE(f.events.str().find("stale telemetry (the link went silent)"), std::string::npos) << f.events.str();
+}
+
+TEST(FlyStaleness, UnstampedPositionIsStampedOnArrivalAndStillJudged) {
+  // time_boot_ms 0 means "not stamped": each such sample is taken as of its arrival on the
+  // autopilot's clock (synchronised by the stamped attitude), not dropped as out of order.
+  Flight f;
+  f.px4->stamp_position = false;
+  f.takeOver();
+  for (int i = 0; i < 200; ++i) ASSERT_TRUE(f.step()) << f.events.str();
+  EXPECT_EQ(f.session->phase(), FlyPhase::InControl) << f.events.str();
+  f.px4->send_position = false;  // attitude and IMU go on
+  int ticks = 0;
+  while (f.session->phase() == FlyPhase::InControl && ticks < 100) {
+    ASSERT_TRUE(f.step());
+    ++ticks;
+  }
+  EXPECT_EQ(f.session->phase(), FlyPhase::Fallback);
+  EXPECT_GE(ticks, 49);  // position_timeout 0.5 s of the autopilot's time
+  EXPECT_LE(ticks, 52);
+  const FlySummary s = f.session->finish();
+  EXPECT_EQ(s.rx_out_of_order, 0u) << "unstamped samples counted as out of order";
+}
+
+TEST(FlyOptions, BadOptionsNameTheFieldTheValueAndTheRange) {
+  FlyOptions o;
+  o.vehicle_file = "v.yaml";
+  o.connect = "udp://127.0.0.1:14540";
+  EXPECT_TRUE(validate(o).empty());
+  o.rate_hz = 5.0;
+  o.duration = -1.0;
+  o.connect_timeout = std::nan("");
+  o.log_path.clear();
+  const FieldErrors e = validate(o);
+  ASSERT_EQ(e.size(), 4u) << joinMessages(e);
+  EXPECT_EQ(e[0].field, "log_path");
+  EXPECT_EQ(e[1].message, "duration = -1 is out of range: must be in [0, 86400] s");
+  EXPECT_EQ(e[2].message, "rate_hz = 5 is out of range: must be in [10, 1000] Hz");
+  EXPECT_EQ(e[3].field, "connect_timeout");
+  // The session refuses them before it opens anything.
+  EXPECT_THROW(FlySession(o, std::make_unique<FakePx4>(), [] { return 0.0; }), ValidationError);
 }
 
 TEST(FlyLog, StartsWithSlungSimsColumnsAndHoldsTheAutopilotsEstimate) {

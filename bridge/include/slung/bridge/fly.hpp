@@ -22,6 +22,7 @@
 // of it is stale when no stamped telemetry arrived for link_timeout on slung's clock (the
 // autopilot or the link went silent).
 #include "slung/bridge/link.hpp"
+#include "slung/common/validation.hpp"
 #include "slung/control/controller.hpp"
 #include "slung/control/trajectory_planner.hpp"
 
@@ -50,6 +51,12 @@ struct FlyOptions {
   const std::atomic<bool>* stop = nullptr;  ///< set (e.g. by a signal handler) to end the flight
   std::ostream* out = nullptr;              ///< progress and the summary
 };
+
+/// vehicle_file and log_path given, duration in [0, 86400] s, rate_hz in [10, 1000] Hz,
+/// connect_timeout in (0, 3600] s (the validation convention: common/validation.hpp).
+FieldErrors validate(const FlyOptions& o);
+/// Throws ValidationError naming every rejected field; FlySession's constructor calls it.
+const FlyOptions& requireValid(const FlyOptions& o);
 
 /// Why the session ended. `slung fly` exits with 3 on StaleMeasurements, NoAutopilot and
 /// Refused, 0 otherwise.

@@ -27,6 +27,7 @@
 // Normalised thrust u maps to F = u·F_max with F_max the plant's rotor count × max rotor thrust
 // (PX4 with THR_MDL_FAC matched to the propulsion, ArduPilot with MOT_THST_EXPO matched).
 #include "slung/bridge/fly_settings.hpp"
+#include "slung/common/validation.hpp"
 #include "slung/sim/log.hpp"
 #include "slung/sim/metrics.hpp"
 #include "slung/sim/scenario.hpp"
@@ -60,6 +61,12 @@ struct SimVehicleOptions {
   const std::atomic<bool>* stop = nullptr;
   std::ostream* out = nullptr;  ///< event lines ("listening on …", "mode OFFBOARD …", …)
 };
+
+/// guid_options in [0, 65535], pilot_mode_at in [0, 86400] s, the GCS target finite and not
+/// before the take-over, both loss timeouts in (0, 60] s, boot_time in [0, 1e6] s.
+FieldErrors validate(const SimVehicleOptions& o);
+/// Throws ValidationError naming every rejected field; serveMavlink calls it.
+const SimVehicleOptions& requireValid(const SimVehicleOptions& o);
 
 struct SimVehicleResult {
   std::vector<sim::LogRow> log;  ///< ground truth, per 100 Hz tick

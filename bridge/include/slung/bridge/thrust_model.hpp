@@ -54,6 +54,12 @@ class ThrustModel {
   double hover_;
 };
 
+/// The throttle to send ArduCopter for `u` when its angle boost (ATC_ANGLE_BOOST) is on: it
+/// divides the throttle by cos(roll)·cos(pitch) itself, and slung's thrust already holds the
+/// tilt, so u·cos(roll)·cos(pitch), clamped to [u_min, u_max]. Angles in rad (the commanded
+/// attitude, ENU/FLU Euler).
+double angleBoostCompensated(double u, double roll, double pitch, double u_min, double u_max) noexcept;
+
 /// Hover throttle from the vertical acceleration, after the autopilot's own estimators: at a
 /// steady climb rate a_z = 0 the thrust's vertical part holds the weight, so
 /// g(h) = g(u)·cos φ·cos θ / (1 + a_z/g₀), low-passed over hover_time_constant. With a slung
