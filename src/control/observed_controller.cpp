@@ -1,5 +1,7 @@
 #include "slung/control/observed_controller.hpp"
 
+#include "slung/control/measurement_fusion.hpp"
+
 #include <stdexcept>
 
 namespace slung::control {
@@ -16,15 +18,9 @@ bool ObservedController::setWaypoints(std::span<const Waypoint> waypoints) {
 }
 
 Output ObservedController::update(const Measurement& m) noexcept {
-  using estimation::EstimatorStatus;
-  // Attitude first: it sets the heading the command is converted with.
-  attitude_status_ = m.attitude_valid
-                         ? estimator_.updateAttitude(m.t, m.attitude(0), m.attitude(1), m.attitude(2))
-                         : EstimatorStatus::Ok;
-  position_status_ = m.position_valid ? estimator_.updatePosition(m.t, m.position) : EstimatorStatus::Ok;
-  if (m.specific_force_valid) {
-    estimator_.updateSpecificForce(m.t, m.specific_force, m.attitude(0), m.attitude(1), m.attitude(2));
-  }
+  const FusionStatus fused = fuseMeasurement(estimator_, m);
+  attitude_status_ = fused.attitude;
+  position_status_ = fused.position;
   Output out = inner_->update(m);
   // The command just computed is what the flight controller holds from m.t on.
   predict_status_ = estimator_.predict(

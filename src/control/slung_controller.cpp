@@ -1,5 +1,7 @@
 #include "slung/control/slung_controller.hpp"
 
+#include "slung/control/measurement_fusion.hpp"
+
 #include "slung/estimation/heading.hpp"
 #include "slung/model/helpers.hpp"
 #include "slung/model/validation.hpp"
@@ -79,24 +81,8 @@ void SlungController::trustEstimate(MpcInput& in) noexcept {
 }
 
 Output SlungController::update(const Measurement& m) noexcept {
-  using estimation::EstimatorStatus;
   Output out;
-  info_.measurement_rejected = false;
-  // Attitude first: it sets the heading the filter converts tilt with.
-  if (m.attitude_valid) {
-    const EstimatorStatus s =
-        estimator_.updateAttitude(m.t, m.attitude(0), m.attitude(1), m.attitude(2));
-    info_.measurement_rejected |= !estimation::accepted(s) && s != EstimatorStatus::RepeatedTimestamp;
-  }
-  if (m.position_valid) {
-    const EstimatorStatus s = estimator_.updatePosition(m.t, m.position);
-    info_.measurement_rejected |= !estimation::accepted(s) && s != EstimatorStatus::RepeatedTimestamp;
-  }
-  if (m.specific_force_valid) {
-    const EstimatorStatus s =
-        estimator_.updateSpecificForce(m.t, m.specific_force, m.attitude(0), m.attitude(1), m.attitude(2));
-    info_.measurement_rejected |= !estimation::accepted(s) && s != EstimatorStatus::RepeatedTimestamp;
-  }
+  info_.measurement_rejected = fuseMeasurement(estimator_, m).anyRejected();
   const double t = std::isfinite(m.t) && m.t >= t_last_ ? m.t : t_last_;
   estimator_.predict(t);  // brings x̂ to now when this tick carried no sample
   t_last_ = t;

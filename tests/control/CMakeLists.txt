@@ -34,3 +34,8 @@ slung_add_gtest(trajectory_generator_test
   LIBS slung::control
   ALLOC_COUNTER
   FLAKY_PRONE TrajectoryPlanner.Threaded*)  # a worker thread
+
+# The one function that fuses a Measurement into the filter (every controller with a filter uses it).
+slung_add_gtest(measurement_fusion_test
+  SOURCES measurement_fusion_test.cpp
+  LIBS slung::control)

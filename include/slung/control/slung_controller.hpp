@@ -4,8 +4,9 @@
 // the Controller interface, at 100 Hz.
 //
 // Every tick (update):
-//  1. fuse the tick's attitude and position into the filter (rejected samples → BadMeasurement,
-//     the filter's prediction is used);
+//  1. fuse the tick's attitude, position and accelerometer samples into the filter
+//     (fuseMeasurement, measurement_fusion.hpp; rejected samples → BadMeasurement, the filter's
+//     prediction is used);
 //  2. x̂ = filter state (or, in ground-truth mode, the simulator's true state; see
 //     mpc_ground_truth.hpp), d̂ = filter's disturbanceTerm() (the force estimate as ẋ term);
 //  3. the planner is given (t, x_start) and returns the plan to track — x_start is x̂, or the
