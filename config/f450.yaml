@@ -49,7 +49,7 @@ mpc:
     soft_quadratic: 1000    # l2 penalty on a soft-limit slack
     soft_linear: 1000       # l1 (exact) penalty on a soft-limit slack
   use_disturbance: true     # filter's force estimate in the prediction (offset-free)
-  warm_start: false
+  warm_start: true          # start from the last tick's solution, moved to this tick's grid
   max_iterations: 30        # QP iterations per tick
   # time_limit: 0.008       # QP wall-time budget per tick [s]; left unset so that the
   #                         # simulator keeps none (a run then depends on its seed only)

@@ -207,6 +207,68 @@ bool MpcController::buildProblem(const MpcInput& in, double frame_yaw) noexcept 
   return true;
 }
 
+bool MpcController::shiftWarmStart(double t, double frame_yaw) noexcept {
+  const double dt = t - warm_t_;
+  if (!(dt >= 0.0) || dt > horizonTime() || !std::isfinite(frame_yaw)) return false;
+  const int N = settings_.horizon;
+  const double tick = settings_.tick, td = td_;
+  // Knot j of the last solve lies rel(j) after its start: stage 0 lasts one tick, the others T_d.
+  // Knot k of this solve is at rel(k) + dt on that grid; it takes the linear interpolation of the
+  // last solution there (held beyond its end). A tick later every knot has moved by
+  // tick/T_d of a stage: an unshifted point would sit that far from this problem's optimum, a
+  // whole-stage shift (shiftSolution) 1 − tick/T_d the other way.
+  const auto source = [&](int k, int& j, double& a) {
+    const double s = (k == 0 ? 0.0 : tick + (k - 1) * td) + dt;
+    if (s < tick) {
+      j = 0;
+      a = s / tick;
+    } else {
+      const double f = (s - tick) / td;
+      j = 1 + static_cast<int>(std::floor(f));
+      a = f - std::floor(f);
+    }
+  };
+  // In place from k = 0 up: every source index is ≥ k (dt ≥ 0), so nothing is read after it was
+  // overwritten. last: the highest index of the sequence.
+  const auto blend = [](std::vector<Eigen::VectorXd>& v, int k, int j, double a, int last) {
+    if (j >= last) {
+      if (v[last].size() == v[k].size()) v[k] = v[last];
+    } else if (v[j].size() == v[k].size() && v[j + 1].size() == v[k].size()) {
+      v[k] = (1.0 - a) * v[j] + a * v[j + 1];
+    }
+  };
+  for (int k = 0; k <= N; ++k) {
+    int j = 0;
+    double a = 0.0;
+    source(k, j, a);
+    blend(sol_.x, k, j, a, N);
+    if (k < N) {
+      blend(sol_.u, k, j, a, N - 1);
+      blend(sol_.pi, k, j, a, N - 1);
+    }
+    for (auto* v : {&sol_.sl, &sol_.su, &sol_.lam_lb, &sol_.lam_ub, &sol_.lam_ls, &sol_.lam_us,
+                    &sol_.t_lb, &sol_.t_ub, &sol_.t_ls, &sol_.t_us})
+      blend(*v, k, j, a, N);
+  }
+  // The last solution is in its own heading frame: turn it into this one (the multipliers of the
+  // dynamics are rotated like the states they price; the soft speed rows keep theirs).
+  const double dyaw = frame_yaw - warm_yaw_;
+  if (dyaw != 0.0) {
+    model::State w, h;
+    for (int k = 0; k <= N; ++k) {
+      w = sol_.x[k];
+      rotateStateToFrame(w, dyaw, h);
+      sol_.x[k] = h;
+      if (k == N) break;
+      w = sol_.pi[k];
+      rotateStateToFrame(w, dyaw, h);
+      sol_.pi[k] = h;
+      rotateXY(sol_.u[k](iu::THETA_D), sol_.u[k](iu::PHI_D), -dyaw);
+    }
+  }
+  return true;
+}
+
 Command MpcController::clampCommand(const model::Input& u, double frame_yaw) const noexcept {
   const MpcLimits& l = tuning_.limits;
   Command c;
@@ -223,6 +285,7 @@ Command MpcController::clampCommand(const model::Input& u, double frame_yaw) con
 
 void MpcController::reset() noexcept {
   plan_valid_ = false;
+  warm_valid_ = false;
   hover_active_ = false;
 }
 
@@ -252,8 +315,12 @@ MpcOutput MpcController::update(const MpcInput& in) noexcept {
     out.solver_status = qp::SolveStatus::NanInData;
     return fallback(in, state_ok, out);
   }
-  const qp::SolveInfo info =
-      settings_.warm_start && plan_valid_ ? solver_.solveWarm(qp_, sol_) : solver_.solve(qp_, sol_);
+  const bool warm = settings_.warm_start && warm_valid_ && shiftWarmStart(in.t, frame_yaw);
+  const qp::SolveInfo info = warm ? solver_.solveWarm(qp_, sol_) : solver_.solve(qp_, sol_);
+  // Only a solved point is a warm start worth shifting; after a failure the next tick starts cold.
+  warm_valid_ = info.status == qp::SolveStatus::Solved;
+  warm_t_ = in.t;
+  warm_yaw_ = frame_yaw;
   out.solver_status = info.status;
   out.iterations = info.iterations;
   out.solve_time_us = info.solve_time * 1e6;

@@ -451,13 +451,58 @@ TEST(MpcTuning, RuntimeChangeTakesEffectAtNextTick) {
   EXPECT_GT(b.command.pitch, 0.05);
 }
 
+/// A 2 m, 1.2 rad move and turn over 6 s (the heading frame turns every tick).
+ReferenceTrajectory movingTurningReference(const model::VehicleParams& v) {
+  ReferenceTrajectory r = holdReference(v, Eigen::Vector3d::Zero(), 0.0);
+  r.dt = 6.0;
+  r.x[1].head<3>() = Eigen::Vector3d(2.0, 1.0, 0.5);
+  r.yaw[1] = 1.2;
+  return r;
+}
+
+TEST(MpcWarmStart, SameCommandsAsColdSolvesInFewerIterations) {
+  const model::VehicleParams v;
+  MpcSettings cold_s = fastSettings(), warm_s = fastSettings();
+  cold_s.warm_start = false;
+  warm_s.warm_start = true;
+  const ReferenceTrajectory ref = movingTurningReference(v);
+  // The states of a closed loop flown by the cold-started controller, then both controllers on
+  // the same states: every tick's warm start is the last tick's solution moved in time and turned.
+  MpcController flown(v, cold_s);
+  std::vector<std::pair<double, model::StateYaw>> states = {{0.0, model::StateYaw::Zero()}};
+  runLoop(flown, model::Dynamics(v), ref, model::StateYaw::Zero(), 8.0, model::StateYaw::Zero(),
+          model::State::Zero(), [&](double t, const model::StateYaw& x) { states.emplace_back(t, x); });
+  MpcController cold(v, cold_s), warm(v, warm_s);
+  int cold_iterations = 0, warm_iterations = 0;
+  double dtilt = 0.0, dthrust = 0.0;
+  for (const auto& [t, x] : states) {
+    const MpcInput in = test::toMpcInput(x, t, ref);
+    const MpcOutput c = cold.update(in), w = warm.update(in);
+    ASSERT_EQ(c.status, Status::Ok) << t;
+    ASSERT_EQ(w.status, Status::Ok) << t;
+    cold_iterations += c.iterations;
+    warm_iterations += w.iterations;
+    dtilt = std::max({dtilt, std::abs(c.command.pitch - w.command.pitch),
+                      std::abs(c.command.roll - w.command.roll)});
+    dthrust = std::max(dthrust, std::abs(c.command.thrust - w.command.thrust));
+    EXPECT_EQ(c.command.yaw, w.command.yaw);
+  }
+  std::printf("warm start: %d iterations (cold %d) over %zu ticks; max |d tilt| %.2e rad, "
+              "|d thrust| %.2e N\n", warm_iterations, cold_iterations, states.size(), dtilt, dthrust);
+  // Both solve the same QP to the 1e-6 KKT tolerance: what is left is that tolerance's spread
+  // (measured 4e-5 rad and 9e-4 N, the thrust's weight being 5000x smaller than the tilt's).
+  EXPECT_LT(dtilt, 5e-4);
+  EXPECT_LT(dthrust, 5e-3);
+  EXPECT_LT(2 * warm_iterations, cold_iterations);
+}
+
 TEST(MpcAllocation, TickAndTuningAllocateNothing) {
   const model::VehicleParams v;
   MpcSettings s;  // full N = 100 problem
   s.time_limit = std::numeric_limits<double>::infinity();  // a loaded machine must not turn this
                                                            // into a fallback test
   MpcController mpc(v, s);
-  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(1, 0, 0), 0.3);
+  const ReferenceTrajectory ref = movingTurningReference(v);  // warm starts moved and turned
   MpcInput in;
   in.reference = &ref;
   in.disturbance(ix::VX) = 0.1;

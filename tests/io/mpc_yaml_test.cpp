@@ -119,7 +119,7 @@ TEST(MpcYaml, EveryKeyReachesItsField) {
       "  limits: {tilt_max: 0.4, speed_max: 3, thrust_min_ratio: 0.2, thrust_max_ratio: 1.4,\n"
       "           soft_quadratic: 500, soft_linear: 200}\n"
       "  use_disturbance: false\n"
-      "  warm_start: true\n"
+      "  warm_start: false\n"
       "  max_iterations: 40\n"
       "  time_limit: .inf\n"
       "  tolerance: 1.0e-5\n"
@@ -162,7 +162,7 @@ TEST(MpcYaml, EveryKeyReachesItsField) {
   EXPECT_EQ(s.mpc.tuning.limits.soft_quadratic, 500.0);
   EXPECT_EQ(s.mpc.tuning.limits.soft_linear, 200.0);
   EXPECT_FALSE(s.mpc.use_disturbance);
-  EXPECT_TRUE(s.mpc.warm_start);
+  EXPECT_FALSE(s.mpc.warm_start);
   EXPECT_EQ(s.mpc.max_iterations, 40);
   EXPECT_TRUE(std::isinf(s.mpc.time_limit));
   EXPECT_EQ(s.mpc.tolerance, 1e-5);

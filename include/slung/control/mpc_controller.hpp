@@ -118,6 +118,10 @@ class MpcController {
   double thrustMax() const noexcept;
   void rotateStateToFrame(const model::State& w, double frame_yaw, model::State& h) const noexcept;
   bool buildProblem(const MpcInput& in, double frame_yaw) noexcept;
+  /// Moves the last solve's primal-dual point (sol_, knot times from warm_t_, frame warm_yaw_)
+  /// onto the grid of a solve at time t in frame frame_yaw; false when it does not reach it
+  /// (t before the last solve or past its horizon: solve cold).
+  bool shiftWarmStart(double t, double frame_yaw) noexcept;
   Command clampCommand(const model::Input& u, double frame_yaw) const noexcept;
   MpcOutput fallback(const MpcInput& in, bool state_ok, MpcOutput out) noexcept;
 
@@ -151,6 +155,10 @@ class MpcController {
   double hover_yaw_ = 0.0;
   double last_good_frame_yaw_ = 0.0;
 
+  // The point in sol_: the time and frame of the solve that left it there.
+  bool warm_valid_ = false;
+  double warm_t_ = 0.0;
+  double warm_yaw_ = 0.0;
   // Scratch (sized at setup).
   std::vector<double> knot_t_;  ///< knot times of the problem being solved
   std::vector<model::State> ref_x_;

@@ -60,8 +60,10 @@ struct MpcSettings {
   /// Put the disturbance estimate d̂ into the prediction (affine term b_k) for offset-free
   /// tracking; default true.
   bool use_disturbance = true;
-  /// Warm-start each solve from the previous solution; default false (cold start every tick).
-  bool warm_start = false;
+  /// Warm-start each solve from the previous tick's solution, moved onto this tick's grid; default
+  /// true (a cold start needs about three times the iterations). After a solve that was not
+  /// `solved`, the next one starts cold.
+  bool warm_start = true;
   int max_iterations = 30;    ///< QP iterations per tick [-], in [1, 1000]; default 30
   /// QP wall-time budget per tick [s], > 0 (inf: none); default 0.008 (thesis: 9 ms incl. filter).
   double time_limit = 0.008;

@@ -25,7 +25,7 @@
 //     limits: {tilt_max: 0.5, speed_max: 5.0, thrust_min_ratio: 0.3, thrust_max_ratio: 1.5,
 //              soft_quadratic: 1000, soft_linear: 1000}
 //     use_disturbance: true     # filter's force estimate in the prediction (offset-free)
-//     warm_start: false
+//     warm_start: true          # from the last tick's solution, moved to this tick's grid
 //     max_iterations: 30        # QP iterations per tick, [1, 1000]
 //     time_limit: 0.008         # QP wall-time budget per tick [s], > 0 (.inf: none)
 //     tolerance: 1.0e-6         # QP KKT tolerances, (0, 1)
