@@ -28,6 +28,10 @@ qp::OcpQpSettings solverSettingsFor(const MpcSettings& s) {
   q.max_iterations = s.max_iterations;
   q.tol_stat = q.tol_eq = q.tol_ineq = q.tol_comp = s.tolerance;
   q.time_limit = s.time_limit;
+  // The warm start's floor on slacks and multipliers below the complementarity tolerance: a
+  // floor above it would push a last-tick point that already meets the test back out (two
+  // iterations per tick instead of one on the figure-8).
+  q.warm_start_min = std::min(q.warm_start_min, 0.1 * s.tolerance);
   return q;
 }
 
