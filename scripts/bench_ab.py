@@ -3,7 +3,8 @@
 
 Runs the same command with binary A and binary B alternately for R rounds (A B, B A, A B, ...:
 the order flips each round so neither always runs first), reads the named fields of each run's
-JSON output and prints, per field, each round's value and the median over the rounds for A and
+JSON output (or a Google Benchmark executable's --benchmark_format=json document, fields
+NAME:key) and prints, per field, each round's value and the median over the rounds for A and
 B, with B/A. The JSON is the command's last stdout line (`slung bench qp`), or the file given
 with --json-file (`slung sim --out DIR`: DIR/metrics.json). Fields are dotted paths, e.g.
 receding.median_us.
@@ -25,6 +26,14 @@ import sys
 
 
 def field(data, path):
+    # Google Benchmark's JSON: "NAME:key" reads key of the benchmark named NAME (its names
+    # hold dots and slashes), e.g. BM_RecedingStep/100/1:cpu_time.
+    if ":" in path and isinstance(data.get("benchmarks"), list):
+        name, key = path.rsplit(":", 1)
+        for b in data["benchmarks"]:
+            if b.get("name") == name:
+                return float(b[key])
+        raise KeyError(name)
     for key in path.split("."):
         data = data[key]
     return float(data)
@@ -38,6 +47,8 @@ def run(binary, command, json_file):
     if json_file:
         with open(json_file, encoding="utf-8") as f:
             return json.load(f)
+    if out.stdout.lstrip().startswith("{") and '"benchmarks"' in out.stdout:
+        return json.loads(out.stdout)  # --benchmark_format=json: one document
     lines = [line for line in out.stdout.splitlines() if line.strip()]
     return json.loads(lines[-1])
 

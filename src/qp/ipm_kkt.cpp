@@ -72,7 +72,8 @@ bool Core<NX, NU>::riccatiFactor(const OcpQp& qp) {
       // P = Q̄ + Aᵀ(PA) − LsᵀLs on the lower triangle, mirrored: P is symmetric, so the upper
       // half would repeat the same dot products.
       const auto Qk = Q(qp, k);
-      const int n = nx_, m = nu_;
+      // Compile-time bounds where the sizes are fixed: the loops unroll.
+      const int n = NX != Eigen::Dynamic ? NX : nx_, m = NU != Eigen::Dynamic ? NU : nu_;
       for (int j = 0; j < n; ++j) {
         for (int i = j; i < n; ++i) {
           double v = Qk(i, j);
