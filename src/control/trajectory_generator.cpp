@@ -55,6 +55,8 @@ FieldErrors validate(const TrajectoryGeneratorSettings& s) {
   c.nonNegative("terminal_scale", s.terminal_scale);
   c.nonNegative("terminal_rate_weight", s.terminal_rate_weight);
   c.nonNegative("arrival_weight", s.arrival_weight, "1/m^2");
+  c.nonNegative("tilt_rate_weight", s.tilt_rate_weight, "1/rad^2");
+  c.nonNegative("hold_weight", s.hold_weight, "1/m^2");
   c.check("tilt_max", s.tilt_max, s.tilt_max > 0.0 && s.tilt_max <= 1.2, "in (0, 1.2]", "rad");
   c.check("swing_max", s.swing_max, s.swing_max > 0.0 && s.swing_max <= 1.2, "in (0, 1.2]", "rad");
   c.positive("speed_max", s.speed_max, "m/s");
@@ -131,6 +133,12 @@ void TrajectoryGenerator::applyLimits() {
       st.bu.upper << s_.tilt_max, s_.tilt_max, thrustMax();
       st.R.setZero();
       st.R.diagonal() = s_.r;
+      // w_t·(θ_d − θ)² as ½[x; u]ᵀ[Q Sᵀ; S R][x; u]: 2w_t on both diagonals, −2w_t across.
+      st.S.setZero();
+      st.R(iu::THETA_D, iu::THETA_D) += 2.0 * s_.tilt_rate_weight;
+      st.R(iu::PHI_D, iu::PHI_D) += 2.0 * s_.tilt_rate_weight;
+      st.S(iu::THETA_D, ix::THETA) = -2.0 * s_.tilt_rate_weight;
+      st.S(iu::PHI_D, ix::PHI) = -2.0 * s_.tilt_rate_weight;
     }
     if (k > 0) {
       st.sx.lower << -s_.speed_max, -s_.speed_max, -s_.tilt_max, -s_.tilt_max, -s_.swing_max,
@@ -345,6 +353,21 @@ Eigen::Vector3d TrajectoryGenerator::pathPosition(double t) const noexcept {
   return g.p0 + (g.p1 - g.p0) * (legProgress(g, t) / g.d);
 }
 
+bool TrajectoryGenerator::pathHoldsBeforeMove(double t) const noexcept {
+  if (waypoints_.empty()) return false;
+  const std::size_t n = waypoints_.size();
+  std::size_t i = 0;  // the leg t is on (before the first: the first)
+  if (t > legs_[0].t0) {
+    const auto it = std::lower_bound(arrival_.begin(), arrival_.begin() + static_cast<long>(n), t);
+    if (it == arrival_.begin() + static_cast<long>(n)) return false;  // after the last arrival
+    i = static_cast<std::size_t>(it - arrival_.begin());
+    if (legs_[i].d > kMoveEps) return false;  // moving
+  }
+  for (std::size_t j = i; j < n; ++j)
+    if (legs_[j].d > kMoveEps) return true;
+  return false;
+}
+
 double TrajectoryGenerator::pathYaw(double t) const noexcept {
   if (waypoints_.empty()) return anchor_yaw_;
   const std::size_t n = waypoints_.size();
@@ -420,6 +443,21 @@ void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d
       st.Q.diagonal().segment<2>(ix::THETA).array() += s_.terminal_rate_weight;
     }
     st.q.noalias() = -(st.Q.diagonal().asDiagonal() * xr);
+    if (s_.hold_weight > 0.0 && k > 0 && pathHoldsBeforeMove(tk)) {
+      // The UAV at the hold's point and the payload under it: w_h on the position and on the
+      // payload's offset l·(φ_l, θ_l) from below the UAV (the reference there is 0).
+      const double l = vehicle_.cable_length;
+      st.Q.diagonal().head<3>().array() += s_.hold_weight;
+      st.q.head<3>() -= s_.hold_weight * pc;
+      st.Q(ix::PHI_L, ix::PHI_L) += s_.hold_weight * l * l;
+      st.Q(ix::THETA_L, ix::THETA_L) += s_.hold_weight * l * l;
+      st.q(ix::PHI_L) -= s_.hold_weight * l * l * xr(ix::PHI_L);
+      st.q(ix::THETA_L) -= s_.hold_weight * l * l * xr(ix::THETA_L);
+    }
+    if (k < n) {  // the tilt-rate term's share of Q (no reference: the path's own rate is small)
+      st.Q(ix::THETA, ix::THETA) += 2.0 * s_.tilt_rate_weight;
+      st.Q(ix::PHI, ix::PHI) += 2.0 * s_.tilt_rate_weight;
+    }
   }
   // Arrival costs ½·w_a·|p(x_k) − p_i|² at the knot nearest each (re-timed) arrival time.
   if (s_.arrival_weight > 0.0) {

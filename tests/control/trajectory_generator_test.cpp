@@ -118,6 +118,54 @@ TEST(TrajectoryGenerator, PreviewLowersPeakSwingAndTilt) {
   }
 }
 
+// A figure-8 announced 2 s ahead (the sim's form: the centre at 0 and 2 s, then a knot every
+// 0.1 s of the 10 x 5 m figure with a 3 s speed ramp), on a 2.8 m cable. The plan holds: before
+// the reference moves the UAV stays within centimetres and the payload hangs still, and the tilt
+// commands do not bang from knot to knot. Without hold_weight and tilt_rate_weight the same plan
+// pre-swings the long cable to meet the figure's first acceleration (measured: 0.15 rad, 0.9 m,
+// commands ±0.3 rad knot to knot), which the test checks too: the settings are what holds it.
+TEST(TrajectoryGenerator, AHoldBeforeAnAnnouncedMoveIsHeld) {
+  model::VehicleParams vp;
+  vp.cable_length = 2.76;
+  vp.payload_mass = 0.48;
+  std::vector<Waypoint> wps{{0.0, {0, 0, 5}, 0.0}};
+  const double period = 15.5, ramp = 3.0, w = 2.0 * M_PI / period;
+  for (int k = 0; k <= 80; ++k) {
+    const double tau = 0.1 * k;
+    const double s = tau < ramp ? 0.5 * tau - ramp / (2.0 * M_PI) * std::sin(M_PI * tau / ramp) : tau - 0.5 * ramp;
+    wps.push_back({2.0 + tau, {10.0 * std::sin(w * s), 5.0 * std::sin(2.0 * w * s), 5.0}, 0.0});
+  }
+  struct Before {
+    double swing = 0, offset = 0, command_step = 0;
+  };
+  const auto before = [&](double hold, double rate) {
+    TrajectoryGeneratorSettings s;
+    s.hold_weight = hold;
+    s.tilt_rate_weight = rate;
+    TrajectoryGenerator tg(vp, s);
+    EXPECT_TRUE(tg.setWaypoints(wps, 0.0));
+    EXPECT_TRUE(tg.plan(0.0, hoverAt({0, 0, 5})).ok());
+    const auto& tr = tg.trajectory();
+    Before b;
+    for (int k = 0; k < tr.count && tr.t0 + k * tr.dt < 1.95; ++k) {
+      b.swing = std::max(b.swing, model::swing(tr.x[k]));
+      b.offset = std::max(b.offset, (tr.x[k].head<3>() - Eigen::Vector3d(0, 0, 5)).norm());
+      if (k > 0) b.command_step = std::max(b.command_step, (tr.u[k] - tr.u[k - 1]).head<2>().cwiseAbs().maxCoeff());
+    }
+    return b;
+  };
+  const TrajectoryGeneratorSettings defaults;
+  const Before held = before(defaults.hold_weight, defaults.tilt_rate_weight);
+  const Before free = before(0.0, 0.0);
+  std::printf("before the move: swing %.3f / %.3f rad, offset %.3f / %.3f m, command step %.3f / %.3f rad (held / free)\n",
+              held.swing, free.swing, held.offset, free.offset, held.command_step, free.command_step);
+  EXPECT_LT(held.swing, 0.05);  // the quiet-start criterion's 0.05 rad (docs/sweep.md)
+  EXPECT_LT(held.offset, 0.15);
+  EXPECT_LT(held.command_step, 0.3);
+  EXPECT_GT(free.swing, 0.1);
+  EXPECT_GT(free.command_step, 0.4);
+}
+
 TEST(TrajectoryGenerator, ThirtyMetreStepRespectsSoftLimitsAndIsSwayFree) {
   TrajectoryGenerator tg(model::VehicleParams{});
   ASSERT_TRUE(tg.setWaypoints(std::vector<Waypoint>{{0.0, {30, 0, 2}, 0.0}}, 0.0));

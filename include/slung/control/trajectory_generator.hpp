@@ -97,6 +97,20 @@ struct TrajectoryGeneratorSettings {
   double terminal_rate_weight = 100.0;
   /// w_a [1/m²] on the position at each waypoint's arrival knot, ≥ 0; default 30.
   double arrival_weight = 30.0;
+  /// w_t [1/rad²] on (θ_d − θ)² + (φ_d − φ)² at every knot, ≥ 0: the step the inner loop is
+  /// asked to make, i.e. the tilt rate times its time constant. Without it the tilt commands
+  /// cost almost nothing (R's 0.01) and the plan may bang them ±tilt_max from knot to knot where
+  /// that buys a few centimetres. Default 1.
+  double tilt_rate_weight = 1.0;
+  /// w_h [1/m²] on the position at every knot where the timed path holds still before a move
+  /// (before the first waypoint's leg starts, and on a leg to the waypoint it is already at), ≥ 0:
+  /// a hold is held. Without it the plan leaves early where starting a few centimetres ahead
+  /// pays off in the tracking after the hold (measured on a figure-8 announced 2 s ahead: 9 cm
+  /// and 0.09 rad of swing before the reference moved). Also on the payload's offset
+  /// l·(φ_l, θ_l) from below the UAV there: a plan that pre-swings a long cable to meet the
+  /// reference's first acceleration swings it 0.15 rad while the target holds. Default 300 (10× the
+  /// arrival weight: the hold is kept to centimetres).
+  double hold_weight = 300.0;
   /// Hard limit on |θ_d|, |φ_d| and soft limit on |θ|, |φ| [rad], in (0, 1.2]; default 0.3.
   double tilt_max = 0.3;
   double speed_max = 4.0;  ///< soft limit on |ẋ|, |ẏ| [m/s], > 0; default 4
@@ -215,6 +229,8 @@ class TrajectoryGenerator {
   void fitTrapezoid(PathLeg& g, double T) noexcept;
   double legProgress(const PathLeg& g, double t) const noexcept;
   Eigen::Vector3d pathPosition(double t) const noexcept;
+  /// True when the timed path holds still at t and moves again later (a hold before a move).
+  bool pathHoldsBeforeMove(double t) const noexcept;
   double pathYaw(double t) const noexcept;
   void applyLimits();
   /// Hard thrust limit [N]: thrust_max_ratio·M_t·g, at most the rotors' capacity maxThrust().
