@@ -5,6 +5,8 @@ Prints, for one build (or two, interleaved: --base OLD_BUILD), the median over R
   - coupled path (slung bench qp --no-decompose), N = 100: cold solve and receding warm step,
   - split path (slung bench qp), N = 100: cold solve and receding warm step,
   - N = 250 cold (slung bench qp --horizon 250),
+  (each also as the thread's CPU time, which the preemption of a loaded machine does not inflate:
+  a solve longer than a time slice is cut into pieces on a busy machine and its wall time grows),
   - the MPC's solve in the closed loop (median per tick) and the real-time factor of
     slung sim scenarios/mpc_figure8.yaml.
 Every run reads the problem file and the scenario (and its vehicle file) of this source tree, so
@@ -34,24 +36,29 @@ def cases(root):
     PROBLEM = os.path.join(root, "data", "qp", "uav_payload_N100.json")
     SCENARIO = os.path.join(root, "scenarios", "mpc_figure8.yaml")
     return [
-    ("coupled N=100", ["bench", "qp", PROBLEM, "--no-decompose", "--runs", "100", "--receding", "300"],
-     [("coupled path, N = 100 cold [ms]", "median_us", 1e-3),
-      ("coupled path, receding warm step [ms]", "receding.median_us", 1e-3)]),
-    ("split N=100", ["bench", "qp", PROBLEM, "--runs", "200", "--receding", "300"],
-     [("split path, N = 100 cold [ms]", "median_us", 1e-3),
-      ("split path, receding warm step [ms]", "receding.median_us", 1e-3)]),
-    ("split N=250", ["bench", "qp", PROBLEM, "--horizon", "250", "--runs", "50"],
-     [("N = 250 cold [ms]", "median_us", 1e-3)]),
-    ("figure-8", ["sim", SCENARIO, "--no-plots", "--out", None],
-     [("MPC solve in the closed loop, figure-8, median [ms]", "mpc_solve_us_median", 1e-3),
-      ("slung sim mpc_figure8 real-time factor [x]", "real_time_factor", 1.0)]),
+        ("coupled N=100", ["bench", "qp", PROBLEM, "--no-decompose", "--runs", "100", "--receding", "300"],
+         [("coupled path, N = 100 cold [ms]", "median_us", 1e-3),
+          ("coupled path, N = 100 cold, thread CPU [ms]", "cpu_median_us", 1e-3),
+          ("coupled path, receding warm step [ms]", "receding.median_us", 1e-3),
+          ("coupled path, receding warm step, thread CPU [ms]", "receding.cpu_median_us", 1e-3)]),
+        ("split N=100", ["bench", "qp", PROBLEM, "--runs", "200", "--receding", "300"],
+         [("split path, N = 100 cold [ms]", "median_us", 1e-3),
+          ("split path, N = 100 cold, thread CPU [ms]", "cpu_median_us", 1e-3),
+          ("split path, receding warm step [ms]", "receding.median_us", 1e-3),
+          ("split path, receding warm step, thread CPU [ms]", "receding.cpu_median_us", 1e-3)]),
+        ("split N=250", ["bench", "qp", PROBLEM, "--horizon", "250", "--runs", "50"],
+         [("N = 250 cold [ms]", "median_us", 1e-3),
+          ("N = 250 cold, thread CPU [ms]", "cpu_median_us", 1e-3)]),
+        ("figure-8", ["sim", SCENARIO, "--no-plots", "--out", None],
+         [("MPC solve in the closed loop, figure-8, median [ms]", "mpc_solve_us_median", 1e-3),
+          ("slung sim mpc_figure8 real-time factor [x]", "real_time_factor", 1.0)]),
     ]
 
 
 def field(data, path):
     for key in path.split("."):
-        data = data[key]
-    return float(data)
+        data = data.get(key) if isinstance(data, dict) else None
+    return float("nan") if data is None else float(data)  # nan: an older build lacks it
 
 
 def run(slung, args, scratch):
@@ -116,6 +123,7 @@ def main():
             med = [statistics.median(values[n][fig]) for n in names]
             row = f"| {fig} | " + " | ".join(f"{m:.3f}" for m in med)
             row += f" | {med[-1] / med[0]:.3f} |" if args.base else " |"
+            row = row.replace("nan", "-")
             print(row)
     return 0
 

@@ -6,12 +6,16 @@
 // --horizon N rebuilds the problem for horizon N with T = 2.5·2π·sqrt(l/g)/N (exact ZOH).
 // --no-decompose solves the coupled problem (OcpQpSettings::decompose = false). The other
 // options override the OcpQpSettings field of the same name (--tol: all four tolerances).
+// Every time is given twice: wall clock (median_us, ...) and the thread's CPU time (cpu_median_us,
+// ...), which a loaded machine's preemption does not inflate.
 #include "command.hpp"
 
 #include "slung/io/qp_problem_json.hpp"
 #include "slung/qp/ocp_qp_solver.hpp"
 
 #include <nlohmann/json.hpp>
+
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -54,6 +58,13 @@ double microseconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double, std::micro>(d).count();
 }
 
+/// CPU time of the calling thread [µs] (POSIX CLOCK_THREAD_CPUTIME_ID).
+double threadCpuMicroseconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+}
+
 int runQp(const Options& o) {
   using namespace slung::qp;
   using Clock = std::chrono::steady_clock;
@@ -82,14 +93,17 @@ int runQp(const Options& o) {
   // Cold solves (a few untimed first, to warm the caches).
   SolveInfo info;
   for (int i = 0; i < std::min(o.runs, 5); ++i) info = solver.solve(qp0, sol);
-  std::vector<double> times;
+  std::vector<double> times, cpu_times;
   times.reserve(static_cast<std::size_t>(o.runs));
+  cpu_times.reserve(static_cast<std::size_t>(o.runs));
   for (int i = 0; i < o.runs; ++i) {
+    const double c0 = threadCpuMicroseconds();
     const auto t0 = Clock::now();
     info = solver.solve(qp0, sol);
     times.push_back(microseconds(Clock::now() - t0));
+    cpu_times.push_back(threadCpuMicroseconds() - c0);
   }
-  const Stats cold = stats(times);
+  const Stats cold = stats(times), cold_cpu = stats(cpu_times);
   nlohmann::json out = {{"problem", file},
                         {"N", qp0.dims.N},
                         {"nx", qp0.dims.nx},
@@ -101,6 +115,8 @@ int runQp(const Options& o) {
                         {"median_us", cold.median},
                         {"min_us", cold.min},
                         {"max_us", cold.max},
+                        {"cpu_median_us", cold_cpu.median},
+                        {"cpu_min_us", cold_cpu.min},
                         {"iterations", info.iterations},
                         {"components", info.components},
                         {"objective", info.objective},
@@ -110,20 +126,23 @@ int runQp(const Options& o) {
     // Closed loop on the nominal model, warm-started from the shifted previous solution.
     OcpQp qp = qp0;
     solver.solve(qp, sol);
-    std::vector<double> step_us, iters;
+    std::vector<double> step_us, step_cpu_us, iters;
     int failures = 0, restarts = 0;
     for (int step = 0; step < o.receding; ++step) {
       qp.x0 = qp.stage[0].A * qp.x0 + qp.stage[0].B * sol.u[0] + qp.stage[0].b;
       shiftSolution(sol);
+      const double c0 = threadCpuMicroseconds();
       const auto t0 = Clock::now();
       const SolveInfo w = solver.solveWarm(qp, sol);
       step_us.push_back(microseconds(Clock::now() - t0));
+      step_cpu_us.push_back(threadCpuMicroseconds() - c0);
       iters.push_back(w.iterations);
       failures += w.status != SolveStatus::Solved;
       restarts += w.cold_restart;
     }
-    const Stats s = stats(step_us), it = stats(iters);
+    const Stats s = stats(step_us), sc = stats(step_cpu_us), it = stats(iters);
     out["receding"] = {{"steps", o.receding},       {"median_us", s.median},
+                       {"cpu_median_us", sc.median},
                        {"max_us", s.max},           {"min_us", s.min},
                        {"mean_iterations", it.mean}, {"max_iterations", it.max},
                        {"not_solved", failures},     {"cold_restarts", restarts}};
