@@ -80,76 +80,96 @@ void SlungController::trustEstimate(MpcInput& in) noexcept {
   info_.trust_swing = w_swing;
 }
 
-Output SlungController::update(const Measurement& m) noexcept {
-  Output out;
+double SlungController::fuse(const Measurement& m) noexcept {
   info_.measurement_rejected = fuseMeasurement(estimator_, m).anyRejected();
   const double t = std::isfinite(m.t) && m.t >= t_last_ ? m.t : t_last_;
   estimator_.predict(t);  // brings x̂ to now when this tick carried no sample
   t_last_ = t;
+  return t;
+}
 
-  const bool truth = settings_.use_ground_truth && truth_fresh_;
-  truth_fresh_ = false;
-  if (!truth && !estimator_.ready()) {
-    out.command.thrust = vehicle_.hoverThrust();  // level hover until the filter is ready
-    out.command.yaw = m.attitude_valid && std::isfinite(m.attitude(2)) ? m.attitude(2) : 0.0;
-    out.status = Status::NotInitialised;
-    return out;
-  }
+Output SlungController::levelHover(const Measurement& m) const noexcept {
+  Output out;
+  out.command.thrust = vehicle_.hoverThrust();
+  out.command.yaw = m.attitude_valid && std::isfinite(m.attitude(2)) ? m.attitude(2) : 0.0;
+  out.status = Status::NotInitialised;
+  return out;
+}
+
+MpcInput SlungController::mpcInput(double t, bool truth) noexcept {
   MpcInput in;
   in.t = t;
   in.x = truth ? truth_ : estimator_.state();
   in.yaw = truth ? truth_yaw_ : estimator_.yaw();
   in.disturbance = estimator_.ready() ? estimator_.disturbanceTerm() : model::State::Zero();
   if (!truth) trustEstimate(in);
+  return in;
+}
 
-  // Where a re-plan starts (settings.replan_from_plan_radius): the current plan at t when the
-  // vehicle follows it, else x̂.
-  model::State x_plan_from = in.x;
-  if (!planner_.current().empty() && settings_.replan_from_plan_radius > 0.0) {
-    model::State xs = model::State::Zero();
-    model::Input us = model::Input::Zero();
-    double ys = 0.0;
-    planner_.current().sample(t, xs, us, ys);
-    const bool close = (xs.head<3>() - in.x.head<3>()).norm() < settings_.replan_from_plan_radius &&
-                       std::hypot(xs(ix::PHI_L) - in.x(ix::PHI_L), xs(ix::THETA_L) - in.x(ix::THETA_L)) <
-                           settings_.replan_from_plan_swing;
-    if (close && xs.allFinite()) x_plan_from = xs;
+model::State SlungController::replanStart(double t, const model::State& x) const noexcept {
+  if (planner_.current().empty() || !(settings_.replan_from_plan_radius > 0.0)) return x;
+  model::State xs = model::State::Zero();
+  model::Input us = model::Input::Zero();
+  double ys = 0.0;
+  planner_.current().sample(t, xs, us, ys);
+  const bool close = (xs.head<3>() - x.head<3>()).norm() < settings_.replan_from_plan_radius &&
+                     std::hypot(xs(ix::PHI_L) - x(ix::PHI_L), xs(ix::THETA_L) - x(ix::THETA_L)) <
+                         settings_.replan_from_plan_swing;
+  return close && xs.allFinite() ? xs : x;
+}
+
+const ReferenceTrajectory& SlungController::holdReference(double t, const model::State& x, double yaw) noexcept {
+  if (!hold_set_ && x.allFinite() && std::isfinite(yaw)) {
+    hold_.count = 2;
+    hold_.t0 = t;
+    for (int k = 0; k < 2; ++k) {
+      hold_.x[k].setZero();
+      hold_.x[k].head<3>() = x.head<3>();
+      hold_.u[k] = model::hoverInput(vehicle_);
+      hold_.yaw[k] = yaw;
+    }
+    hold_set_ = true;
   }
-  const ReferenceTrajectory& plan = planner_.update(t, x_plan_from);
+  return hold_;
+}
+
+const ReferenceTrajectory& SlungController::trackedReference(double t, const MpcInput& in, Output& out) noexcept {
+  const ReferenceTrajectory& plan = planner_.update(t, replanStart(t, in.x));
   info_.has_plan = !plan.empty();
   // The planner's triple buffer hands a new plan over by swapping slots: a new address.
   if (info_.has_plan && &plan != adopted_) out.plan_solve_time_ms = planner_.currentInfo().plan_time * 1e3;
   adopted_ = info_.has_plan ? &plan : adopted_;
-  if (!info_.has_plan) {
-    if (!hold_set_ && in.x.allFinite() && std::isfinite(in.yaw)) {
-      hold_.count = 2;
-      hold_.t0 = t;
-      for (int k = 0; k < 2; ++k) {
-        hold_.x[k].setZero();
-        hold_.x[k].head<3>() = in.x.head<3>();
-        hold_.u[k] = model::hoverInput(vehicle_);
-        hold_.yaw[k] = in.yaw;
-      }
-      hold_set_ = true;
-    }
-    in.reference = &hold_;
-  } else {
-    in.reference = &plan;
-  }
-  info_.x_used = in.x;
-  info_.disturbance = in.disturbance;
-  info_.mpc = mpc_.update(in);
-  const MpcOutput& r = info_.mpc;
+  return info_.has_plan ? plan : holdReference(t, in.x, in.yaw);
+}
+
+void SlungController::fillOutput(const MpcOutput& r, Output& out) const noexcept {
   out.command = r.command;
   out.status = r.status;
   if (out.status == Status::Ok && info_.measurement_rejected) out.status = Status::BadMeasurement;
   out.reference_position = r.x_ref.head<3>();
   out.solve_time_us = r.solve_time_us;
   if (estimator_.ready()) out.payload_angles_estimate = estimator_.payloadAngles();
+}
+
+void SlungController::feedCommandToFilter(double t, const Command& c) noexcept {
   // The command is what the flight controller holds from t on: world-aligned tilt for the filter.
-  const Eigen::Vector2d tw =
-      estimation::worldTiltFromBody(out.command.roll, out.command.pitch, out.command.yaw);
-  estimator_.predict(t, model::Input(tw(0), tw(1), out.command.thrust));
+  const Eigen::Vector2d tw = estimation::worldTiltFromBody(c.roll, c.pitch, c.yaw);
+  estimator_.predict(t, model::Input(tw(0), tw(1), c.thrust));
+}
+
+Output SlungController::update(const Measurement& m) noexcept {
+  const double t = fuse(m);
+  const bool truth = settings_.use_ground_truth && truth_fresh_;
+  truth_fresh_ = false;
+  if (!truth && !estimator_.ready()) return levelHover(m);
+  Output out;
+  MpcInput in = mpcInput(t, truth);
+  in.reference = &trackedReference(t, in, out);
+  info_.x_used = in.x;
+  info_.disturbance = in.disturbance;
+  info_.mpc = mpc_.update(in);
+  fillOutput(info_.mpc, out);
+  feedCommandToFilter(t, out.command);
   return out;
 }
 

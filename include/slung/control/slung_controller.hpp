@@ -113,8 +113,32 @@ class SlungController final : public Controller, public GroundTruthInput {
   const SlungControllerSettings& settings() const noexcept { return settings_; }
 
  private:
+  // The steps of update(), in order.
+  /// Fuses m into the filter and brings it to the tick's time; returns that time t [s]: m.t, or
+  /// the last tick's when m.t is not finite or earlier.
+  double fuse(const Measurement& m) noexcept;
+  /// NotInitialised: level, hover thrust [N], the measured heading [rad] (0 without one).
+  Output levelHover(const Measurement& m) const noexcept;
+  /// The MPC's state at t [s]: the truth in ground-truth mode, else x̂ weighed by trustEstimate;
+  /// with the filter's disturbance term d̂ (zero before it is ready).
+  MpcInput mpcInput(double t, bool truth) noexcept;
   static double trust(double std, double trusted, double untrusted) noexcept;
   void trustEstimate(MpcInput& in) noexcept;
+  /// Where a re-plan starts (replan_from_plan_radius): the current plan's own state at t [s]
+  /// while x is within the radius and swing of it, else x.
+  model::State replanStart(double t, const model::State& x) const noexcept;
+  /// The reference the MPC tracks at t [s]: the planner's plan once it has one (its plan time
+  /// [ms] into out on the tick it is adopted), else the hold reference.
+  const ReferenceTrajectory& trackedReference(double t, const MpcInput& in, Output& out) noexcept;
+  /// The position hold before the first plan: set once, at the first finite x (position [m], W)
+  /// and yaw [rad], hover input, two knots.
+  const ReferenceTrajectory& holdReference(double t, const model::State& x, double yaw) noexcept;
+  /// The MPC's answer as the tick's output: command, status (BadMeasurement when the MPC was Ok
+  /// but a sample was refused), reference position, solve time and the payload-angle estimate.
+  void fillOutput(const MpcOutput& r, Output& out) const noexcept;
+  /// The command as the filter's input held from t [s] on: its world-aligned tilt [rad] at the
+  /// command's heading, and thrust [N].
+  void feedCommandToFilter(double t, const Command& c) noexcept;
 
   model::VehicleParams vehicle_;
   SlungControllerSettings settings_;
