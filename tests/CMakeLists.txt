@@ -18,8 +18,15 @@ slung_set_warnings(slung_test_support)
 # FLAKY_PRONE: gtest filter patterns of this binary's tests that involve threads, the wall clock,
 # sockets, temp files or random seeds. They get the ctest label `flaky-prone`, which
 # scripts/flake_check.sh runs 200 times in a row beside a CPU hog (docs/contributing.md).
+# NAME is slung_<module>[_<part>]_tests (slung_qp_tests, slung_control_mpc_tests), the module
+# being the folder under tests/, so `build/bin/slung_*_tests` lists every test binary and a name
+# says which module it tests.
 function(slung_add_gtest name)
   cmake_parse_arguments(ARG "ALLOC_COUNTER" "" "SOURCES;LIBS;FLAKY_PRONE" ${ARGN})
+  if(NOT name MATCHES "^slung_[a-z0-9]+(_[a-z0-9]+)*_tests$")
+    message(FATAL_ERROR "slung_add_gtest(${name}): a test binary is named slung_<module>[_<part>]_tests, "
+                        "e.g. slung_control_mpc_tests (docs/contributing.md, Names and files)")
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/support)

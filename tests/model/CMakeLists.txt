@@ -1,4 +1,4 @@
-slung_add_gtest(model_tests
+slung_add_gtest(slung_model_tests
   SOURCES validation_test.cpp dynamics_test.cpp linearization_test.cpp discretization_test.cpp
           helpers_test.cpp attitude_test.cpp allocation_test.cpp
   LIBS slung::model
