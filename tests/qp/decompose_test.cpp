@@ -148,7 +148,7 @@ TEST_P(Separable, SplitSolveEqualsDenseKktAndCoupledPath) {
   ASSERT_TRUE(dr.converged);
 
   OcpQpSettings set;
-  set.tol_comp = 1e-13;  // as in test_vs_dense: degenerate rows err like sqrt(lam·t)
+  set.tol_comp = 1e-13;  // as in vs_dense_test.cpp: degenerate rows err like sqrt(lam·t)
   OcpQpSolver solver(qp.dims, set);
   OcpQpSolution sol(qp.dims);
   EXPECT_EQ(solver.prepare(qp), static_cast<int>(c.blocks.size()));
