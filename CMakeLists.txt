@@ -25,7 +25,15 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # ---- core library: Eigen only, one static library per module -------------------------------
 # Modules are split so that each has its own link line and tests; slung::core bundles them.
+# Each module links Eigen and the modules it uses, nothing else: SLUNG_DEPS_<module> lists them,
+# and the test layering.core_includes checks that a module's files include no other module's
+# headers (and nothing but Eigen and the standard library outside the core).
 set(SLUNG_CORE_MODULES common model qp estimation control)
+set(SLUNG_DEPS_common "")
+set(SLUNG_DEPS_model common)
+set(SLUNG_DEPS_qp common)
+set(SLUNG_DEPS_estimation model common)
+set(SLUNG_DEPS_control estimation model qp common)
 set(SLUNG_CORE_TARGETS "")
 foreach(module IN LISTS SLUNG_CORE_MODULES)
   file(GLOB_RECURSE module_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${module}/*.cpp)
@@ -41,9 +49,11 @@ foreach(module IN LISTS SLUNG_CORE_MODULES)
   target_link_libraries(${target} PUBLIC Eigen3::Eigen)
   slung_set_warnings(${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${module})
-  # Later modules may use earlier ones (qp and model are independent; estimation uses model; ...).
-  foreach(dep IN LISTS SLUNG_CORE_TARGETS)
-    target_link_libraries(${target} PUBLIC ${dep})
+  foreach(dep IN LISTS SLUNG_DEPS_${module})
+    if(NOT TARGET slung_${dep})
+      message(FATAL_ERROR "core module ${module} uses ${dep}, which is not defined before it")
+    endif()
+    target_link_libraries(${target} PUBLIC slung_${dep})
   endforeach()
   list(APPEND SLUNG_CORE_TARGETS ${target})
 endforeach()

@@ -5,7 +5,7 @@ add_library(slung_bridge STATIC ${bridge_sources})
 add_library(slung::bridge ALIAS slung_bridge)
 target_include_directories(slung_bridge PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(slung_bridge PUBLIC slung_core slung_mavlink slung_io)
+target_link_libraries(slung_bridge PUBLIC slung_control slung_mavlink slung_io)
 slung_set_warnings(slung_bridge)
 
 # The simulated PX4 vehicle behind `slung sim --serve-mavlink` (only with the simulator).

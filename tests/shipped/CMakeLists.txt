@@ -8,7 +8,7 @@
 #    (ShippedVehicle.*/<file>);
 #  - plans/*.yaml: run end to end through `slung plan` (ShippedPlan.<file>).
 if(TARGET slung_sim AND TARGET slung_sweep)
-  set(shipped_libs slung::sweep slung::sim slung::io slung::core)
+  set(shipped_libs slung::sweep slung::sim slung::io)
   if(TARGET slung_bridge)
     list(APPEND shipped_libs slung::bridge)
   endif()
