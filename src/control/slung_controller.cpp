@@ -153,8 +153,7 @@ void SlungController::fillOutput(const MpcOutput& r, Output& out) const noexcept
 
 void SlungController::feedCommandToFilter(double t, const Command& c) noexcept {
   // The command is what the flight controller holds from t on: world-aligned tilt for the filter.
-  const Eigen::Vector2d tw = estimation::worldTiltFromBody(c.roll, c.pitch, c.yaw);
-  estimator_.predict(t, model::Input(tw(0), tw(1), c.thrust));
+  estimator_.predict(t, estimation::inputFromCommand(c.roll, c.pitch, c.yaw, c.thrust));
 }
 
 Output SlungController::update(const Measurement& m) noexcept {

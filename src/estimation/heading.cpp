@@ -27,4 +27,13 @@ Eigen::Vector2d bodyFromWorldTilt(double theta_w, double phi_w, double yaw) noex
   return {std::atan2(bx, nz), -std::asin(std::clamp(by, -1.0, 1.0))};
 }
 
+model::Input inputFromCommand(double roll_d, double pitch_d, double yaw, double thrust) noexcept {
+  const Eigen::Vector2d tilt = worldTiltFromBody(roll_d, pitch_d, yaw);
+  model::Input u;
+  u(model::iu::THETA_D) = tilt(0);
+  u(model::iu::PHI_D) = tilt(1);
+  u(model::iu::F) = thrust;
+  return u;
+}
+
 }  // namespace slung::estimation

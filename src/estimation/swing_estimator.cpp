@@ -407,12 +407,7 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
 }
 
 model::Input SwingEstimator::commandToInput(double roll_d, double pitch_d, double thrust) const noexcept {
-  const Eigen::Vector2d tilt = worldTiltFromBody(roll_d, pitch_d, yaw_);
-  model::Input u;
-  u(iu::THETA_D) = tilt(0);
-  u(iu::PHI_D) = tilt(1);
-  u(iu::F) = thrust;
-  return u;
+  return inputFromCommand(roll_d, pitch_d, yaw_, thrust);
 }
 
 Eigen::Vector2d SwingEstimator::equivalentAttitudeOffset() const noexcept {

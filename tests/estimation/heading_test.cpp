@@ -43,6 +43,22 @@ TEST(Heading, RoundTrip) {
   }
 }
 
+TEST(Heading, CommandBecomesWorldTiltAndThrust) {
+  // Facing +y, a forward pitch command is a negative world roll; the thrust passes unchanged.
+  const model::Input u = estimation::inputFromCommand(0.0, 0.1, M_PI / 2, 20.0);
+  EXPECT_NEAR(u(model::iu::THETA_D), 0.0, 1e-12);
+  EXPECT_NEAR(u(model::iu::PHI_D), -0.1, 1e-12);
+  EXPECT_EQ(u(model::iu::F), 20.0);
+  // At any heading: the input's tilt is the command's thrust direction at ψ = 0.
+  for (double yaw : {-2.5, 0.0, 0.8, 3.0}) {
+    const model::Input v = estimation::inputFromCommand(0.07, -0.11, yaw, 17.5);
+    const Eigen::Vector3d n = model::thrustDirection(0.07, -0.11, yaw);
+    EXPECT_LT((n - model::thrustDirection(v(model::iu::PHI_D), v(model::iu::THETA_D), 0.0)).norm(), 1e-14)
+        << "yaw " << yaw;
+    EXPECT_EQ(v(model::iu::F), 17.5);
+  }
+}
+
 TEST(Heading, CommandIsConvertedAtTheMeasuredHeading) {
   estimation::SwingEstimator kf{model::VehicleParams{}};
   kf.updateAttitude(0.0, 0.0, 0.0, M_PI / 2);

@@ -7,6 +7,8 @@
 // linear model. The inner loop is modelled per world axis, which is exact when the pitch and roll
 // loops are alike and the heading changes slowly. At ψ = 0, (θ_W, φ_W) = (θ, φ).
 // The MPC computes (θ_W,d, φ_W,d) and converts back with bodyFromWorldTilt at the current ψ.
+#include "slung/model/state.hpp"
+
 #include <Eigen/Core>
 
 namespace slung::estimation {
@@ -16,5 +18,11 @@ Eigen::Vector2d worldTiltFromBody(double roll, double pitch, double yaw) noexcep
 
 /// Inverse: body (pitch θ, roll φ) [rad] that give world tilt (θ_W, φ_W) at heading ψ.
 Eigen::Vector2d bodyFromWorldTilt(double theta_w, double phi_w, double yaw) noexcept;
+
+/// The model input u = (θ_W,d, φ_W,d, F) of a flight-controller command: the world-aligned tilt
+/// [rad] of (roll_d, pitch_d) [rad] at heading ψ [rad], and the collective thrust F [N] as is.
+/// The one command → input conversion: SlungController converts at the command's heading,
+/// SwingEstimator::commandToInput (ObservedController) at the last measured one. Allocation-free.
+model::Input inputFromCommand(double roll_d, double pitch_d, double yaw, double thrust) noexcept;
 
 }  // namespace slung::estimation

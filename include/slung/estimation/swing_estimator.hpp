@@ -97,7 +97,7 @@ class SwingEstimator {
                                       double pitch, double yaw) noexcept;
 
   /// Flight-controller command (roll_d, pitch_d [rad], thrust [N]) → model input at the last
-  /// measured heading.
+  /// measured heading (inputFromCommand, heading.hpp).
   model::Input commandToInput(double roll_d, double pitch_d, double thrust) const noexcept;
 
   /// x̂ in model coordinates (state.hpp order).
