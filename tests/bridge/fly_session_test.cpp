@@ -147,6 +147,18 @@ struct Flight {
     session->receive();
     return session->tick();
   }
+  /// Steps while slung stays in control (at most `max` steps); how many it took to leave.
+  int ticksInControl(bool publish = true, int max = 100) {
+    int ticks = 0;
+    while (session->phase() == FlyPhase::InControl && ticks < max) {
+      if (!step(publish)) {
+        ADD_FAILURE() << "the session ended in control:\n" << events.str();
+        break;
+      }
+      ++ticks;
+    }
+    return ticks;
+  }
   /// Steps until slung is in control (at most 5 s).
   void takeOver() {
     for (int i = 0; i < 500 && session->phase() != FlyPhase::InControl; ++i) ASSERT_TRUE(step()) << events.str();
@@ -205,11 +217,7 @@ TEST(FlyStaleness, AnAttitudeStreamThatStopsIsStaleWithinItsLimit) {
   Flight f;
   f.takeOver();
   f.px4->send_attitude = false;  // position and IMU go on
-  int ticks = 0;
-  while (f.session->phase() == FlyPhase::InControl && ticks < 100) {
-    ASSERT_TRUE(f.step());
-    ++ticks;
-  }
+  const int ticks = f.ticksInControl();
   EXPECT_EQ(f.session->phase(), FlyPhase::Fallback);
   EXPECT_GE(ticks, 10);  // 0.1 s of the autopilot's time
   EXPECT_LE(ticks, 12);
@@ -227,11 +235,7 @@ TEST(FlyStaleness, AnAttitudeStreamThatStopsIsStaleWithinItsLimit) {
 TEST(FlyStaleness, ASilentLinkIsStaleAfterTheLinkTimeout) {
   Flight f;
   f.takeOver();
-  int ticks = 0;
-  while (f.session->phase() == FlyPhase::InControl && ticks < 100) {
-    ASSERT_TRUE(f.step(false));
-    ++ticks;
-  }
+  const int ticks = f.ticksInControl(false);
   EXPECT_EQ(f.session->phase(), FlyPhase::Fallback);
   EXPECT_GE(ticks, 30);  // link_timeout 0.3 s
   EXPECT_LE(ticks, 32);
@@ -247,11 +251,7 @@ TEST(FlyStaleness, UnstampedPositionIsStampedOnArrivalAndStillJudged) {
   for (int i = 0; i < 200; ++i) ASSERT_TRUE(f.step()) << f.events.str();
   EXPECT_EQ(f.session->phase(), FlyPhase::InControl) << f.events.str();
   f.px4->send_position = false;  // attitude and IMU go on
-  int ticks = 0;
-  while (f.session->phase() == FlyPhase::InControl && ticks < 100) {
-    ASSERT_TRUE(f.step());
-    ++ticks;
-  }
+  const int ticks = f.ticksInControl();
   EXPECT_EQ(f.session->phase(), FlyPhase::Fallback);
   EXPECT_GE(ticks, 49);  // position_timeout 0.5 s of the autopilot's time
   EXPECT_LE(ticks, 52);
