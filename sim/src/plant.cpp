@@ -1,6 +1,7 @@
 #include "slung/sim/plant.hpp"
 
 #include "slung/model/attitude.hpp"
+#include "slung/model/helpers.hpp"
 #include "slung/sim/mjcf.hpp"
 
 #include <mujoco/mujoco.h>
@@ -101,8 +102,7 @@ void Plant::reset(const Eigen::Vector3d& position, double yaw, const Eigen::Vect
     const int n = params_.cable_segments;
     const double seg = params_.cable_length / n;
     const Eigen::Vector3d top = position + q * Eigen::Vector3d(0.0, 0.0, -params_.cable_attach_offset);
-    const double ph = payload_angles.x(), th = payload_angles.y();
-    const Eigen::Vector3d dir(-std::sin(th), std::sin(ph) * std::cos(th), -std::cos(ph) * std::cos(th));
+    const Eigen::Vector3d dir = model::cableDirection(payload_angles.x(), payload_angles.y());
     // Rope joints on the straight cable (three slide joints each, relative to their body origin).
     for (int k = 1; k < n; ++k) {
       const int b = mj_name2id(model_, mjOBJ_BODY, (std::string(mjcf_names::kRopeNodePrefix) + std::to_string(k)).c_str());
