@@ -245,6 +245,7 @@ void TrajectoryGenerator::retime(double t_start) noexcept {
     yaw_prev = waypoints_[i].yaw;
     t_prev = 0.0;  // set below
   }
+  last_move_start_ = -kInf;
   // Rest at both ends (the first leg and one after a hold start from rest; the last leg and
   // one before a hold end at rest): a smoothed rest-to-rest profile. Else the leg passes
   // through at constant speed.
@@ -279,6 +280,7 @@ void TrajectoryGenerator::retime(double t_start) noexcept {
     }
     arrival_[i] = g.t0 + std::max(duration, 0.0);
     g.t1 = arrival_[i];
+    if (moves) last_move_start_ = g.t0;
   }
 }
 
@@ -354,18 +356,11 @@ Eigen::Vector3d TrajectoryGenerator::pathPosition(double t) const noexcept {
 }
 
 bool TrajectoryGenerator::pathHoldsBeforeMove(double t) const noexcept {
-  if (waypoints_.empty()) return false;
-  const std::size_t n = waypoints_.size();
-  std::size_t i = 0;  // the leg t is on (before the first: the first)
-  if (t > legs_[0].t0) {
-    const auto it = std::lower_bound(arrival_.begin(), arrival_.begin() + static_cast<long>(n), t);
-    if (it == arrival_.begin() + static_cast<long>(n)) return false;  // after the last arrival
-    i = static_cast<std::size_t>(it - arrival_.begin());
-    if (legs_[i].d > kMoveEps) return false;  // moving
-  }
-  for (std::size_t j = i; j < n; ++j)
-    if (legs_[j].d > kMoveEps) return true;
-  return false;
+  if (waypoints_.empty() || !(t < last_move_start_)) return false;
+  if (t <= legs_[0].t0) return true;  // before the first leg
+  // t is before the last moving leg starts, so within the legs: holding unless on a moving one.
+  const auto it = std::lower_bound(arrival_.begin(), arrival_.begin() + static_cast<long>(waypoints_.size()), t);
+  return legs_[static_cast<std::size_t>(it - arrival_.begin())].d <= kMoveEps;
 }
 
 double TrajectoryGenerator::pathYaw(double t) const noexcept {

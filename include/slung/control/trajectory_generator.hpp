@@ -259,6 +259,7 @@ class TrajectoryGenerator {
   double anchor_yaw_ = 0.0;
   bool anchored_ = false;
   double retime_t_ = 0.0;       // time the arrivals were re-timed from
+  double last_move_start_ = 0.0;  // start of the last leg that moves (-inf: none), set by retime
   double current_dt_ = 0.0;     // step the QP dynamics are discretised for (0: none yet)
   bool have_prev_ = false;      // sol_prev_ valid for warm start
   double prev_t0_ = 0.0, prev_dt_ = 0.0;
