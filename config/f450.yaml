@@ -28,6 +28,10 @@ estimator:
   estimate_force: true
   force_std: [0.05, 0.05, 0.05]      # [N/sqrt(s)]
   estimate_attitude_bias: false
+  # The offset of the flight controller's attitude estimate (body frame) that its inner loop
+  # flies on: a force in W that turns with the UAV, told apart from the wind by a turn.
+  estimate_attitude_offset: true
+  attitude_offset_std: [0.001, 0.001]   # [rad/sqrt(s)]
   max_gap: 0.5                       # [s]
 # Tracking MPC (thesis ch. 4, 5.3; Table 5.3 weights, Table 5.4 limits): io/include/slung/io/mpc_yaml.hpp
 # and docs/mpc.md. Every key is optional; these are the defaults. Weights are on

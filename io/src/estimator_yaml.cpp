@@ -25,7 +25,8 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e) {
 estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
                                                     const estimation::EstimatorSettings& base) {
   e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "specific_force_std_z", "specific_force_start_delay", "specific_force_max_tilt", "position_latency", "estimate_force",
-               "force_std", "estimate_attitude_bias", "attitude_bias_std", "initial_std", "max_gap",
+               "force_std", "estimate_attitude_bias", "attitude_bias_std", "estimate_attitude_offset",
+               "attitude_offset_std", "initial_std", "max_gap",
                "dt_reuse_tolerance", "discretization", "detect_kicks", "kick_threshold", "kick_window",
                "kick_confirm", "kick_holdoff", "kick_max_jump", "kick_max_tilt", "kick_max_speed", "hover_speed",
                "hover_velocity_scale", "hover_position_scale"});
@@ -42,8 +43,10 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
   readVector(e, "force_std", s.force_std);
   s.estimate_attitude_bias = e.get<bool>("estimate_attitude_bias", s.estimate_attitude_bias);
   readVector(e, "attitude_bias_std", s.attitude_bias_std);
+  s.estimate_attitude_offset = e.get<bool>("estimate_attitude_offset", s.estimate_attitude_offset);
+  readVector(e, "attitude_offset_std", s.attitude_offset_std);
   if (auto init = e.optionalMap("initial_std")) {
-    init->allowOnly({"position", "swing", "velocity", "swing_rate", "attitude", "force", "attitude_bias"});
+    init->allowOnly({"position", "swing", "velocity", "swing_rate", "attitude", "force", "attitude_bias", "attitude_offset"});
     init->read("position", s.initial_position_std);
     init->read("swing", s.initial_swing_std);
     init->read("velocity", s.initial_velocity_std);
@@ -51,6 +54,7 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
     init->read("attitude", s.initial_attitude_std);
     init->read("force", s.initial_force_std);
     init->read("attitude_bias", s.initial_attitude_bias_std);
+    init->read("attitude_offset", s.initial_attitude_offset_std);
   }
   e.read("max_gap", s.max_gap);
   s.detect_kicks = e.get<bool>("detect_kicks", s.detect_kicks);

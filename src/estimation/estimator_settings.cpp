@@ -18,6 +18,8 @@ FieldErrors validate(const EstimatorSettings& s) {
           s.position_latency >= 0.0 && s.position_latency < 1.0, ">= 0 and < 1", "s");
   if (s.estimate_force) c.eachPositive("force_std", s.force_std, "N/sqrt(s)");
   if (s.estimate_attitude_bias) c.eachPositive("attitude_bias_std", s.attitude_bias_std, "rad/sqrt(s)");
+  if (s.estimate_attitude_offset)
+    c.eachPositive("attitude_offset_std", s.attitude_offset_std, "rad/sqrt(s)");
   c.positive("initial_position_std", s.initial_position_std, "m");
   c.positive("initial_swing_std", s.initial_swing_std, "rad");
   c.positive("initial_velocity_std", s.initial_velocity_std, "m/s");
@@ -25,6 +27,7 @@ FieldErrors validate(const EstimatorSettings& s) {
   c.positive("initial_attitude_std", s.initial_attitude_std, "rad");
   c.positive("initial_force_std", s.initial_force_std, "N");
   c.positive("initial_attitude_bias_std", s.initial_attitude_bias_std, "rad");
+  c.positive("initial_attitude_offset_std", s.initial_attitude_offset_std, "rad");
   c.positive("hover_speed", s.hover_speed, "m/s");
   c.check("hover_velocity_scale", s.hover_velocity_scale,
           s.hover_velocity_scale > 0.0 && s.hover_velocity_scale <= 1.0, "> 0 and <= 1");

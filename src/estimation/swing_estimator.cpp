@@ -34,7 +34,10 @@ SwingEstimator::SwingEstimator(const model::VehicleParams& params, const Estimat
   const model::LinearModel lin = model::hoverLinearization(params);
   model::ContinuousLinear<kNumStates, iu::N> aug;
   aug.A.topLeftCorner<ix::N, ix::N>() = lin.A;
-  if (settings.estimate_force) aug.A.block<ix::N, 3>(0, iz::FX) = force_matrix_;
+  // The offset's columns are the force columns turned by J(ψ) (setOffsetColumns); they need the
+  // force columns in the transition even when f itself is not estimated (its covariance then 0).
+  if (settings.estimate_force || settings.estimate_attitude_offset)
+    aug.A.block<ix::N, 3>(0, iz::FX) = force_matrix_;
   aug.B.topRows<ix::N>() = lin.B;
   aug.c.head<ix::N>() = lin.c;
   A_ = aug.A;
@@ -45,6 +48,10 @@ SwingEstimator::SwingEstimator(const model::VehicleParams& params, const Estimat
   if (settings.estimate_force) Qc_.diagonal().segment<3>(iz::FX) = settings.force_std.cwiseAbs2();
   if (settings.estimate_attitude_bias)
     Qc_.diagonal().segment<2>(iz::B_THETA) = settings.attitude_bias_std.cwiseAbs2();
+  // Q_d of the offset is its own random walk only: A_ leaves its columns out (they turn with the
+  // heading), which drops cross terms of order T²·σ_o² (σ_o = 0.001 rad/√s).
+  if (settings.estimate_attitude_offset)
+    Qc_.diagonal().segment<2>(iz::O_THETA) = settings.attitude_offset_std.cwiseAbs2();
 
   Qc_hover_ = Qc_;
   const double v2 = settings.hover_velocity_scale * settings.hover_velocity_scale;
@@ -60,6 +67,8 @@ SwingEstimator::SwingEstimator(const model::VehicleParams& params, const Estimat
   if (settings.estimate_force) p0.segment<3>(iz::FX).setConstant(settings.initial_force_std);
   if (settings.estimate_attitude_bias)
     p0.segment<2>(iz::B_THETA).setConstant(settings.initial_attitude_bias_std);
+  if (settings.estimate_attitude_offset)
+    p0.segment<2>(iz::O_THETA).setConstant(settings.initial_attitude_offset_std);
   P0_.setZero();
   P0_.diagonal() = p0.cwiseAbs2();
 
@@ -194,6 +203,33 @@ void SwingEstimator::discretiseFor(double dt) noexcept {
   has_step_ = true;
 }
 
+Eigen::Matrix2d SwingEstimator::offsetForceMatrix(double yaw) const noexcept {
+  // The reported world-aligned tilt is the true one + M(ψ)·o (heading.hpp, small angles:
+  // θ_W = cψ·θ + sψ·φ, φ_W = −sψ·θ + cψ·φ); the thrust leans by −M(ψ)·o, the force
+  // M_t·g·(−Δθ_W, Δφ_W) of the force prior.
+  if (!settings_.estimate_attitude_offset) return Eigen::Matrix2d::Zero();
+  const double w = params_.totalMass() * params_.gravity, c = std::cos(yaw), s = std::sin(yaw);
+  Eigen::Matrix2d J;
+  J << -w * c, -w * s,
+       -w * s, w * c;
+  return J;
+}
+
+void SwingEstimator::setOffsetColumns() noexcept {
+  if (!settings_.estimate_attitude_offset) return;
+  const Eigen::Matrix2d J = offsetForceMatrix();
+  // Only the model's rows: Φ's force columns also hold f's own identity (f⁺ = f), which the
+  // offset must not feed. The offset's own rows stay e_o (a random walk).
+  step_.A.block<ix::N, 2>(0, iz::O_THETA).noalias() = step_.A.block<ix::N, 2>(0, iz::FX) * J;
+  Hf_.block<3, 2>(0, iz::O_THETA).noalias() = Hf_.block<3, 2>(0, iz::FX) * J;
+}
+
+Eigen::Vector3d SwingEstimator::totalForce() const noexcept {
+  Eigen::Vector3d f = force();
+  f.head<2>() += offsetForceMatrix() * attitudeOffset();
+  return f;
+}
+
 double SwingEstimator::flightBlend() const noexcept {
   // Without the accelerometer the position fixes carry the swing alone: trusting them less there
   // slows the convergence after a knock more than twofold.
@@ -226,6 +262,7 @@ EstimatorStatus SwingEstimator::advance(double t) noexcept {
     return EstimatorStatus::GapReset;
   }
   discretiseFor(dt);
+  setOffsetColumns();
   tmp_.col(0) = z_;  // z⁺ = Φ z + Γ u + c_d, via a temporary to avoid aliasing
   z_.noalias() = step_.A * tmp_.col(0);
   z_.noalias() += step_.B * u_;
@@ -387,6 +424,7 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   // The acceleration in W: specific force plus gravity (0, 0, −g).
   Eigen::Vector3d y = R * f_body;
   y.z() -= params_.gravity;
+  setOffsetColumns();  // the heading may have changed since the last time update
   Eigen::Vector3d predicted = Hf_ * z_ + Df_ * u_ + cf_;
   // The hover model tilts the hover thrust; the thrust actually held tilts by the same angle.
   const double thrust_ratio = u_(iu::F) / params_.hoverThrust() - 1.0;
@@ -412,7 +450,8 @@ model::Input SwingEstimator::commandToInput(double roll_d, double pitch_d, doubl
 
 Eigen::Vector2d SwingEstimator::equivalentAttitudeOffset() const noexcept {
   const double w = params_.hoverThrust();
-  return {-z_(iz::FX) / w, z_(iz::FY) / w};
+  const Eigen::Vector3d f = totalForce();
+  return {-f.x() / w, f.y() / w};
 }
 
 }  // namespace slung::estimation

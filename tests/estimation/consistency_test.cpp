@@ -41,9 +41,11 @@ NeesResult runMonteCarlo(const estimation::EstimatorSettings& truth_settings,
     // Start both from the filter's prior: truth drawn from N(ẑ₀, P₀).
     Mz p0 = Mz::Zero();
     Vz sd = Vz::Zero();
-    sd << 0.01, 0.01, 0.01, 0.1, 0.1, 0.2, 0.2, 0.2, 0.3, 0.3, 0.02, 0.02, 0.5, 0.5, 0.5, 0.01, 0.01;
+    sd << 0.01, 0.01, 0.01, 0.1, 0.1, 0.2, 0.2, 0.2, 0.3, 0.3, 0.02, 0.02, 0.5, 0.5, 0.5, 0.01, 0.01,
+        0.01, 0.01;
     if (!filter_settings.estimate_force) sd.segment<3>(estimation::iz::FX).setZero();
     if (!filter_settings.estimate_attitude_bias) sd.segment<2>(estimation::iz::B_THETA).setZero();
+    if (!filter_settings.estimate_attitude_offset) sd.segment<2>(estimation::iz::O_THETA).setZero();
     p0.diagonal() = sd.cwiseAbs2();
     Vz z0 = Vz::Zero();
     z0(model::ix::Z) = 2.0;
@@ -84,7 +86,8 @@ NeesResult runMonteCarlo(const estimation::EstimatorSettings& truth_settings,
       nees[k] += ee.dot(P.ldlt().solve(ee)) / runs;
     }
   }
-  int dof = 12 + (filter_settings.estimate_force ? 3 : 0) + (filter_settings.estimate_attitude_bias ? 2 : 0);
+  int dof = 12 + (filter_settings.estimate_force ? 3 : 0) + (filter_settings.estimate_attitude_bias ? 2 : 0) +
+            (filter_settings.estimate_attitude_offset ? 2 : 0);
   NeesResult res;
   res.lo = chi2Quantile(dof * runs, -1.96) / runs;
   res.hi = chi2Quantile(dof * runs, 1.96) / runs;

@@ -27,7 +27,8 @@ TEST(Disturbance, ConstantForceOnLinearModel) {
   test::LoopOptions o;
   o.duration = 15.0;
   test::runLoop(kf, plant, o, [](double) {});
-  EXPECT_LT((kf.force() - f).norm(), 0.05) << kf.force().transpose();
+  // At one heading f and the attitude offset's force are one force: their sum is observed.
+  EXPECT_LT((kf.totalForce() - f).norm(), 0.05) << kf.totalForce().transpose();
   // The swing estimate is not pulled away by the force: the load hangs straight in truth too.
   EXPECT_LT(std::hypot(kf.payloadAngles()(0) - truth.z(ix::PHI_L), kf.payloadAngles()(1) - truth.z(ix::THETA_L)), 0.01);
   // Offset-free: the hold cancels f̂, so the UAV ends near its target.
@@ -100,7 +101,7 @@ TEST(Disturbance, ReportedAttitudeBiasWithBiasStates) {
   test::runLoop(kf, plant, o, [](double) {});
   EXPECT_NEAR(kf.attitudeBias()(0), b(0), 0.002);
   EXPECT_NEAR(kf.attitudeBias()(1), b(1), 0.002);
-  EXPECT_LT(kf.force().head<2>().norm(), 0.05);  // not mistaken for a force
+  EXPECT_LT(kf.totalForce().head<2>().norm(), 0.05);  // not mistaken for a force (nor an offset flown on)
 }
 
 }  // namespace

@@ -21,9 +21,11 @@ constexpr int NZ = est::kNumStates;
 using Vz = Eigen::Matrix<double, NZ, 1>;
 using Mz = Eigen::Matrix<double, NZ, NZ>;
 
-/// Continuous augmented model: hover linearisation + the force on the UAV (docs/conventions.md equations).
+/// Continuous augmented model: hover linearisation + the force on the UAV (docs/conventions.md
+/// equations) + an attitude offset flown on at heading 0 (the thrust leans by −o: the force
+/// M_t·g·(−o_θ, o_φ)).
 inline model::ContinuousLinear<NZ, model::iu::N> augmentedModel(const model::VehicleParams& p,
-                                                                 bool force) {
+                                                                 bool force, bool offset = false) {
   namespace ix = model::ix;
   const model::LinearModel lin = model::hoverLinearization(p);
   model::ContinuousLinear<NZ, model::iu::N> m;
@@ -37,6 +39,13 @@ inline model::ContinuousLinear<NZ, model::iu::N> augmentedModel(const model::Veh
     m.A(ix::DPHI_L, est::iz::FY) = -1.0 / (p.uav_mass * p.cable_length);
     m.A(ix::VZ, est::iz::FZ) = 1.0 / p.totalMass();
   }
+  if (offset) {
+    const double w = p.totalMass() * p.gravity;
+    m.A(ix::VX, est::iz::O_THETA) = -w / p.uav_mass;
+    m.A(ix::DTHETA_L, est::iz::O_THETA) = -w / (p.uav_mass * p.cable_length);
+    m.A(ix::VY, est::iz::O_PHI) = w / p.uav_mass;
+    m.A(ix::DPHI_L, est::iz::O_PHI) = -w / (p.uav_mass * p.cable_length);
+  }
   return m;
 }
 
@@ -46,6 +55,7 @@ inline Mz continuousNoise(const est::EstimatorSettings& s) {
   q.head<model::ix::N>() = s.process_std.cwiseAbs2();
   if (s.estimate_force) q.segment<3>(est::iz::FX) = s.force_std.cwiseAbs2();
   if (s.estimate_attitude_bias) q.segment<2>(est::iz::B_THETA) = s.attitude_bias_std.cwiseAbs2();
+  if (s.estimate_attitude_offset) q.segment<2>(est::iz::O_THETA) = s.attitude_offset_std.cwiseAbs2();
   return q.asDiagonal();
 }
 
@@ -68,7 +78,7 @@ inline Mz vanLoan(const Mz& A, const Mz& Qc, double T) {
 class LinearTruth {
  public:
   LinearTruth(const model::VehicleParams& p, const est::EstimatorSettings& s, unsigned seed)
-      : model_(augmentedModel(p, s.estimate_force)), qc_(continuousNoise(s)), rng_(seed) {}
+      : model_(augmentedModel(p, s.estimate_force, s.estimate_attitude_offset)), qc_(continuousNoise(s)), rng_(seed) {}
 
   Vz z = Vz::Zero();
   bool noise = true;

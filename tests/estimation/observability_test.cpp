@@ -63,7 +63,9 @@ TEST(Observability, SwingForceAndAttitudeBiasAreObservable) {
     ASSERT_DOUBLE_EQ(kf.lastTransition().dt, 0.2);
     Eigen::MatrixXd H(5, NZ);
     H << kf.positionMatrix(), kf.attitudeMatrix();
-    EXPECT_EQ(observabilityRank(kf.lastTransition().A, H), NZ);
+    // At one heading the attitude offset flown on and f_xy are one force: two directions are
+    // unobservable (ObservabilityAcrossATurn: a turn separates them), every other state is.
+    EXPECT_EQ(observabilityRank(kf.lastTransition().A, H), NZ - 2);
     // Without the attitude sample the tilt and the bias cannot be told apart from a force:
     // the rank drops (the test can fail).
     EXPECT_LT(observabilityRank(kf.lastTransition().A, kf.positionMatrix()), NZ);
@@ -79,11 +81,43 @@ TEST(Observability, FiltersTransitionIsTheAugmentedModelsZoh) {
     const estimation::EstimatorSettings s;
     ASSERT_TRUE(s.estimate_force);
     const estimation::SwingEstimator kf = afterOneStep(p, s, 0.01);
-    const auto expected = model::discretize(test::augmentedModel(p, true), 0.01, s.discretization);
+    const auto expected =
+        model::discretize(test::augmentedModel(p, true, s.estimate_attitude_offset), 0.01, s.discretization);
     EXPECT_LT((kf.lastTransition().A - expected.A).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT((kf.lastTransition().B - expected.B).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT((kf.lastTransition().c - expected.c).cwiseAbs().maxCoeff(), 1e-12);
   }
+}
+
+// The attitude offset the flight controller flies on turns with the UAV, the wind does not: from
+// position and attitude over a hover at ψ = 0 and then one at ψ = π/2 every state is observable,
+// the offset and f included (at one heading two directions are not).
+TEST(Observability, ObservabilityAcrossATurn) {
+  estimation::EstimatorSettings s;
+  s.estimate_attitude_bias = true;
+  const model::VehicleParams p;
+  const auto stepAt = [&](double yaw) {
+    estimation::SwingEstimator kf(p, s);
+    kf.updateAttitude(0.0, 0.0, 0.0, yaw);
+    kf.updatePosition(0.0, Eigen::Vector3d(0, 0, 2));
+    kf.predict(0.2);
+    return Eigen::MatrixXd(kf.lastTransition().A);
+  };
+  const Eigen::MatrixXd A0 = stepAt(0.0), A1 = stepAt(M_PI / 2);
+  estimation::SwingEstimator kf(p, s);
+  Eigen::MatrixXd H(5, NZ);
+  H << kf.positionMatrix(), kf.attitudeMatrix();
+  Eigen::MatrixXd O(2 * NZ * H.rows(), NZ);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(NZ, NZ);
+  for (int k = 0; k < 2 * NZ; ++k) {
+    O.middleRows(k * H.rows(), H.rows()) = H * M;
+    M = (k < NZ ? A0 : A1) * M;
+  }
+  for (int j = 0; j < NZ; ++j) O.col(j) /= std::max(O.col(j).norm(), 1e-300);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(O);
+  svd.setThreshold(1e-9);
+  EXPECT_EQ(static_cast<int>(svd.rank()), NZ);
+  EXPECT_EQ(observabilityRank(A0, H), NZ - 2);  // the same states at one heading
 }
 
 TEST(Observability, PayloadForceBesideUavForceIsNot) {

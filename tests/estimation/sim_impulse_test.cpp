@@ -76,7 +76,8 @@ TEST(SimImpulse, FromMotionCaptureAloneItConvergesWithinOnePeriod) {
   EXPECT_LT(*r.metrics.est_converge_time, 1.0);
 }
 
-/// Hovers `duration` s with the filter beside se3 and returns the filter's force estimate [N].
+/// Hovers `duration` s with the filter beside se3 and returns the filter's total force estimate [N]
+/// (f̂ and the attitude offset's force at the heading: at one heading only their sum is seen).
 Eigen::Vector3d hoverForceEstimate(const sim::Scenario& base, double duration,
                                    Eigen::Vector2d* offset_reading = nullptr) {
   sim::Scenario s = base;
@@ -88,7 +89,7 @@ Eigen::Vector3d hoverForceEstimate(const sim::Scenario& base, double duration,
   sim::runScenario(s, *c);
   const auto& obs = dynamic_cast<const control::ObservedController&>(*c);
   if (offset_reading) *offset_reading = obs.estimator().equivalentAttitudeOffset();
-  return obs.estimator().force();
+  return obs.estimator().totalForce();  // at one heading the wind and an offset are one force
 }
 
 TEST(SimDisturbance, RecoversASteadyWindForce) {

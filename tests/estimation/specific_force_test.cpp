@@ -24,7 +24,7 @@ double swingError(const estimation::SwingEstimator& kf, const test::Vz& z) {
 /// Linear truth plant, the accelerometer reading the truth's acceleration rows.
 test::Plant linearPlant(test::LinearTruth& truth, const model::VehicleParams& p,
                         const estimation::EstimatorSettings& s, model::Input& u_held) {
-  const auto m = test::augmentedModel(p, s.estimate_force);
+  const auto m = test::augmentedModel(p, s.estimate_force, s.estimate_attitude_offset);
   return test::Plant{
       [&truth, &u_held](double dt, const model::Input& u) { u_held = u; truth.step(dt, u); },
       [&truth] { return Eigen::Vector2d(truth.z(ix::THETA), truth.z(ix::PHI)); },

@@ -60,6 +60,15 @@ struct EstimatorSettings {
   bool estimate_attitude_bias = false;
   /// Random-walk intensity of that bias [rad/√s], > 0 when enabled.
   Eigen::Vector2d attitude_bias_std = Eigen::Vector2d::Constant(0.002);
+  /// Estimate the offset (θ, φ) of the flight controller's attitude estimate in the body frame
+  /// [rad], which its inner loop flies on (a mis-mounted or mis-levelled IMU): it tilts the
+  /// thrust by the offset turned with the heading, so it acts as a force in W that turns with
+  /// the UAV. f alone learns it again after every turn at force_std's pace (measured: a 3°
+  /// offset and a half turn on a 5 m move left the UAV 3.6 s late); with these two states a
+  /// turn tells the offset from the wind. Needs nothing at one heading (the sum is what f held).
+  bool estimate_attitude_offset = true;
+  /// Random-walk intensity of that offset [rad/√s], > 0 when enabled (a mounting is constant).
+  Eigen::Vector2d attitude_offset_std = Eigen::Vector2d::Constant(0.001);
 
   /// Hover tuning (noise scheduling on the estimated horizontal speed v): the hover model's own
   /// error grows with the departure from hover, so the noise above is for flight; near hover the
@@ -83,6 +92,7 @@ struct EstimatorSettings {
   double initial_attitude_std = 0.1;    ///< θ, φ [rad] (replaced by attitude_std at the first sample)
   double initial_force_std = 2.0;       ///< [N]
   double initial_attitude_bias_std = 0.05;  ///< [rad]
+  double initial_attitude_offset_std = 0.05;  ///< [rad] (3°)
 
   /// Kick detection (a knock on the payload, a gust on it): the swing's process noise is tuned
   /// for smooth flight, so a sudden change of the swing rate would take seconds to show in the

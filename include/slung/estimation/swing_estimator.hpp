@@ -2,12 +2,16 @@
 // Asynchronous linear Kalman filter for the payload swing and the disturbances (thesis ch. 3 and
 // 5.2, docs/conventions.md; disturbance estimation is what the thesis's 5.2.3 could not finish).
 //
-// State (kNumStates = 17): the 12 model states of state.hpp, then the disturbances
-//   z = [x y z φ_l θ_l ẋ ẏ ż φ̇_l θ̇_l θ φ | f_x f_y f_z | b_θ b_φ]
-//   f [N]   force on the UAV in W, a random walk (wind, mass or thrust error, and an attitude
-//           offset the flight controller flies on: with true tilt = measured − b the thrust's
-//           horizontal part changes by M_t·g·(−b_θ, +b_φ), exactly a force in the linear model);
-//   b [rad] bias of the reported attitude: reported = (inner-loop attitude) + b (optional).
+// State (kNumStates = 19): the 12 model states of state.hpp, then the disturbances
+//   z = [x y z φ_l θ_l ẋ ẏ ż φ̇_l θ̇_l θ φ | f_x f_y f_z | b_θ b_φ | o_θ o_φ]
+//   f [N]   force on the UAV in W, a random walk (wind, mass or thrust error);
+//   b [rad] bias of the reported attitude: reported = (inner-loop attitude) + b (optional);
+//   o [rad] offset of the flight controller's attitude estimate in the body frame (pitch, roll),
+//           which its inner loop flies on (optional, on by default): the true world-aligned tilt
+//           is the reported one − M(ψ)·o, so o acts as the force J(ψ)·o = M_t·g·diag(−1, 1)·M(ψ)·o
+//           in W (M(ψ): body → world-aligned tilt at heading ψ, heading.hpp). At one heading it
+//           is indistinguishable from f; a turn tells them apart (a 3° offset after a half turn
+//           is a 2.8 N change of the force in W, which f's random walk took seconds to follow).
 // Continuous model: ż = A_z·z + B_z·u + c_z with the model's hover linearisation
 // (hoverLinearization, absolute thrust, c = −g at ż) and the force entering like thrust tilt:
 //   ∂ẋ_dot/∂f_x = 1/m_uav, ∂θ̈_l/∂f_x = 1/(m_uav·l), ∂ÿ/∂f_y = 1/m_uav, ∂φ̈_l/∂f_y = −1/(m_uav·l),
@@ -28,7 +32,7 @@
 // reported attitude is the accelerometer's, so an attitude offset cancels out of y_f).
 //
 // For the MPC: state() is x̂ in model coordinates (θ, φ = world-aligned tilt without the bias),
-// and disturbanceTerm() = G·f̂ is an extra continuous affine term: predict with
+// and disturbanceTerm() = G·(f̂ + J(ψ)·ô) is an extra continuous affine term: predict with
 // ẋ = A x + B u + (c + G·f̂), i.e. add it to c before discretising (or add the discretised
 // c_d-equivalent to every stage's affine term).
 //
@@ -52,9 +56,9 @@ namespace slung::estimation {
 
 /// Layout of the augmented state.
 namespace iz {
-enum : int { FX = model::ix::N, FY, FZ, B_THETA, B_PHI, N };
+enum : int { FX = model::ix::N, FY, FZ, B_THETA, B_PHI, O_THETA, O_PHI, N };
 }  // namespace iz
-inline constexpr int kNumStates = iz::N;  ///< 17
+inline constexpr int kNumStates = iz::N;  ///< 19
 
 /// Counts of every status returned since construction (for logs and health checks).
 struct EstimatorCounters {
@@ -106,16 +110,27 @@ class SwingEstimator {
   Eigen::Vector2d payloadAngles() const noexcept {
     return {z_(model::ix::PHI_L), z_(model::ix::THETA_L)};
   }
-  /// f̂ [N] in W (zero when estimate_force is off).
+  /// f̂ [N] in W (zero when estimate_force is off): the force that does not turn with the UAV.
   Eigen::Vector3d force() const noexcept { return z_.segment<3>(iz::FX); }
   /// b̂ (θ, φ) [rad] (zero when estimate_attitude_bias is off).
   Eigen::Vector2d attitudeBias() const noexcept { return z_.segment<2>(iz::B_THETA); }
-  /// f̂ read as the attitude offset (θ, φ) [rad] of a flight controller that flies on an offset
-  /// estimate: (−f̂_x, f̂_y)/(M_t·g). Only one of "wind" and "offset" can be told apart from the
-  /// measurements at hover; this is the offset reading of the same force.
+  /// ô (θ, φ) [rad] in the body frame: the offset the flight controller flies on (zero when
+  /// estimate_attitude_offset is off).
+  Eigen::Vector2d attitudeOffset() const noexcept { return z_.segment<2>(iz::O_THETA); }
+  /// J(ψ) [N/rad] at the last measured heading: the force in W (x, y) an offset o flown on acts as.
+  Eigen::Matrix2d offsetForceMatrix() const noexcept { return offsetForceMatrix(yaw_); }
+  Eigen::Matrix2d offsetForceMatrix(double yaw) const noexcept;
+  /// f̂ + J(ψ)·ô [N] in W: every force the UAV feels now, the offset's at the current heading.
+  /// At one heading only this sum is observable; a turn splits it into f̂ and ô.
+  Eigen::Vector3d totalForce() const noexcept;
+  /// totalForce() read as the attitude offset (θ, φ) [rad], world-aligned, of a flight
+  /// controller that flies on an offset estimate: (−F_x, F_y)/(M_t·g). Only one of "wind" and
+  /// "offset" can be told apart from the measurements at one heading; this is the offset
+  /// reading of the same force.
   Eigen::Vector2d equivalentAttitudeOffset() const noexcept;
-  /// G·f̂: the continuous affine term the force adds to ẋ = A x + B u + c (12, state.hpp order).
-  model::State disturbanceTerm() const noexcept { return force_matrix_ * force(); }
+  /// G·totalForce(): the continuous affine term the disturbances add to ẋ = A x + B u + c
+  /// (12, state.hpp order).
+  model::State disturbanceTerm() const noexcept { return force_matrix_ * totalForce(); }
   /// G [12×3]: how a force on the UAV [N] enters ẋ.
   const ForceMatrix& forceInputMatrix() const noexcept { return force_matrix_; }
 
@@ -124,8 +139,8 @@ class SwingEstimator {
   /// The discrete model of the last time update, z⁺ = Φ·z + Γ·u + c_d, for its interval .dt
   /// (tests and analysis: the filter's own Φ; dt = 0 before the first time update).
   const model::DiscreteLinear<kNumStates, model::iu::N>& lastTransition() const noexcept { return step_; }
-  /// Measurement matrices of a position fix (3 × 17, with the latency's −τ·v) and of an
-  /// attitude sample (2 × 17, with the bias states when estimated).
+  /// Measurement matrices of a position fix (3 × 19, with the latency's −τ·v) and of an
+  /// attitude sample (2 × 19, with the bias states when estimated).
   const Eigen::Matrix<double, 3, kNumStates>& positionMatrix() const noexcept { return Hp_; }
   const Eigen::Matrix<double, 2, kNumStates>& attitudeMatrix() const noexcept { return Ha_; }
   /// Filter time [s] (NaN before the first call).
@@ -153,6 +168,9 @@ class SwingEstimator {
   EstimatorStatus count(EstimatorStatus s) noexcept;
   EstimatorStatus advance(double t) noexcept;  // time update to t (t ≥ t_ checked by caller)
   void discretiseFor(double dt) noexcept;
+  /// Sets the offset's columns of the transition (step_) and of the accelerometer's matrix (Hf_)
+  /// for the last measured heading: the force columns times offsetForceMatrix().
+  void setOffsetColumns() noexcept;
   /// 0 near hover, 1 in flight, linear in between (EstimatorSettings::hover_speed); 1 while the
   /// accelerometer is not in use (the hover tuning needs it).
   double flightBlend() const noexcept;

@@ -13,8 +13,10 @@
 //     force_std: [0.05, 0.05, 0.05]      # [N/sqrt(s)]
 //     estimate_attitude_bias: false
 //     attitude_bias_std: [0.002, 0.002]  # [rad/sqrt(s)]
+//     estimate_attitude_offset: true     # the offset the flight controller flies on, body frame
+//     attitude_offset_std: [0.001, 0.001]  # [rad/sqrt(s)]
 //     initial_std: {position: 1.0, swing: 0.3, velocity: 1.0, swing_rate: 1.0,
-//                   attitude: 0.1, force: 2.0, attitude_bias: 0.05}
+//                   attitude: 0.1, force: 2.0, attitude_bias: 0.05, attitude_offset: 0.05}
 //     max_gap: 0.5                       # [s]
 //     dt_reuse_tolerance: 1.0e-6         # [s]
 //     discretization: zoh                # or euler

@@ -1,0 +1,74 @@
+// Failures of the envelope sweep (docs/sweep.md), each flown as a scenario and held to the
+// sweep's criterion: a timed move with a half turn on an attitude offset is on time (the filter's
+// body-frame offset states). The case is the sweep's own (case 136 of sweeps/envelope.yaml, seed
+// 2024), without gusts.
+#include "slung/sim/controller_factory.hpp"
+#include "slung/sim/runner.hpp"
+#include "slung/sim/scenario_yaml.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+namespace slung::sim {
+namespace {
+
+const char* kHalfTurnOnOffset = R"(
+name: half_turn_on_offset
+vehicle: ../config/f450.yaml
+controller: mpc
+duration: 14
+seed: 4242
+initial: {at_rest: true}
+reference:
+  type: waypoints
+  points:
+    - {t: 0, position: [0, 0, 5], yaw: 0}
+    - {t: 2, position: [0, 0, 5], yaw: 0}
+    - {t: 8.72, position: [4.96, 0, 5], yaw: -3.02}
+disturbances:
+  wind: {speed: 3.3, direction: 0.66, gust_std: [0, 0, 0], gust_time_constant: 2}
+sensors:
+  position: {rate: 10, noise_std: 0.01, latency: 0.05}
+  attitude: {rate: 100, noise_std: 0.005, offset: [-0.0327, 0.0391, 0]}
+estimator: {position_std: [0.01, 0.01, 0.01], position_latency: 0.05}
+cable_length: 2.76
+payload_mass: 0.504
+plant: {cable_length_scale: 1.21, payload_mass_scale: 0.844}
+)";
+
+Result fly(const std::string& text, bool offset_states = true) {
+  ScenarioFile f = parseScenario(text, "envelope_case", std::string(SLUNG_SOURCE_DIR) + "/scenarios");
+  f.scenario.estimator.estimate_attitude_offset = offset_states;
+  auto c = makeController(f.scenario.controller, contextFor(f));
+  return runScenario(f.scenario, *c);
+}
+
+/// The sweep's on_time: the first tick after the leg starts (2 s) within 0.1 m of the waypoint,
+/// less its time [s]; infinity when never.
+double lateness(const Result& r, const Eigen::Vector3d& p, double t_wp) {
+  for (const auto& row : r.log)
+    if (row.t > 2.0 && (Eigen::Vector3d(row.x, row.y, row.z) - p).norm() <= 0.1) return row.t - t_wp;
+  return std::numeric_limits<double>::infinity();
+}
+
+TEST(MpcEnvelope, AHalfTurnOnAnAttitudeOffsetArrivesOnTime) {
+  // The offset the flight controller flies on turns with the UAV: after the half turn its force
+  // in W has flipped (2·M_t·g·0.05 ≈ 2.7 N), which the world-frame force estimate alone learnt
+  // at its random walk's pace while the swing estimate took the error (measured: 3.3 s late).
+  const Eigen::Vector3d wp(4.96, 0.0, 5.0);
+  const Result on = fly(kHalfTurnOnOffset, true);
+  const Result off = fly(kHalfTurnOnOffset, false);
+  const double late_on = lateness(on, wp, 8.72), late_off = lateness(off, wp, 8.72);
+  std::printf("half turn on a 3 deg offset: %.2f s late with the offset states, %.2f s without\n", late_on,
+              late_off);
+  EXPECT_LE(late_on, 0.5);  // docs/sweep.md on_time
+  EXPECT_GT(late_off, 1.0);  // the states are what makes the difference
+  EXPECT_LE(on.metrics.swing_max, 0.35);
+}
+
+}  // namespace
+}  // namespace slung::sim
