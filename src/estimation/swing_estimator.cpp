@@ -224,6 +224,27 @@ void SwingEstimator::setOffsetColumns() noexcept {
   Hf_.block<3, 2>(0, iz::O_THETA).noalias() = Hf_.block<3, 2>(0, iz::FX) * J;
 }
 
+void SwingEstimator::thrustTiltCorrection(double dt, const AugState& z_before) noexcept {
+  // The hover model tilts the told hover thrust M_t·g; a vehicle whose weight differs from the
+  // told one (a payload mass error, read by f_z) holds W = M_t·g − f̂_z at rest and tilts that,
+  // so the tilt's columns of the acceleration rows scale by W/(M_t·g) (Euler over the step: a
+  // bilinear term the linear model cannot hold). The accelerometer's prediction tilts the thrust
+  // held, which at rest is W: without this term the two disagreed by (W − M_t·g)·θ at a tilt
+  // held against an attitude offset or wind, and the filter settled that by drifting its
+  // position (a 3° offset and a payload 45 % lighter than told: 6 cm steady error; 2 cm with
+  // it). Near hover only (the hover tuning's blend, flightBlend): in flight f̂_z also holds the
+  // banked thrust's lost lift, and this term then took out of f̂ the tilt error of the hover
+  // model that the MPC, on the same model, compensates through f̂ (the figure-8 tracked its plan
+  // 15–19 % worse with it in flight).
+  if (!settings_.estimate_force) return;
+  const double ratio =
+      std::clamp(-z_before(iz::FZ) / params_.hoverThrust(), -0.5, 0.5) * (1.0 - flightBlend());
+  if (ratio == 0.0) return;
+  z_.segment<5>(ix::VX).noalias() +=
+      (dt * ratio) * (A_.block<5, 1>(ix::VX, ix::THETA) * z_before(ix::THETA) +
+                      A_.block<5, 1>(ix::VX, ix::PHI) * z_before(ix::PHI));
+}
+
 Eigen::Vector3d SwingEstimator::totalForce() const noexcept {
   Eigen::Vector3d f = force();
   f.head<2>() += offsetForceMatrix() * attitudeOffset();
@@ -267,6 +288,7 @@ EstimatorStatus SwingEstimator::advance(double t) noexcept {
   z_.noalias() = step_.A * tmp_.col(0);
   z_.noalias() += step_.B * u_;
   z_ += step_.c;
+  thrustTiltCorrection(dt, tmp_.col(0));
   const double blend = flightBlend();  // at the predicted speed
   tmp_.noalias() = step_.A * P_;
   P_.noalias() = tmp_ * step_.A.transpose();
@@ -426,7 +448,8 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   y.z() -= params_.gravity;
   setOffsetColumns();  // the heading may have changed since the last time update
   Eigen::Vector3d predicted = Hf_ * z_ + Df_ * u_ + cf_;
-  // The hover model tilts the hover thrust; the thrust actually held tilts by the same angle.
+  // The hover model tilts the hover thrust; the thrust actually held tilts by the same angle
+  // (the time update has the same term, thrustTiltCorrection).
   const double thrust_ratio = u_(iu::F) / params_.hoverThrust() - 1.0;
   predicted(0) += thrust_ratio * Hf_(0, ix::THETA) * z_(ix::THETA);
   predicted(1) += thrust_ratio * Hf_(1, ix::PHI) * z_(ix::PHI);

@@ -6,6 +6,8 @@
 #include "plant_loop.hpp"
 #include "test_vehicles.hpp"
 
+#include "slung/model/attitude.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -231,6 +233,38 @@ TEST(SpecificForce, WaitsAfterTheStartAndSkipsHardTilt) {
   predicted_only.predict(1.51);
   kf.updateSpecificForce(1.51, pull, 0, 0.7, 0);
   EXPECT_TRUE(kf.augmentedState() == predicted_only.augmentedState());  // only the time update
+}
+
+// The accelerometer's prediction tilts the thrust actually held; at rest that is the weight the
+// vehicle holds, W = M_t·g − f̂_z, not the told M_t·g. Near hover the time update must tilt W too,
+// or with a payload mass error the two disagree by (W − M_t·g)·θ at a tilt held against wind or
+// an attitude offset, and the filter settles the disagreement by drifting its position.
+TEST(SpecificForce, NearHoverTheTimeUpdateTiltsTheWeightHeldAsTheAccelerometerModelDoes) {
+  const model::VehicleParams p;
+  namespace iz = estimation::iz;
+  const double theta = 0.05;
+  double dv[2] = {0.0, 0.0};
+  for (int i = 0; i < 2; ++i) {
+    const double weight = i == 0 ? 1.0 : 1.2;  // the true weight over the told M_t·g
+    estimation::SwingEstimator kf(p, {});
+    estimation::SwingEstimator::AugState z = estimation::SwingEstimator::AugState::Zero();
+    z(ix::THETA) = theta;
+    z(iz::FZ) = -(weight - 1.0) * p.hoverThrust();  // f̂_z has read the heavier vehicle
+    model::Input u = model::hoverInput(p);
+    u(model::iu::THETA_D) = theta / p.pitch.gain;  // the tilt is held over the step
+    u(model::iu::F) *= weight;                      // and the thrust holds the weight
+    kf.setEstimate(0.0, z, estimation::SwingEstimator::Covariance::Identity() * 1e-4, u);
+    // An accelerometer sample that agrees with the vertical model puts the filter in its hover
+    // tuning (the term is near hover only, where the accelerometer is in use).
+    const Eigen::Vector3d f_body =
+        model::rotationFromEuler({0.0, theta, 0.0}).transpose() * Eigen::Vector3d(0, 0, p.gravity);
+    ASSERT_TRUE(estimation::accepted(kf.updateSpecificForce(0.0, f_body, 0.0, theta, 0.0)));
+    ASSERT_TRUE(estimation::accepted(kf.predict(0.01)));
+    dv[i] = kf.state()(ix::VX);
+  }
+  std::printf("dv_x over 10 ms at 0.05 rad: %.5f m/s holding M_t*g, %.5f holding 1.2*M_t*g\n", dv[0], dv[1]);
+  EXPECT_GT(dv[0], 0.0);
+  EXPECT_NEAR(dv[1] / dv[0], 1.2, 0.01);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
-// Failures of the envelope sweep (docs/sweep.md), each flown as a scenario and held to the
+// Two failures of the envelope sweep (docs/sweep.md), each flown as a scenario and held to the
 // sweep's criterion: a timed move with a half turn on an attitude offset is on time (the filter's
-// body-frame offset states). The case is the sweep's own (case 136 of sweeps/envelope.yaml, seed
+// body-frame offset states), and a hover with a payload lighter than told on an attitude offset
+// keeps its steady error below 5 cm (the time update tilts the thrust held, as the accelerometer
+// model does). Both cases are the sweep's own (cases 136 and 287 of sweeps/envelope.yaml, seed
 // 2024), without gusts.
 #include "slung/sim/controller_factory.hpp"
 #include "slung/sim/runner.hpp"
@@ -40,6 +42,25 @@ payload_mass: 0.504
 plant: {cable_length_scale: 1.21, payload_mass_scale: 0.844}
 )";
 
+const char* kHoverMassErrorOnOffset = R"(
+name: hover_mass_error_on_offset
+vehicle: ../config/f450.yaml
+controller: mpc
+duration: 25
+seed: 4242
+initial: {at_rest: true}
+reference: {type: waypoints, points: [{t: 0, position: [0, 0, 5]}]}
+disturbances:
+  wind: {speed: 2.7, direction: 1.5, gust_std: [0, 0, 0], gust_time_constant: 2}
+sensors:
+  position: {rate: 10, noise_std: 0.01, latency: 0.05}
+  attitude: {rate: 100, noise_std: 0.005, offset: [0.0313, 0.0414, 0]}
+estimator: {position_std: [0.01, 0.01, 0.01], position_latency: 0.05}
+cable_length: 2.35
+payload_mass: 0.49
+plant: {cable_length_scale: 0.92, payload_mass_scale: 0.545}
+)";
+
 Result fly(const std::string& text, bool offset_states = true) {
   ScenarioFile f = parseScenario(text, "envelope_case", std::string(SLUNG_SOURCE_DIR) + "/scenarios");
   f.scenario.estimator.estimate_attitude_offset = offset_states;
@@ -68,6 +89,24 @@ TEST(MpcEnvelope, AHalfTurnOnAnAttitudeOffsetArrivesOnTime) {
   EXPECT_LE(late_on, 0.5);  // docs/sweep.md on_time
   EXPECT_GT(late_off, 1.0);  // the states are what makes the difference
   EXPECT_LE(on.metrics.swing_max, 0.35);
+}
+
+TEST(MpcEnvelope, AHoverWithALighterPayloadOnAnAttitudeOffsetHasNoSteadyError) {
+  // 45 % lighter than told on a 3 deg offset (measured before the thrust term in the time
+  // update: 6.2 cm, the filter's position drifting against its accelerometer model).
+  const Result r = fly(kHoverMassErrorOnOffset);
+  ASSERT_FALSE(r.log.empty());
+  const double t_end = r.log.back().t;
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& row : r.log) {
+    if (row.t < t_end - 10.0) continue;
+    sum += std::sqrt(row.x * row.x + row.y * row.y + (row.z - 5.0) * (row.z - 5.0));
+    ++n;
+  }
+  const double steady = sum / n;
+  std::printf("hover, payload -45 %%, 3 deg offset: mean |p - target| over the last 10 s %.3f m\n", steady);
+  EXPECT_LT(steady, 0.05);  // docs/sweep.md steady_error
 }
 
 }  // namespace

@@ -171,6 +171,9 @@ class SwingEstimator {
   /// Sets the offset's columns of the transition (step_) and of the accelerometer's matrix (Hf_)
   /// for the last measured heading: the force columns times offsetForceMatrix().
   void setOffsetColumns() noexcept;
+  /// Adds the weight's excess over the told M_t·g (−f̂_z), tilted, to the velocity and swing-rate
+  /// rows over a time update of dt [s] from z_before.
+  void thrustTiltCorrection(double dt, const AugState& z_before) noexcept;
   /// 0 near hover, 1 in flight, linear in between (EstimatorSettings::hover_speed); 1 while the
   /// accelerometer is not in use (the hover tuning needs it).
   double flightBlend() const noexcept;
