@@ -106,8 +106,24 @@ MpcInput SlungController::mpcInput(double t, bool truth) noexcept {
   return in;
 }
 
+model::State SlungController::planStartFromEstimate(const model::State& x) const noexcept {
+  // The generator plans on the hover model without the disturbance: its tilt is the tilt that
+  // accelerates the vehicle. The tilt that holds the estimated force (wind, an attitude offset
+  // flown on) accelerates nothing; the MPC adds it back from d̂. Handed the whole tilt, the
+  // first plan from a vehicle leaning into 5 m/s of wind steered against an acceleration of
+  // g·0.05 that was not there, and the MPC followed it before the target moved.
+  model::State x0 = x;
+  if (!settings_.mpc.use_disturbance || !estimator_.ready()) return x0;
+  const Eigen::Vector3d f = estimator_.totalForce();
+  if (!f.allFinite()) return x0;
+  const double w = vehicle_.hoverThrust();
+  x0(ix::THETA) += f.x() / w;  // the force prior's f = M_t·g·(−θ, φ), undone
+  x0(ix::PHI) -= f.y() / w;
+  return x0;
+}
+
 model::State SlungController::replanStart(double t, const model::State& x) const noexcept {
-  if (planner_.current().empty() || !(settings_.replan_from_plan_radius > 0.0)) return x;
+  if (planner_.current().empty() || !(settings_.replan_from_plan_radius > 0.0)) return planStartFromEstimate(x);
   model::State xs = model::State::Zero();
   model::Input us = model::Input::Zero();
   double ys = 0.0;
@@ -115,7 +131,7 @@ model::State SlungController::replanStart(double t, const model::State& x) const
   const bool close = (xs.head<3>() - x.head<3>()).norm() < settings_.replan_from_plan_radius &&
                      std::hypot(xs(ix::PHI_L) - x(ix::PHI_L), xs(ix::THETA_L) - x(ix::THETA_L)) <
                          settings_.replan_from_plan_swing;
-  return close && xs.allFinite() ? xs : x;
+  return close && xs.allFinite() ? xs : planStartFromEstimate(x);
 }
 
 const ReferenceTrajectory& SlungController::holdReference(double t, const model::State& x, double yaw) noexcept {

@@ -244,5 +244,38 @@ TEST(SlungController, RecedingReplanStartsFromThePlanWhileTrackingItElseFromTheE
   }
 }
 
+// A vehicle leaning into the wind at rest (or flying on an attitude offset): the filter's force
+// prior holds that tilt, and the generator, whose model has no disturbance, must start from the
+// tilt that accelerates the vehicle — none — else its first plan steers against an acceleration
+// of g·0.05 that is not there, and the MPC follows it before the target has moved.
+TEST(SlungController, TheFirstPlanStartsWithoutTheTiltThatHoldsTheEstimatedForce) {
+  const model::VehicleParams v;
+  for (const bool dhat : {true, false}) {
+    SCOPED_TRACE(dhat);
+    SlungControllerSettings s = simSettings();
+    s.mpc.use_disturbance = dhat;
+    SlungController c(v, s);
+    const std::vector<Waypoint> wps = {{2.0, Eigen::Vector3d(0, 0, 1), 0.0}};
+    ASSERT_TRUE(c.setWaypoints(wps));
+    Measurement m;
+    m.position = Eigen::Vector3d(0, 0, 1);
+    m.attitude = Eigen::Vector3d(0.03, -0.05, 0.0);  // roll, pitch, yaw: leaning, at rest
+    for (int i = 0; i < 3; ++i) {
+      m.t = 0.01 * i;
+      c.update(m);
+    }
+    ASSERT_FALSE(c.planner().current().empty());
+    const model::State& knot0 = c.planner().current().x[0];
+    EXPECT_NEAR(c.lastTick().x_used(ix::THETA), -0.05, 0.01);  // the MPC sees the lean
+    if (dhat) {
+      EXPECT_NEAR(knot0(ix::THETA), 0.0, 0.005);
+      EXPECT_NEAR(knot0(ix::PHI), 0.0, 0.005);
+    } else {  // the plain MPC has no force estimate to hold the lean: the plan keeps it
+      EXPECT_NEAR(knot0(ix::THETA), -0.05, 0.01);
+      EXPECT_NEAR(knot0(ix::PHI), 0.03, 0.01);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace slung::control

@@ -11,7 +11,8 @@
 //     mpc_ground_truth.hpp), d̂ = filter's disturbanceTerm() (the force estimate as ẋ term);
 //  3. the planner is given (t, x_start) and returns the plan to track — x_start is x̂, or the
 //     tracked plan's own state at t while the vehicle follows it (replan_from_plan_radius, so
-//     receding re-plans stay consistent instead of restarting from the filter's noise); before the first plan the MPC
+//     receding re-plans stay consistent instead of restarting from the filter's noise; from x̂,
+//     less the tilt that holds d̂, planStartFromEstimate); before the first plan the MPC
 //     holds the position where the filter became ready (heading: the measured one);
 //  4. the MPC solves (fallbacks inside it) and the command goes to the flight controller and,
 //     converted to world-aligned tilt, back into the filter as the input held from now on.
@@ -127,6 +128,9 @@ class SlungController final : public Controller, public GroundTruthInput {
   /// Where a re-plan starts (replan_from_plan_radius): the current plan's own state at t [s]
   /// while x is within the radius and swing of it, else x.
   model::State replanStart(double t, const model::State& x) const noexcept;
+  /// x as the generator's start: its tilt less the tilt that holds the filter's force estimate
+  /// (the generator's model has no disturbance; the MPC adds it back).
+  model::State planStartFromEstimate(const model::State& x) const noexcept;
   /// The reference the MPC tracks at t [s]: the planner's plan once it has one (its plan time
   /// [ms] into out on the tick it is adopted), else the hold reference.
   const ReferenceTrajectory& trackedReference(double t, const MpcInput& in, Output& out) noexcept;
