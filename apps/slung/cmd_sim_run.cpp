@@ -37,6 +37,7 @@ struct SimOptions {
   bool disarmed = false;
   double pilot_mode_at = -1.0;
   std::vector<double> gcs_target;
+  double duration = 0.0;  ///< [s] > 0: instead of the scenario's
 };
 
 std::atomic<bool> g_stop{false};
@@ -70,6 +71,11 @@ int serve(const slung::sim::Scenario& s, const SimOptions& opt, const std::strin
   slung::sim::writeLogCsv((fs::path(out) / "log.csv").string(), r.log);
   std::cout << "set-points: " << r.setpoints << " flown, " << r.ignored_setpoints << " ignored; " << r.mode_requests
             << " mode requests, " << r.arm_requests << " arm requests\n";
+  // A vehicle the machine delayed flew its last set-point meanwhile: say so, it explains a run.
+  char late[160];
+  std::snprintf(late, sizeof late, "real time: %ld of %ld ticks more than 2 periods late, at most %.3f s\n",
+                r.late_ticks, r.ticks, r.max_lateness);
+  std::cout << late;
   if (r.metrics) {
     std::ofstream((fs::path(out) / "metrics.json").string()) << slung::sim::metricsJson(*r.metrics) << "\n";
     slung::sim::printMetricsTable(std::cout, *r.metrics, "metrics from the take-over (" + s.name + ", over MAVLink):");
@@ -87,7 +93,8 @@ int runSim(const SimOptions& opt) {
     path = slung::sim::findDefaultScenario(slung::app::executablePath());
     if (path.empty()) throw std::runtime_error("no scenario given and scenarios/mpc_figure8.yaml was not found");
   }
-  const slung::sim::ScenarioFile file = slung::sim::loadScenario(path);
+  slung::sim::ScenarioFile file = slung::sim::loadScenario(path);
+  if (opt.duration > 0.0) file.scenario.duration = opt.duration;
   const slung::sim::Scenario& s = file.scenario;
   const std::string out = opt.out.empty() ? (fs::path("out") / s.name).string() : opt.out;
   if (!opt.serve_mavlink.empty()) return serve(s, opt, out);
@@ -135,6 +142,8 @@ const bool registered = slung::app::registerCommand(
        sub.add_option("--render-every", opt->render_every, "simulated seconds between frames (default 1)")
            ->check(CLI::Range(0.01, 3600.0));
        sub.add_flag("!--no-plots", opt->plots, "skip the PNG plots");
+       sub.add_option("--duration", opt->duration, "simulated (served: real) time [s] instead of the scenario's")
+           ->check(CLI::Range(0.01, 3600.0));
        sub.add_option("--serve-mavlink", opt->serve_mavlink,
                       "udp://127.0.0.1:PORT or pty://: serve the plant as a PX4 (or ArduCopter) vehicle in real "
                       "time instead of flying the scenario's controller (PORT 0: any free port; pty://: a serial "

@@ -289,8 +289,13 @@ SimVehicleResult Vehicle::run() {
 
     if (k % ctrl_every == 0) {
       // Real time: wait for the wall clock (a loaded machine runs late, never ahead).
-      std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                std::chrono::duration<double>(t)));
+      const auto due = wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double>(t));
+      const double late = std::chrono::duration<double>(std::chrono::steady_clock::now() - due).count();
+      ++result_.ticks;
+      if (late > 2.0 / s_.controller_rate_hz) ++result_.late_ticks;
+      result_.max_lateness = std::max(result_.max_lateness, late);
+      std::this_thread::sleep_until(due);
       if (o_.stop != nullptr && o_.stop->load()) break;
       for (int i = 0; i < 64; ++i) {
         bool datagram = false;

@@ -125,16 +125,22 @@ fs::path testDir() {
   return d;
 }
 
-/// The vehicle file for `slung fly`: config/f450.yaml as shipped (its staleness limits too:
-/// they are judged on the vehicle's stamps, so a loaded machine that delays both processes does
-/// not trip them), with `edits` (from → to) applied to its text. Under AddressSanitizer a QP
-/// solve takes about 9 ms, over the shipped 8 ms budget, and every tick would fall back to hover;
-/// there the budget is 50 ms (the loop then runs late, which the stamps tolerate).
+/// The vehicle file for `slung fly`: config/f450.yaml as shipped, with `edits` (from → to)
+/// applied to its text. The staleness limits stay as shipped: they are judged on the vehicle's
+/// stamps, so a loaded machine that delays both processes does not trip them. The link's
+/// silence is judged on slung's clock, and here the vehicle shares slung's machine: beside CPU
+/// hogs and builds (load 9–13 on 2 cores) the served vehicle went silent for 0.35–0.57 s while
+/// `fly` ticked on time, which a real autopilot on its own processor does not; these tests take
+/// 1 s for it (the 0.3 s rule itself is tested on a test clock, FlyStaleness.ASilentLink…).
+/// Under AddressSanitizer a QP solve takes about 9 ms, over the shipped 8 ms budget, and every
+/// tick would fall back to hover; there the budget is 50 ms (the loop then runs late, which the
+/// stamps tolerate).
 std::string vehicleFile(const fs::path& dir, std::vector<std::pair<std::string, std::string>> edits = {}) {
   std::ifstream in(kSource / "config" / "f450.yaml");
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
+  edits.emplace_back("link_timeout: 0.3 ", "link_timeout: 1.0 ");
 #ifdef SLUNG_SANITIZED
   edits.emplace_back("  # time_limit: 0.008", "  time_limit: 0.05 #");
 #endif
@@ -148,11 +154,29 @@ std::string vehicleFile(const fs::path& dir, std::vector<std::pair<std::string, 
   return p.string();
 }
 
+/// `slung sim SCENARIO --serve-mavlink URL … --out DIR/sim`: the scenario's plant served for
+/// 120 s, longer than any test flies (a loaded machine slows `fly`'s start-up by seconds); the
+/// tests stop it with SIGTERM.
+std::vector<std::string> vehicleArgs(const std::string& scenario, const std::string& url, const fs::path& dir,
+                                     const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> a{kSlung, "sim", scenario, "--serve-mavlink", url, "--duration", "120"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  for (const std::string& s : {std::string("--out"), (dir / "sim").string(), std::string("--no-plots")}) a.push_back(s);
+  return a;
+}
+
 /// Starts the served vehicle and returns its URL (udp://… or serial://…).
 std::string startVehicle(Child& sim) {
   const auto line = sim.waitFor("listening on ", 60.0);
   if (!line) throw std::runtime_error("the simulator did not start:\n" + sim.output());
   return line->substr(line->find("listening on ") + 13);
+}
+
+/// Stops the served vehicle with SIGTERM; its exit status (its summary, real-time lateness
+/// included, is then in sim.output()).
+int stopVehicle(Child& sim) {
+  sim.signal(SIGTERM);
+  return sim.wait(120.0);
 }
 
 /// The simulator's truth log.
@@ -168,16 +192,16 @@ std::optional<double> timeAfter(const std::string& output, const std::string& pr
 TEST(MavlinkEndToEnd, FiveMetreStepWithThePayloadDamped) {
   const fs::path dir = testDir();
   const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
-  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "udp://127.0.0.1:0", "--out", (dir / "sim").string(), "--no-plots"});
+  Child sim(vehicleArgs(scenario, "udp://127.0.0.1:0", dir));
   const std::string url = startVehicle(sim);
   Child fly({kSlung, "fly", vehicleFile(dir), "--connect", url, "--mission", scenario,
              "--duration", "14", "--log", (dir / "fly.csv").string()});
   const int fly_rc = fly.wait(120.0);
-  ASSERT_EQ(fly_rc, 0) << fly.output();
+  const int sim_rc = stopVehicle(sim);  // the rest of the scenario is not needed
+  ASSERT_EQ(fly_rc, 0) << fly.output() << sim.output();
   EXPECT_NE(fly.output().find("in control: yes"), std::string::npos) << fly.output();
   EXPECT_NE(fly.output().find("handed back"), std::string::npos) << fly.output();
-  sim.signal(SIGTERM);  // the rest of the scenario is not needed
-  ASSERT_EQ(sim.wait(120.0), 0) << sim.output();
+  ASSERT_EQ(sim_rc, 0) << sim.output();
 
   // The truth, from the simulator's log: at the hand-back the UAV is at the target and the
   // payload hangs still (the simulator's MPC step criteria).
@@ -214,7 +238,7 @@ TEST(MavlinkEndToEnd, FiveMetreStepWithThePayloadDamped) {
 TEST(MavlinkEndToEnd, KillingFlyMakesTheVehicleLeaveOffboard) {
   const fs::path dir = testDir();
   const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
-  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "udp://127.0.0.1:0", "--out", (dir / "sim").string(), "--no-plots"});
+  Child sim(vehicleArgs(scenario, "udp://127.0.0.1:0", dir));
   const std::string url = startVehicle(sim);
   Child fly({kSlung, "fly", vehicleFile(dir), "--connect", url, "--log",
              (dir / "fly.csv").string()});
@@ -222,7 +246,7 @@ TEST(MavlinkEndToEnd, KillingFlyMakesTheVehicleLeaveOffboard) {
   fly.signal(SIGKILL);  // no hand-back: the vehicle's own rule must act
   fly.wait(30.0);
   const auto lost = sim.waitFor("offboard lost after", 60.0);
-  ASSERT_TRUE(lost) << sim.output();
+  ASSERT_TRUE(lost) << sim.output() << fly.output();
   const double gap = std::stod(lost->substr(lost->find("after") + 6));
   EXPECT_GE(gap, 1.0);   // COM_OF_LOSS_T
   EXPECT_LE(gap, 1.05);  // in the simulator's own time: the first tick past the timeout
@@ -235,12 +259,12 @@ TEST(MavlinkEndToEnd, KillingFlyMakesTheVehicleLeaveOffboard) {
 TEST(MavlinkEndToEnd, StalledPositionStreamTriggersTheHoverFallback) {
   const fs::path dir = testDir();
   const std::string scenario = (kSource / "scenarios" / "mavlink_stall.yaml").string();
-  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "udp://127.0.0.1:0", "--out", (dir / "sim").string(), "--no-plots"});
+  Child sim(vehicleArgs(scenario, "udp://127.0.0.1:0", dir));
   const std::string url = startVehicle(sim);
   Child fly({kSlung, "fly", vehicleFile(dir), "--connect", url, "--log",
              (dir / "fly.csv").string()});
   const int rc = fly.wait(120.0);
-  EXPECT_EQ(rc, 3) << fly.output();
+  EXPECT_EQ(rc, 3) << fly.output() << sim.output();
   EXPECT_NE(fly.output().find("position went stale"), std::string::npos) << fly.output();
   EXPECT_TRUE(sim.waitFor("offboard lost after", 60.0)) << sim.output();
   EXPECT_TRUE(sim.waitFor("mode AUTO.LOITER", 10.0)) << sim.output();
@@ -272,12 +296,11 @@ std::size_t rowAt(const slung::sim::CsvTable& log, double at) {
 TEST(MavlinkEndToEnd, ArduPilotWithoutGuidOptionsBit3IsRefused) {
   const fs::path dir = testDir();
   const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
-  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "udp://127.0.0.1:0", "--autopilot", "ardupilot",
-             "--guid-options", "0", "--out", (dir / "sim").string(), "--no-plots"});
+  Child sim(vehicleArgs(scenario, "udp://127.0.0.1:0", dir, {"--autopilot", "ardupilot", "--guid-options", "0"}));
   const std::string url = startVehicle(sim);
   Child fly({kSlung, "fly", vehicleFile(dir, {{"type: px4", "type: ardupilot"}, {"mode: offboard", "mode: guided_nogps"}}),
              "--connect", url, "--log", (dir / "fly.csv").string()});
-  EXPECT_EQ(fly.wait(60.0), 3) << fly.output();
+  EXPECT_EQ(fly.wait(60.0), 3) << fly.output() << sim.output();
   EXPECT_NE(fly.output().find("GUID_OPTIONS = 0: bit 3 (value 8) is not set"), std::string::npos) << fly.output();
   EXPECT_NE(fly.output().find("in control: no"), std::string::npos) << fly.output();
   sim.signal(SIGTERM);
@@ -296,18 +319,18 @@ TEST(MavlinkEndToEnd, ArduPilotGuidedNoGpsOverASerialLinkFliesTheStep) {
   // 11–15, where both processes ran late; thrust misread would leave it by metres.
   const fs::path dir = testDir();
   const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
-  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "pty://", "--autopilot", "ardupilot", "--out",
-             (dir / "sim").string(), "--no-plots"});
+  Child sim(vehicleArgs(scenario, "pty://", dir, {"--autopilot", "ardupilot"}));
   const std::string url = startVehicle(sim);
   ASSERT_EQ(url.rfind("serial:///dev/", 0), 0u) << url;
   Child fly({kSlung, "fly", vehicleFile(dir, {{"type: px4", "type: ardupilot"}, {"mode: offboard", "mode: guided_nogps"}}),
              "--connect", url, "--mission", scenario, "--duration", "14", "--log", (dir / "fly.csv").string()});
-  ASSERT_EQ(fly.wait(120.0), 0) << fly.output();
+  const int fly_rc = fly.wait(120.0);
+  const int sim_rc = stopVehicle(sim);
+  ASSERT_EQ(fly_rc, 0) << fly.output() << sim.output();
   EXPECT_NE(fly.output().find("bit 3 set"), std::string::npos) << fly.output();
   EXPECT_NE(fly.output().find("in control (GUIDED_NOGPS)"), std::string::npos) << fly.output();
   EXPECT_NE(fly.output().find("handed back: the vehicle is in LOITER"), std::string::npos) << fly.output();
-  sim.signal(SIGTERM);
-  ASSERT_EQ(sim.wait(60.0), 0) << sim.output();
+  ASSERT_EQ(sim_rc, 0) << sim.output();
   const auto t_guided = timeAfter(sim.output(), "mode GUIDED_NOGPS at t=");
   ASSERT_TRUE(t_guided) << sim.output();
   const slung::sim::CsvTable log = truth(dir);
@@ -328,19 +351,19 @@ TEST(MavlinkEndToEnd, OdometryThePilotsTakeOverAndALiveTarget) {
   // position target 2 m north, which slung flies to.
   const fs::path dir = testDir();
   const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
-  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "udp://127.0.0.1:0", "--pilot-mode-at", "3",
-             "--gcs-target", "2,0,2,2", "--out", (dir / "sim").string(), "--no-plots"});
+  Child sim(vehicleArgs(scenario, "udp://127.0.0.1:0", dir, {"--pilot-mode-at", "3", "--gcs-target", "2,0,2,2"}));
   const std::string url = startVehicle(sim);
   Child fly({kSlung, "fly",
              vehicleFile(dir, {{"takeover: request", "takeover: wait"},
                                {"component_id: 1\n", "component_id: 1\n  position_source: odometry\n"}}),
              "--connect", url, "--duration", "10", "--log", (dir / "fly.csv").string()});
-  ASSERT_EQ(fly.wait(120.0), 0) << fly.output();
+  const int fly_rc = fly.wait(120.0);
+  const int sim_rc = stopVehicle(sim);
+  ASSERT_EQ(fly_rc, 0) << fly.output() << sim.output();
   EXPECT_NE(fly.output().find("waiting for the pilot to select OFFBOARD"), std::string::npos) << fly.output();
   EXPECT_NE(fly.output().find("live position target: x 0.000000, y 2.000000, z 2.000000"), std::string::npos)
       << fly.output();
-  sim.signal(SIGTERM);
-  ASSERT_EQ(sim.wait(60.0), 0) << sim.output();
+  ASSERT_EQ(sim_rc, 0) << sim.output();
   EXPECT_NE(sim.output().find("pilot selects OFFBOARD"), std::string::npos) << sim.output();
   const auto t_off = timeAfter(sim.output(), "mode OFFBOARD at t=");
   ASSERT_TRUE(t_off) << sim.output();
@@ -369,8 +392,7 @@ TEST(MavlinkEndToEnd, OdometryThePilotsTakeOverAndALiveTarget) {
 TEST(MavlinkEndToEnd, ArmsOnlyWhenToldTo) {
   const fs::path dir = testDir();
   const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
-  Child sim({kSlung, "sim", scenario, "--serve-mavlink", "udp://127.0.0.1:0", "--disarmed", "--out",
-             (dir / "sim").string(), "--no-plots"});
+  Child sim(vehicleArgs(scenario, "udp://127.0.0.1:0", dir, {"--disarmed"}));
   const std::string url = startVehicle(sim);
   const std::string vehicle = vehicleFile(dir);
   {

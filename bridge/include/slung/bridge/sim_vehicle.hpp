@@ -78,6 +78,11 @@ struct SimVehicleResult {
   long setpoints = 0, ignored_setpoints = 0;
   long mode_requests = 0, arm_requests = 0;  ///< DO_SET_MODE / COMPONENT_ARM_DISARM received
   int physics_warnings = 0;
+  /// Real time kept: a control tick starts on the wall clock; one the machine delayed runs as
+  /// soon as it can, the plant having flown the last set-point meanwhile. The largest delay [s]
+  /// and the ticks delayed by more than two control periods.
+  double max_lateness = 0.0;
+  long late_ticks = 0, ticks = 0;
 };
 
 /// Runs until scenario.duration of (real) time has passed or `stop` is set. Throws on setup
