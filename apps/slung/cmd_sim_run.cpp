@@ -71,10 +71,10 @@ int serve(const slung::sim::Scenario& s, const SimOptions& opt, const std::strin
   slung::sim::writeLogCsv((fs::path(out) / "log.csv").string(), r.log);
   std::cout << "set-points: " << r.setpoints << " flown, " << r.ignored_setpoints << " ignored; " << r.mode_requests
             << " mode requests, " << r.arm_requests << " arm requests\n";
-  // A vehicle the machine delayed flew its last set-point meanwhile: say so, it explains a run.
-  char late[160];
-  std::snprintf(late, sizeof late, "real time: %ld of %ld ticks more than 2 periods late, at most %.3f s\n",
-                r.late_ticks, r.ticks, r.max_lateness);
+  // Stalls explain a run: slung saw the link fall silent for as long.
+  char late[200];
+  std::snprintf(late, sizeof late, "real time: %ld stalls of the simulator in %ld ticks (longest %.3f s, %.3f s in all), the simulated world paused for them\n",
+                r.stalls, r.ticks, r.max_stall, r.stalled);
   std::cout << late;
   if (r.metrics) {
     std::ofstream((fs::path(out) / "metrics.json").string()) << slung::sim::metricsJson(*r.metrics) << "\n";

@@ -275,7 +275,8 @@ SimVehicleResult Vehicle::run() {
   const Eigen::Matrix3d offset = model::rotationFromEuler(s_.sensors.attitude_offset);
   control::Command command{0.0, 0.0, s_.reference.yaw(0.0), s_.plant.uav_mass * s_.plant.gravity};
   Eigen::Vector3d f_uav, f_payload;
-  const auto wall0 = std::chrono::steady_clock::now();
+  const auto start_wall = std::chrono::steady_clock::now();
+  auto wall0 = start_wall;  // the wall-clock time of t = 0, moved on by stalls
   result_.log.reserve(static_cast<std::size_t>(steps / ctrl_every + 2));
   std::array<std::uint8_t, 2048> buf{};
 
@@ -288,13 +289,21 @@ SimVehicleResult Vehicle::run() {
                     s_.plant.gravity);
 
     if (k % ctrl_every == 0) {
-      // Real time: wait for the wall clock (a loaded machine runs late, never ahead).
+      // Real time: wait for the wall clock. A tick late by more than two periods means the
+      // machine stalled the simulator; the simulated world pauses for the stall (its clock and
+      // the vehicle's stamps slip) rather than catch up by flying the last set-point open loop
+      // at full speed, which no real vehicle would do while its link merely stalled.
       const auto due = wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                    std::chrono::duration<double>(t));
-      const double late = std::chrono::duration<double>(std::chrono::steady_clock::now() - due).count();
+      const auto now = std::chrono::steady_clock::now();
+      const double late = std::chrono::duration<double>(now - due).count();
       ++result_.ticks;
-      if (late > 2.0 / s_.controller_rate_hz) ++result_.late_ticks;
-      result_.max_lateness = std::max(result_.max_lateness, late);
+      if (late > 2.0 / s_.controller_rate_hz) {
+        ++result_.stalls;
+        result_.stalled += late;
+        result_.max_stall = std::max(result_.max_stall, late);
+        wall0 += now - due;
+      }
       std::this_thread::sleep_until(due);
       if (o_.stop != nullptr && o_.stop->load()) break;
       for (int i = 0; i < 64; ++i) {
@@ -452,7 +461,7 @@ SimVehicleResult Vehicle::run() {
     context.start = start;
     context.cable_length = s_.plant.cable_length;
     context.gravity = s_.plant.gravity;
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_wall).count();
     if (!flown.empty()) result_.metrics = sim::computeMetrics(flown, s_.reference, context, wall);
   }
   return result_;

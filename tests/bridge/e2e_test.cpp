@@ -17,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <optional>
 #include <string>
@@ -125,11 +126,21 @@ fs::path testDir() {
   return d;
 }
 
+/// Removes a test's folder once it passed; a failed test keeps its logs for the post-mortem
+/// (an ASSERT returns before this line and keeps them too).
+void removeUnlessFailed(const fs::path& dir) {
+  if (!::testing::Test::HasFailure()) {
+    fs::remove_all(dir);
+  } else {
+    std::cerr << "the logs are kept in " << dir.string() << "\n";
+  }
+}
+
 /// The vehicle file for `slung fly`: config/f450.yaml as shipped, with `edits` (from → to)
 /// applied to its text. The staleness limits stay as shipped: they are judged on the vehicle's
 /// stamps, so a loaded machine that delays both processes does not trip them. The link's
 /// silence is judged on slung's clock, and here the vehicle shares slung's machine: beside CPU
-/// hogs and builds (load 9–13 on 2 cores) the served vehicle went silent for 0.35–0.57 s while
+/// hogs and builds (load 9–13 on 2 cores) the served vehicle stalled for 0.35–0.72 s while
 /// `fly` ticked on time, which a real autopilot on its own processor does not; these tests take
 /// 1 s for it (the 0.3 s rule itself is tested on a test clock, FlyStaleness.ASilentLink…).
 /// Under AddressSanitizer a QP solve takes about 9 ms, over the shipped 8 ms budget, and every
@@ -140,7 +151,7 @@ std::string vehicleFile(const fs::path& dir, std::vector<std::pair<std::string, 
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
-  edits.emplace_back("link_timeout: 0.3 ", "link_timeout: 1.0 ");
+  edits.insert(edits.begin(), {"link_timeout: 0.3 ", "link_timeout: 1.0 "});  // a later edit may undo it
 #ifdef SLUNG_SANITIZED
   edits.emplace_back("  # time_limit: 0.008", "  time_limit: 0.05 #");
 #endif
@@ -232,7 +243,7 @@ TEST(MavlinkEndToEnd, FiveMetreStepWithThePayloadDamped) {
   // add to it, a broken controller or frame conversion swings far beyond.
   EXPECT_LT(swing_max, 0.5);
   ::testing::Test::RecordProperty("swing_max", std::to_string(swing_max));
-  fs::remove_all(dir);
+  removeUnlessFailed(dir);
 }
 
 TEST(MavlinkEndToEnd, KillingFlyMakesTheVehicleLeaveOffboard) {
@@ -253,7 +264,7 @@ TEST(MavlinkEndToEnd, KillingFlyMakesTheVehicleLeaveOffboard) {
   EXPECT_TRUE(sim.waitFor("mode AUTO.LOITER", 10.0)) << sim.output();
   sim.signal(SIGTERM);
   EXPECT_EQ(sim.wait(60.0), 0) << sim.output();
-  fs::remove_all(dir);
+  removeUnlessFailed(dir);
 }
 
 TEST(MavlinkEndToEnd, StalledPositionStreamTriggersTheHoverFallback) {
@@ -281,7 +292,7 @@ TEST(MavlinkEndToEnd, StalledPositionStreamTriggersTheHoverFallback) {
   }
   EXPECT_GT(controlled, 0) << "slung never flew before the stall";
   EXPECT_GT(fallback, 10) << "no hover fallback ticks in the log";
-  fs::remove_all(dir);
+  removeUnlessFailed(dir);
 }
 
 /// The truth log's row at time `at` [s] (the first at or after it).
@@ -307,7 +318,7 @@ TEST(MavlinkEndToEnd, ArduPilotWithoutGuidOptionsBit3IsRefused) {
   EXPECT_EQ(sim.wait(60.0), 0) << sim.output();
   EXPECT_NE(sim.output().find("set-points: 0 flown, 0 ignored; 0 mode requests"), std::string::npos)
       << "slung neither streamed nor asked for a mode:\n" << sim.output();
-  fs::remove_all(dir);
+  removeUnlessFailed(dir);
 }
 
 TEST(MavlinkEndToEnd, ArduPilotGuidedNoGpsOverASerialLinkFliesTheStep) {
@@ -315,8 +326,7 @@ TEST(MavlinkEndToEnd, ArduPilotGuidedNoGpsOverASerialLinkFliesTheStep) {
   // angle boost (which slung cancels), handed back to LOITER, all over a serial port. At the
   // hand-back the UAV is at the target (the step's criteria); on the way the height stays within
   // 1 m of 2 m: 0.08 m on a quiet machine (0.11 m with angle_boost_compensation off: this step
-  // tilts too little to single the compensation out), 0.25 and 0.60 m beside CPU hogs at load
-  // 11–15, where both processes ran late; thrust misread would leave it by metres.
+  // tilts too little to single the compensation out); thrust misread would leave it by metres.
   const fs::path dir = testDir();
   const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
   Child sim(vehicleArgs(scenario, "pty://", dir, {"--autopilot", "ardupilot"}));
@@ -342,7 +352,7 @@ TEST(MavlinkEndToEnd, ArduPilotGuidedNoGpsOverASerialLinkFliesTheStep) {
   EXPECT_NEAR(log.column("x")[end], 5.0, 0.1) << "target not reached";
   EXPECT_NEAR(log.column("y")[end], 0.0, 0.1) << "target not reached";
   EXPECT_NEAR(log.column("z")[end], 2.0, 0.1) << "target not reached";
-  fs::remove_all(dir);
+  removeUnlessFailed(dir);
 }
 
 TEST(MavlinkEndToEnd, OdometryThePilotsTakeOverAndALiveTarget) {
@@ -386,7 +396,7 @@ TEST(MavlinkEndToEnd, OdometryThePilotsTakeOverAndALiveTarget) {
   }
   EXPECT_GT(vy_max, 0.4);
   EXPECT_LT(vx_max, 0.3);
-  fs::remove_all(dir);
+  removeUnlessFailed(dir);
 }
 
 TEST(MavlinkEndToEnd, ArmsOnlyWhenToldTo) {
@@ -414,7 +424,34 @@ TEST(MavlinkEndToEnd, ArmsOnlyWhenToldTo) {
   ASSERT_EQ(sim.wait(60.0), 0) << sim.output();
   EXPECT_TRUE(timeAfter(sim.output(), "armed at t=")) << sim.output();
   EXPECT_TRUE(timeAfter(sim.output(), "mode OFFBOARD at t=")) << sim.output();
-  fs::remove_all(dir);
+  removeUnlessFailed(dir);
+}
+
+TEST(MavlinkEndToEnd, AVehicleFrozenForHalfASecondIsASilentLink) {
+  // The served vehicle is stopped (SIGSTOP) for 0.6 s in OFFBOARD. slung, with the shipped 0.3 s
+  // link timeout, flies its hover fallback and stops streaming; the vehicle reports the stall,
+  // its world paused for it, and then loses OFFBOARD by its own rule.
+  const fs::path dir = testDir();
+  const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
+  Child sim(vehicleArgs(scenario, "udp://127.0.0.1:0", dir));
+  const std::string url = startVehicle(sim);
+  Child fly({kSlung, "fly", vehicleFile(dir, {{"link_timeout: 1.0 ", "link_timeout: 0.3 "}}), "--connect", url,
+             "--log", (dir / "fly.csv").string()});
+  ASSERT_TRUE(sim.waitFor("mode OFFBOARD", 60.0)) << sim.output() << fly.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  sim.signal(SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  sim.signal(SIGCONT);
+  EXPECT_EQ(fly.wait(60.0), 3) << fly.output() << sim.output();
+  EXPECT_NE(fly.output().find("stale telemetry (the link went silent): hover fallback"), std::string::npos)
+      << fly.output();
+  EXPECT_TRUE(sim.waitFor("offboard lost after", 60.0)) << sim.output();
+  const int sim_rc = stopVehicle(sim);
+  EXPECT_EQ(sim_rc, 0) << sim.output();
+  const auto stall = timeAfter(sim.output(), "(longest ");
+  ASSERT_TRUE(stall) << sim.output();
+  EXPECT_GE(*stall, 0.55) << sim.output();
+  removeUnlessFailed(dir);
 }
 
 TEST(SimVehicleOptions, BadOptionsNameTheFieldTheValueAndTheRange) {

@@ -78,14 +78,14 @@ struct SimVehicleResult {
   long setpoints = 0, ignored_setpoints = 0;
   long mode_requests = 0, arm_requests = 0;  ///< DO_SET_MODE / COMPONENT_ARM_DISARM received
   int physics_warnings = 0;
-  /// Real time kept: a control tick starts on the wall clock; one the machine delayed runs as
-  /// soon as it can, the plant having flown the last set-point meanwhile. The largest delay [s]
-  /// and the ticks delayed by more than two control periods.
-  double max_lateness = 0.0;
-  long late_ticks = 0, ticks = 0;
+  /// Real time kept: each control tick starts on the wall clock. One the machine delayed by
+  /// more than two control periods is a stall: the simulated world paused for it (its clock,
+  /// and the stamps it sends, fell behind the wall clock by as much). Count, longest [s], sum [s].
+  long ticks = 0, stalls = 0;
+  double max_stall = 0.0, stalled = 0.0;
 };
 
-/// Runs until scenario.duration of (real) time has passed or `stop` is set. Throws on setup
+/// Runs until scenario.duration of simulated time (real time but for stalls) has passed or `stop` is set. Throws on setup
 /// errors (bad scenario, the port cannot be bound).
 SimVehicleResult serveMavlink(const sim::Scenario& scenario, const SimVehicleOptions& options);
 
