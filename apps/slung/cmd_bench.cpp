@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <numeric>
 #include <string>
@@ -71,6 +72,9 @@ int runQp(const Options& o) {
   std::string file = o.file;
   if (file.empty()) {
     file = slung::io::findReferenceQpProblem(slung::app::executablePath());
+    // A build directory outside the source tree: the tree this program was built from.
+    const std::string in_source = std::string(SLUNG_SOURCE_DIR) + "/data/qp/uav_payload_N100.json";
+    if (file.empty() && std::filesystem::is_regular_file(in_source)) file = in_source;
     if (file.empty())
       throw std::runtime_error(
           "no problem file given and the shipped data/qp/uav_payload_N100.json was not found "
@@ -158,7 +162,7 @@ const bool registered = slung::app::registerCommand(
        sub.require_subcommand(1);
        CLI::App* qp = sub.add_subcommand("qp", "Time the OCP-QP solver; prints one JSON line");
        qp->add_option("file", o->file,
-                      "problem file (default: the shipped data/qp/uav_payload_N100.json)")->check(CLI::ExistingFile);
+                      "problem file (default: the shipped data/qp/uav_payload_N100.json, beside the program or in its source tree)")->check(CLI::ExistingFile);
        qp->add_option("--runs", o->runs, "timed cold solves")->check(CLI::Range(1, 1000000));
        qp->add_option("--receding", o->receding, "closed-loop warm-started steps (0: none)")
            ->check(CLI::Range(0, 1000000));
