@@ -200,6 +200,27 @@ std::optional<double> timeAfter(const std::string& output, const std::string& pr
   return std::stod(output.substr(at + prefix.size()));
 }
 
+/// The simulator's time of slung's hand-back: the first mode change after the line starting
+/// with `takeover` (e.g. "mode OFFBOARD at t="). On the simulator's clock, which a stall of the
+/// machine holds back against slung's: slung flies its --duration on its own clock.
+std::optional<double> handBack(const std::string& output, const std::string& takeover) {
+  const auto at = output.find(takeover);
+  if (at == std::string::npos) return std::nullopt;
+  const auto next = output.find("\nmode ", at);
+  if (next == std::string::npos) return std::nullopt;
+  const auto eol = output.find('\n', next + 1);
+  return timeAfter(output.substr(next, eol == std::string::npos ? std::string::npos : eol - next), " at t=");
+}
+
+/// The truth log's row at time `at` [s] (the first at or after it).
+std::size_t rowAt(const slung::sim::CsvTable& log, double at) {
+  const auto& t = log.column("t");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] >= at) return i;
+  }
+  throw std::runtime_error("the log ends at t = " + std::to_string(t.back()) + " s, before " + std::to_string(at));
+}
+
 TEST(MavlinkEndToEnd, FiveMetreStepWithThePayloadDamped) {
   const fs::path dir = testDir();
   const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
@@ -217,24 +238,17 @@ TEST(MavlinkEndToEnd, FiveMetreStepWithThePayloadDamped) {
   // The truth, from the simulator's log: at the hand-back the UAV is at the target and the
   // payload hangs still (the simulator's MPC step criteria).
   const slung::sim::CsvTable log = truth(dir);
-  const auto& t = log.column("t");
   const auto& x = log.column("x");
   const auto& y = log.column("y");
   const auto& z = log.column("z");
   const auto& phi = log.column("phi_l");
   const auto& theta = log.column("theta_l");
-  std::optional<std::size_t> handback;
   const auto off = timeAfter(sim.output(), "mode OFFBOARD at t=");
-  ASSERT_TRUE(off) << sim.output();
-  const double t_off = *off;
+  const auto back = handBack(sim.output(), "mode OFFBOARD at t=");
+  ASSERT_TRUE(off && back) << sim.output();
+  const std::size_t i = rowAt(log, *back);
   double swing_max = 0.0;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (t[i] < t_off) continue;
-    if (t[i] <= t_off + 13.5) swing_max = std::max(swing_max, std::hypot(phi[i], theta[i]));
-    if (!handback && t[i] >= t_off + 13.5) handback = i;
-  }
-  ASSERT_TRUE(handback) << "the log ends before the hand-back";
-  const std::size_t i = *handback;
+  for (std::size_t k = rowAt(log, *off); k <= i; ++k) swing_max = std::max(swing_max, std::hypot(phi[k], theta[k]));
   const double err = std::sqrt((x[i] - 5) * (x[i] - 5) + y[i] * y[i] + (z[i] - 2) * (z[i] - 2));
   EXPECT_LT(err, 0.1) << "target not reached";
   EXPECT_LT(std::hypot(phi[i], theta[i]), 0.05) << "swing not damped";
@@ -295,15 +309,6 @@ TEST(MavlinkEndToEnd, StalledPositionStreamTriggersTheHoverFallback) {
   removeUnlessFailed(dir);
 }
 
-/// The truth log's row at time `at` [s] (the first at or after it).
-std::size_t rowAt(const slung::sim::CsvTable& log, double at) {
-  const auto& t = log.column("t");
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (t[i] >= at) return i;
-  }
-  throw std::runtime_error("the log ends at t = " + std::to_string(t.back()) + " s, before " + std::to_string(at));
-}
-
 TEST(MavlinkEndToEnd, ArduPilotWithoutGuidOptionsBit3IsRefused) {
   const fs::path dir = testDir();
   const std::string scenario = (kSource / "scenarios" / "mavlink_step.yaml").string();
@@ -342,13 +347,14 @@ TEST(MavlinkEndToEnd, ArduPilotGuidedNoGpsOverASerialLinkFliesTheStep) {
   EXPECT_NE(fly.output().find("handed back: the vehicle is in LOITER"), std::string::npos) << fly.output();
   ASSERT_EQ(sim_rc, 0) << sim.output();
   const auto t_guided = timeAfter(sim.output(), "mode GUIDED_NOGPS at t=");
-  ASSERT_TRUE(t_guided) << sim.output();
+  const auto back = handBack(sim.output(), "mode GUIDED_NOGPS at t=");
+  ASSERT_TRUE(t_guided && back) << sim.output();
   const slung::sim::CsvTable log = truth(dir);
   const auto& z = log.column("z");
   double dz = 0.0;
-  for (std::size_t i = rowAt(log, *t_guided); i <= rowAt(log, *t_guided + 13.5); ++i) dz = std::max(dz, std::abs(z[i] - 2.0));
+  const std::size_t end = rowAt(log, *back);
+  for (std::size_t i = rowAt(log, *t_guided); i <= end; ++i) dz = std::max(dz, std::abs(z[i] - 2.0));
   EXPECT_LT(dz, 1.0) << "height lost in the step";
-  const std::size_t end = rowAt(log, *t_guided + 13.5);
   EXPECT_NEAR(log.column("x")[end], 5.0, 0.1) << "target not reached";
   EXPECT_NEAR(log.column("y")[end], 0.0, 0.1) << "target not reached";
   EXPECT_NEAR(log.column("z")[end], 2.0, 0.1) << "target not reached";
@@ -376,11 +382,12 @@ TEST(MavlinkEndToEnd, OdometryThePilotsTakeOverAndALiveTarget) {
   ASSERT_EQ(sim_rc, 0) << sim.output();
   EXPECT_NE(sim.output().find("pilot selects OFFBOARD"), std::string::npos) << sim.output();
   const auto t_off = timeAfter(sim.output(), "mode OFFBOARD at t=");
-  ASSERT_TRUE(t_off) << sim.output();
+  const auto back = handBack(sim.output(), "mode OFFBOARD at t=");
+  ASSERT_TRUE(t_off && back) << sim.output();
   EXPECT_GE(*t_off, 3.0) << "slung took over before the pilot";
 
   const slung::sim::CsvTable log = truth(dir);
-  const std::size_t end = rowAt(log, *t_off + 9.5);
+  const std::size_t end = rowAt(log, *back);
   EXPECT_NEAR(log.column("x")[end], 0.0, 0.15);
   EXPECT_NEAR(log.column("y")[end], 2.0, 0.15) << "the live target was not reached";
   EXPECT_NEAR(log.column("z")[end], 2.0, 0.15);
