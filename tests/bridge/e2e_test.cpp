@@ -14,9 +14,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -55,10 +55,9 @@ bool spawnRealtime(pid_t& pid, char* const argv[], const posix_spawn_file_action
     const int rc = posix_spawn(&pid, argv[0], fa, &at, argv, environ);
     posix_spawnattr_destroy(&at);
     if (rc == 0) return true;
-    if (rc != EPERM) return false;
-    permitted = false;
-    std::cerr << "e2e: SCHED_FIFO not permitted here; slung runs at normal priority (a heavily loaded "
-                 "machine may then starve it)\n";
+    permitted = false;  // EPERM without the privilege; any other refusal the same way
+    std::cerr << "e2e: SCHED_FIFO refused here (" << std::strerror(rc)
+              << "); slung runs at normal priority (a heavily loaded machine may then starve it)\n";
   }
   return posix_spawn(&pid, argv[0], fa, nullptr, argv, environ) == 0;
 }
