@@ -19,7 +19,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <iostream>
 #include <numeric>
 #include <string>
@@ -71,10 +70,7 @@ int runQp(const Options& o) {
   using Clock = std::chrono::steady_clock;
   std::string file = o.file;
   if (file.empty()) {
-    file = slung::io::findReferenceQpProblem(slung::app::executablePath());
-    // A build directory outside the source tree: the tree this program was built from.
-    const std::string in_source = std::string(SLUNG_SOURCE_DIR) + "/data/qp/uav_payload_N100.json";
-    if (file.empty() && std::filesystem::is_regular_file(in_source)) file = in_source;
+    file = slung::io::findReferenceQpProblem(slung::app::executablePath(), SLUNG_SOURCE_DIR);
     if (file.empty())
       throw std::runtime_error(
           "no problem file given and the shipped data/qp/uav_payload_N100.json was not found "

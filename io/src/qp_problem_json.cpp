@@ -238,7 +238,7 @@ QpReferenceSolution loadQpReferenceSolution(const std::string& path) {
   return r;
 }
 
-std::string findReferenceQpProblem(const std::string& executable) {
+std::string findReferenceQpProblem(const std::string& executable, const std::string& source_dir) {
   namespace fs = std::filesystem;
   const char* name = "uav_payload_N100.json";
   std::vector<fs::path> candidates;
@@ -250,6 +250,7 @@ std::string findReferenceQpProblem(const std::string& executable) {
     candidates.push_back(dir / ".." / ".." / "data" / "qp" / name);          // build/bin/slung
     candidates.push_back(dir / ".." / "share" / "slung" / "qp" / name);      // installed
   }
+  if (!source_dir.empty()) candidates.push_back(fs::path(source_dir) / "data" / "qp" / name);
   candidates.push_back(fs::path("data") / "qp" / name);
   for (const auto& c : candidates) {
     std::error_code ec;

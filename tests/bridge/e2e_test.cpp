@@ -198,7 +198,7 @@ std::vector<std::string> vehicleArgs(const std::string& scenario, const std::str
                                      const std::vector<std::string>& extra = {}) {
   std::vector<std::string> a{kSlung, "sim", scenario, "--serve-mavlink", url, "--duration", "120"};
   a.insert(a.end(), extra.begin(), extra.end());
-  for (const std::string& s : {std::string("--out"), (dir / "sim").string(), std::string("--no-plots")}) a.push_back(s);
+  a.insert(a.end(), {"--out", (dir / "sim").string(), "--no-plots"});
   return a;
 }
 

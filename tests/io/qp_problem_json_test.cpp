@@ -98,5 +98,13 @@ TEST(QpProblemFile, ReferenceProblemIsFoundBesideTheProgram) {
   EXPECT_EQ(std::filesystem::path(found), std::filesystem::path(kProblem).lexically_normal());
 }
 
+TEST(QpProblemFile, ReferenceProblemIsFoundInTheSourceTreeOfABuildOutsideIt) {
+  // A build directory elsewhere: nothing beside the program, the source tree has it.
+  const std::string exe = (std::filesystem::temp_directory_path() / "no-such-build/bin/slung").string();
+  EXPECT_EQ(findReferenceQpProblem(exe, "/no-such-source"), "");
+  const std::string found = findReferenceQpProblem(exe, SLUNG_SOURCE_DIR);
+  EXPECT_EQ(std::filesystem::path(found), std::filesystem::path(kProblem).lexically_normal());
+}
+
 }  // namespace
 }  // namespace slung::io

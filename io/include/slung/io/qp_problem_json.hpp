@@ -63,7 +63,8 @@ QpReferenceSolution loadQpReferenceSolution(const std::string& path);
 
 /// The shipped reference problem, uav_payload_N100.json, looked up relative to `executable`
 /// (../../data/qp: a build tree; ../share/slung/qp: an installed one), then under data/qp of
+/// `source_dir` (the tree a program was built from, for build directories outside it) and of
 /// the working directory. Returns "" when none exists.
-std::string findReferenceQpProblem(const std::string& executable);
+std::string findReferenceQpProblem(const std::string& executable, const std::string& source_dir = "");
 
 }  // namespace slung::io
