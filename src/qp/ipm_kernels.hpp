@@ -29,6 +29,17 @@ void sizeAll(std::vector<M>& v, std::size_t n, Eigen::Index rows, Eigen::Index c
   for (auto& e : v) e = M::Zero(rows, cols);
 }
 
+/// a·b for the stage kernels. Both sizes fixed: Eigen's coefficient-based product, unrolled and
+/// vectorised in registers; for 12×12 operands Eigen would otherwise take its blocked GEMM, whose
+/// packing costs more than the arithmetic at this size. Dynamic sizes keep the blocked product.
+template <class L, class R>
+auto mul(const L& a, const R& b) {
+  if constexpr (L::SizeAtCompileTime != Eigen::Dynamic && R::SizeAtCompileTime != Eigen::Dynamic)
+    return a.lazyProduct(b);
+  else
+    return a * b;
+}
+
 /// Largest α ∈ (0, amax] with v + α·dv ≥ 0 on the first n elements (amax when no component
 /// tightens). v + amax·dv < 0 (dv < 0) is the test, so only a component that tightens divides.
 inline double boundaryStep(const Eigen::VectorXd& v, const Eigen::VectorXd& dv, int n,

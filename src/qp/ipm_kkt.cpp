@@ -52,14 +52,14 @@ bool Core<NX, NU>::riccatiFactor(const OcpQp& qp) {
   for (int k = N_ - 1; k >= 0; --k) {
     const auto Ak = A(qp, k);
     const auto Bk = B(qp, k);
-    PB_.noalias() = P_[k + 1] * Bk;
+    PB_.noalias() = mul(P_[k + 1], Bk);
     Rb_ = R(qp, k);
     Rb_.diagonal() += dR_[k];
-    Rb_.noalias() += Bk.transpose() * PB_;
+    Rb_.noalias() += mul(Bk.transpose(), PB_);
     if (!cholesky(Rb_, L_[k], nu_)) return false;
-    PA_.noalias() = P_[k + 1] * Ak;
+    PA_.noalias() = mul(P_[k + 1], Ak);
     Sb_ = S(qp, k);
-    Sb_.noalias() += PB_.transpose() * Ak;  // Bᵀ P A (P symmetric)
+    Sb_.noalias() += mul(PB_.transpose(), Ak);  // Bᵀ P A (P symmetric)
     // Square-root form: Ls = L⁻¹S̄, P = Q̄ − LsᵀLs (symmetric by construction), K = −L⁻ᵀLs.
     lowerSolve(L_[k], Sb_, nu_);
     K_[k] = -Sb_;
@@ -67,7 +67,7 @@ bool Core<NX, NU>::riccatiFactor(const OcpQp& qp) {
     // Closed-loop A + BK: step()'s recursions then carry one matrix-vector product per stage
     // on their critical path instead of two dependent ones.
     Acl_[k] = Ak;
-    Acl_[k].noalias() += Bk * K_[k];
+    Acl_[k].noalias() += mul(Bk, K_[k]);
     if (k > 0) {
       // P = Q̄ + Aᵀ(PA) − LsᵀLs on the lower triangle, mirrored: P is symmetric, so the upper
       // half would repeat the same dot products.
@@ -126,30 +126,30 @@ void Core<NX, NU>::riccatiSolve(const OcpQp& qp) {
   // Backward pass for the linear terms.
   p_[N_] = gx_[N_];
   for (int k = N_ - 1; k >= 0; --k) {
-    w_.noalias() = P_[k + 1] * rdyn_[k];
+    w_.noalias() = mul(P_[k + 1], rdyn_[k]);
     w_ += p_[k + 1];
     rb_ = gu_[k];
-    rb_.noalias() += B(qp, k).transpose() * w_;
+    rb_.noalias() += mul(B(qp, k).transpose(), w_);
     kff_[k] = -rb_;
     lowerSolve(L_[k], kff_[k], nu_);
     upperSolve(L_[k], kff_[k], nu_);
     if (k > 0) {
       // gx + Aᵀw + Kᵀ(gu + Bᵀw) = gx + Kᵀgu + (A + BK)ᵀw.
       p_[k] = gx_[k];
-      p_[k].noalias() += K_[k].transpose() * gu_[k];
-      p_[k].noalias() += Acl_[k].transpose() * w_;
+      p_[k].noalias() += mul(K_[k].transpose(), gu_[k]);
+      p_[k].noalias() += mul(Acl_[k].transpose(), w_);
     }
   }
   // Forward pass: dx' = rdyn + A dx + B(kff + K dx) = rdyn + B kff + (A + BK) dx.
   dx_[0].setZero();
   for (int k = 0; k < N_; ++k) {
     du_[k] = kff_[k];
-    du_[k].noalias() += K_[k] * dx_[k];
+    du_[k].noalias() += mul(K_[k], dx_[k]);
     dx_[k + 1] = rdyn_[k];
-    dx_[k + 1].noalias() += B(qp, k) * kff_[k];
-    dx_[k + 1].noalias() += Acl_[k] * dx_[k];
+    dx_[k + 1].noalias() += mul(B(qp, k), kff_[k]);
+    dx_[k + 1].noalias() += mul(Acl_[k], dx_[k]);
     dpi_[k] = p_[k + 1];
-    dpi_[k].noalias() += P_[k + 1] * dx_[k + 1];
+    dpi_[k].noalias() += mul(P_[k + 1], dx_[k + 1]);
   }
 }
 

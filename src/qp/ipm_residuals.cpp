@@ -1,6 +1,7 @@
 // KKT residuals of the current iterate, the Farkas certificate of infeasible hard bounds and
 // the objective.
 #include "ipm_core.hpp"
+#include "ipm_kernels.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,15 +13,21 @@ void Core<NX, NU>::residuals(const OcpQp& qp) {
   double stat = 0.0, eq = 0.0, ineq = 0.0, comp = 0.0, musum = 0.0;
   for (int k = 0; k <= N_; ++k) {
     if (k < N_) {
-      ru_[k].noalias() = R(qp, k) * u_[k] + S(qp, k) * x_[k] + rv(qp, k) + B(qp, k).transpose() * pi_[k];
-      rdyn_[k].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + bv(qp, k) - x_[k + 1];
+      ru_[k] = rv(qp, k);
+      ru_[k].noalias() += mul(R(qp, k), u_[k]);
+      ru_[k].noalias() += mul(S(qp, k), x_[k]);
+      ru_[k].noalias() += mul(B(qp, k).transpose(), pi_[k]);
+      rdyn_[k] = bv(qp, k) - x_[k + 1];
+      rdyn_[k].noalias() += mul(A(qp, k), x_[k]);
+      rdyn_[k].noalias() += mul(B(qp, k), u_[k]);
       eq = std::max(eq, rdyn_[k].cwiseAbs().maxCoeff());
     }
     if (k > 0) {
-      rx_[k].noalias() = Q(qp, k) * x_[k] + qv(qp, k) - pi_[k - 1];
+      rx_[k] = qv(qp, k) - pi_[k - 1];
+      rx_[k].noalias() += mul(Q(qp, k), x_[k]);
       if (k < N_) {
-        rx_[k].noalias() += S(qp, k).transpose() * u_[k];
-        rx_[k].noalias() += A(qp, k).transpose() * pi_[k];
+        rx_[k].noalias() += mul(S(qp, k).transpose(), u_[k]);
+        rx_[k].noalias() += mul(A(qp, k).transpose(), pi_[k]);
       }
     }
     for (int i = off_[k]; i < off_[k + 1]; ++i) {
