@@ -119,6 +119,7 @@ bool MpcController::setTuning(const MpcTuning& tuning, std::string* why) noexcep
 void MpcController::applyTuning() noexcept {
   tuning_ = pending_;
   pending_valid_ = false;
+  matrices_changed_ = true;
   const MpcWeights& w = tuning_.weights;
   const MpcLimits& l = tuning_.limits;
   const MatrixXX Q = w.q.asDiagonal();
@@ -320,7 +321,11 @@ MpcOutput MpcController::update(const MpcInput& in) noexcept {
     return fallback(in, state_ok, out);
   }
   const bool warm = settings_.warm_start && warm_valid_ && shiftWarmStart(in.t, frame_yaw);
-  const qp::SolveInfo info = warm ? solver_.solveWarm(qp_, sol_) : solver_.solve(qp_, sol_);
+  const qp::DataChange change =
+      matrices_changed_ ? qp::DataChange::Any : qp::DataChange::VectorsOnly;
+  const qp::SolveInfo info =
+      warm ? solver_.solveWarm(qp_, sol_, change) : solver_.solve(qp_, sol_, change);
+  matrices_changed_ = false;
   // Only a solved point is a warm start worth shifting; after a failure the next tick starts cold.
   warm_valid_ = info.status == qp::SolveStatus::Solved;
   warm_t_ = in.t;

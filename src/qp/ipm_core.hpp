@@ -47,7 +47,9 @@ class CoreBase {
   virtual ~CoreBase() = default;
   /// Gathers this core's part of qp (its slice of states and inputs, its bound rows) and
   /// checks it for NaN and empty boxes. qp must be sized (dataSized). Does not touch sol.
-  virtual Load load(const OcpQp& qp) = 0;
+  /// matrices false: A, B, Q, S, R are those of the last load that returned Ok or Infeasible,
+  /// and are neither gathered nor checked again.
+  virtual Load load(const OcpQp& qp, bool matrices) = 0;
   /// Runs the IPM on the loaded data and writes this core's part of sol (its components of x,
   /// u, pi, its bound rows, its block of K0). info.objective excludes OcpQp::constant unless
   /// the core covers the whole problem. Call only after load() returned Load::Ok.
@@ -70,7 +72,7 @@ class Core final : public CoreBase {
   using MUU = Eigen::Matrix<double, NU, NU>;
 
   explicit Core(const OcpQpDims& dims, std::vector<int> xs = {}, std::vector<int> us = {});
-  Load load(const OcpQp& qp) override;
+  Load load(const OcpQp& qp, bool matrices) override;
   SolveInfo iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
                     const OcpQpSettings& set) override;
 
@@ -87,8 +89,8 @@ class Core final : public CoreBase {
   };
 
   // load (ipm_load.cpp)
-  void gatherSlice(const OcpQp& qp);
-  bool stageHasNaN(const OcpQp& qp, int k) const;
+  void gatherSlice(const OcpQp& qp, bool matrices);
+  bool stageHasNaN(const OcpQp& qp, int k, bool matrices) const;
   Load loadStageRows(const OcpQp& qp, int k, RowCursor& c);
   /// Appends the rows of one box (this slice's components only); false on a bad index or NaN.
   bool addRows(const Eigen::VectorXi& idx, const Eigen::VectorXd& lo, const Eigen::VectorXd& up,
@@ -165,6 +167,8 @@ class Core final : public CoreBase {
   std::vector<int> xloc_, uloc_;  // full → slice index, −1 outside the slice
   // Gathered slice data, stage k at k·(block size) (only for a proper slice).
   std::vector<double> gA_, gB_, gQ_, gS_, gR_, gb_, gq_, gr_, gx0_;
+  // Where the slice's xs×xs, xs×us, us×xs and us×us blocks sit in the full matrices' storage.
+  std::vector<int> atXX_, atXU_, atUX_, atUU_;
 
   // Bound rows of this slice: stage k owns rows off_[k]..off_[k+1]-1, ordered as
   // OcpQpDims::nbAt; rows_cap_ / soft_cap_ (all rows of the full problem) bound their number.

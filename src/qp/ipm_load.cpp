@@ -7,15 +7,11 @@
 namespace slung::qp::detail {
 namespace {
 
-// Column-major blocks, as the user's MatrixXd storage.
-void gather(const Eigen::MatrixXd& M, const std::vector<int>& rows, const std::vector<int>& cols,
-            double* out) {
-  for (std::size_t c = 0; c < cols.size(); ++c)
-    for (std::size_t r = 0; r < rows.size(); ++r) *out++ = M(rows[r], cols[c]);
-}
-
-void gather(const Eigen::VectorXd& v, const std::vector<int>& idx, double* out) {
-  for (std::size_t i = 0; i < idx.size(); ++i) out[i] = v[idx[i]];
+// out[i] = M(at[i]) over the column-major storage: at lists a block's entries in the block's
+// own column-major order (Core's constructor).
+void gather(const double* m, const std::vector<int>& at, double* out) {
+  const std::size_t n = at.size();
+  for (std::size_t i = 0; i < n; ++i) out[i] = m[at[i]];
 }
 
 bool badIndex(const Eigen::VectorXi& idx, int n) {
@@ -25,15 +21,15 @@ bool badIndex(const Eigen::VectorXi& idx, int n) {
 }  // namespace
 
 template <int NX, int NU>
-Load Core<NX, NU>::load(const OcpQp& qp) {
+Load Core<NX, NU>::load(const OcpQp& qp, bool matrices) {
   if (std::isnan(qp.constant)) return Load::Nan;
-  if (!full_) gatherSlice(qp);
+  if (!full_) gatherSlice(qp, matrices);
   if (x0v(qp).hasNaN()) return Load::Nan;
   npairs_ = 0;
   RowCursor c;
   // Stage by stage, so the first bad stage decides between invalid and nan.
   for (int k = 0; k <= N_; ++k) {
-    if (stageHasNaN(qp, k)) return Load::Nan;
+    if (stageHasNaN(qp, k, matrices)) return Load::Nan;
     if (const Load l = loadStageRows(qp, k, c); l != Load::Ok) return l;
   }
   off_[N_ + 1] = c.row;
@@ -44,28 +40,32 @@ Load Core<NX, NU>::load(const OcpQp& qp) {
 }
 
 template <int NX, int NU>
-void Core<NX, NU>::gatherSlice(const OcpQp& qp) {
-  gather(qp.x0, xs_, gx0_.data());
+void Core<NX, NU>::gatherSlice(const OcpQp& qp, bool matrices) {
+  gather(qp.x0.data(), xs_, gx0_.data());
   for (int k = 0; k <= N_; ++k) {
     const auto& s = qp.stage[k];
-    gather(s.Q, xs_, xs_, &gQ_[k * nx_ * nx_]);
-    gather(s.q, xs_, &gq_[k * nx_]);
+    if (matrices) gather(s.Q.data(), atXX_, &gQ_[k * nx_ * nx_]);
+    gather(s.q.data(), xs_, &gq_[k * nx_]);
     if (k == N_) break;
-    gather(s.A, xs_, xs_, &gA_[k * nx_ * nx_]);
-    gather(s.B, xs_, us_, &gB_[k * nx_ * nu_]);
-    gather(s.S, us_, xs_, &gS_[k * nu_ * nx_]);
-    gather(s.R, us_, us_, &gR_[k * nu_ * nu_]);
-    gather(s.b, xs_, &gb_[k * nx_]);
-    gather(s.r, us_, &gr_[k * nu_]);
+    if (matrices) {
+      gather(s.A.data(), atXX_, &gA_[k * nx_ * nx_]);
+      gather(s.B.data(), atXU_, &gB_[k * nx_ * nu_]);
+      gather(s.S.data(), atUX_, &gS_[k * nu_ * nx_]);
+      gather(s.R.data(), atUU_, &gR_[k * nu_ * nu_]);
+    }
+    gather(s.b.data(), xs_, &gb_[k * nx_]);
+    gather(s.r.data(), us_, &gr_[k * nu_]);
   }
 }
 
 template <int NX, int NU>
-bool Core<NX, NU>::stageHasNaN(const OcpQp& qp, int k) const {
-  if (k < N_ && (A(qp, k).hasNaN() || B(qp, k).hasNaN() || bv(qp, k).hasNaN() ||
-                 S(qp, k).hasNaN() || R(qp, k).hasNaN() || rv(qp, k).hasNaN()))
+bool Core<NX, NU>::stageHasNaN(const OcpQp& qp, int k, bool matrices) const {
+  if (k < N_ && (bv(qp, k).hasNaN() || rv(qp, k).hasNaN())) return true;
+  if (qv(qp, k).hasNaN()) return true;
+  if (!matrices) return false;
+  if (k < N_ && (A(qp, k).hasNaN() || B(qp, k).hasNaN() || S(qp, k).hasNaN() || R(qp, k).hasNaN()))
     return true;
-  return Q(qp, k).hasNaN() || qv(qp, k).hasNaN();
+  return Q(qp, k).hasNaN();
 }
 
 template <int NX, int NU>
@@ -130,7 +130,7 @@ bool Core<NX, NU>::addRows(const Eigen::VectorXi& idx, const Eigen::VectorXd& lo
   return true;
 }
 
-#define SLUNG_INSTANTIATE(NX, NU) template Load Core<NX, NU>::load(const OcpQp&);
+#define SLUNG_INSTANTIATE(NX, NU) template Load Core<NX, NU>::load(const OcpQp&, bool);
 SLUNG_QP_CORE_SIZES(SLUNG_INSTANTIATE)
 #undef SLUNG_INSTANTIATE
 

@@ -36,6 +36,17 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
     gq_.assign(n1 * sx, 0.0);
     gr_.assign(n * su, 0.0);
     gx0_.assign(sx, 0.0);
+    // The slice's blocks as offsets into the full matrices' column-major storage.
+    auto block = [](const std::vector<int>& rows, int full_rows, const std::vector<int>& cols) {
+      std::vector<int> at;
+      for (const int c : cols)
+        for (const int r : rows) at.push_back(c * full_rows + r);
+      return at;
+    };
+    atXX_ = block(xs_, dims.nx, xs_);
+    atXU_ = block(xs_, dims.nx, us_);
+    atUX_ = block(us_, dims.nu, xs_);
+    atUU_ = block(us_, dims.nu, us_);
   }
   int cap = 0, scap = 0;
   for (int k = 0; k <= N_; ++k) {

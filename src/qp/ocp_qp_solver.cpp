@@ -129,13 +129,18 @@ struct OcpQpSolver::Impl {
   // 1 where an entry would couple two sub-problems (state/input labels differ), else 0.
   Eigen::MatrixXd crossXX, crossXU, crossUX, crossUU;
 
+  // The path whose cores hold the matrices of the last solve that loaded its data (DataChange).
+  enum class Known { None, Coupled, Split };
+  Known known = Known::None;
+
   int analyse(const OcpQp& qp);
   bool stillSeparable(const OcpQp& qp) const;
-  SolveInfo solve(const OcpQp& qp, OcpQpSolution& sol, bool warm);
+  SolveInfo solve(const OcpQp& qp, OcpQpSolution& sol, bool warm, DataChange change);
 };
 
 int OcpQpSolver::Impl::analyse(const OcpQp& qp) {
   analysed = true;
+  known = Known::None;
   parts.clear();
   if (!detail::dataSized(dims, qp)) return 1;
   const int nx = dims.nx, nu = dims.nu, n = nx + nu;
@@ -229,7 +234,8 @@ bool OcpQpSolver::Impl::stillSeparable(const OcpQp& qp) const {
   return sum == 0.0;
 }
 
-SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm) {
+SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool warm,
+                                   DataChange change) {
   const double start = detail::now(settings);
   auto elapsed = [&] { return detail::now(settings) - start; };
   SolveInfo info;
@@ -238,11 +244,26 @@ SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool war
     info.solve_time = elapsed();
     return info;
   };
-  if (!detail::dataSized(dims, qp) || !detail::solutionSized(dims, sol))
+  if (!detail::dataSized(dims, qp) || !detail::solutionSized(dims, sol)) {
+    known = Known::None;
     return fail(SolveStatus::InvalidInput);
+  }
   if (settings.decompose && !analysed) analyse(qp);
-  if (!settings.decompose || parts.empty() || !stillSeparable(qp)) {
-    if (const Load l = coupled->load(qp); l != Load::Ok) return fail(toStatus(l));
+  const bool can_split = settings.decompose && !parts.empty();
+  // With the matrices vouched for, the path they took last time is still right (the coupled
+  // one stays correct even where a changed `decompose` would now allow the split).
+  const bool reuse = change == DataChange::VectorsOnly &&
+                     (known == Known::Coupled || (known == Known::Split && can_split));
+  const bool split = reuse ? known == Known::Split : can_split && stillSeparable(qp);
+  const bool matrices = !reuse;
+  // Data whose load fails leave no matrices to rely on; a good load leaves them on this path.
+  auto loaded = [&](Load l) {
+    known = l == Load::Ok || l == Load::Infeasible ? (split ? Known::Split : Known::Coupled)
+                                                   : Known::None;
+    return l;
+  };
+  if (!split) {
+    if (const Load l = loaded(coupled->load(qp, matrices)); l != Load::Ok) return fail(toStatus(l));
     info = runCore(*coupled, qp, sol, warm, settings, elapsed);
     info.solve_time = elapsed();
     return info;
@@ -250,7 +271,7 @@ SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool war
   // Load every part before iterating any, so that bad data leave sol untouched.
   info.components = static_cast<int>(parts.size());
   for (auto& p : parts)
-    if (const Load l = p->load(qp); l != Load::Ok) return fail(toStatus(l));
+    if (const Load l = loaded(p->load(qp, matrices)); l != Load::Ok) return fail(toStatus(l));
   sol.K0.setZero();  // the blocks coupling two sub-problems
   info.status = SolveStatus::Solved;
   info.objective = qp.constant;
@@ -297,12 +318,12 @@ int OcpQpSolver::prepare(const OcpQp& qp) {
   return impl_->parts.empty() ? 1 : n;
 }
 
-SolveInfo OcpQpSolver::solve(const OcpQp& qp, OcpQpSolution& sol) {
-  return impl_->solve(qp, sol, false);
+SolveInfo OcpQpSolver::solve(const OcpQp& qp, OcpQpSolution& sol, DataChange change) {
+  return impl_->solve(qp, sol, false, change);
 }
 
-SolveInfo OcpQpSolver::solveWarm(const OcpQp& qp, OcpQpSolution& sol) {
-  return impl_->solve(qp, sol, true);
+SolveInfo OcpQpSolver::solveWarm(const OcpQp& qp, OcpQpSolution& sol, DataChange change) {
+  return impl_->solve(qp, sol, true, change);
 }
 
 }  // namespace slung::qp

@@ -451,6 +451,31 @@ TEST(MpcTuning, RuntimeChangeTakesEffectAtNextTick) {
   EXPECT_GT(b.command.pitch, 0.05);
 }
 
+TEST(MpcTuning, NewWeightsAreWhatTheNextTickSolvesWith) {
+  // Only a weight changes (the bounds stay): the next tick must solve with the new Q, as a
+  // controller built with that tuning does, not with the matrices its solver loaded before.
+  const model::VehicleParams v;
+  MpcController mpc(v, fastSettings());
+  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(1, 0, 0));
+  MpcInput in;
+  in.reference = &ref;
+  const MpcOutput a = mpc.update(in);
+  ASSERT_EQ(a.status, Status::Ok);
+  MpcTuning t = mpc.tuning();
+  t.weights.q(ix::X) *= 0.01;
+  ASSERT_TRUE(mpc.setTuning(t));
+  in.t = 0.01;
+  const MpcOutput b = mpc.update(in);
+  MpcSettings s = fastSettings();
+  s.tuning = t;
+  MpcController built(v, s);
+  const MpcOutput c = built.update(in);
+  ASSERT_EQ(b.status, Status::Ok);
+  ASSERT_EQ(c.status, Status::Ok);
+  EXPECT_NEAR(b.command.pitch, c.command.pitch, 5e-4);  // the KKT tolerance's spread
+  EXPECT_GT(std::abs(a.command.pitch - c.command.pitch), 1e-2);
+}
+
 /// A 2 m, 1.2 rad move and turn over 6 s (the heading frame turns every tick).
 ReferenceTrajectory movingTurningReference(const model::VehicleParams& v) {
   ReferenceTrajectory r = holdReference(v, Eigen::Vector3d::Zero(), 0.0);

@@ -140,6 +140,9 @@ class MpcController {
   qp::OcpQp qp_;
   qp::OcpQpSolution sol_;
   qp::OcpQpSolver solver_;
+  /// A, B, Q, R of qp_ differ from those of the last solve (setup, a new tuning): the next
+  /// solve reads them; the others tell the solver only the vectors and bounds changed.
+  bool matrices_changed_ = true;
 
   // Last good plan (frame H of that tick): knot times, states, inputs, feedback gain.
   bool plan_valid_ = false;

@@ -97,6 +97,18 @@ struct SolveInfo {
   bool cold_restart = false;
 };
 
+/// What the caller vouches for about a solve's data against this solver's last solve. A
+/// controller that rebuilds only the vectors each tick says so and spares the solver reading
+/// and checking every stage matrix (and, with decompose, re-checking the split) again.
+enum class DataChange {
+  Any,  ///< anything may differ: every matrix is read and checked (the default)
+  /// A, B, Q, S, R of every stage hold the values of the last solve that loaded its data
+  /// (any status but InvalidInput and NanInData); x0, the vectors b, q, r, the constant, every
+  /// bound and soft weight may differ. Where the solver has no such solve to rely on (the
+  /// first, one after prepare() or after bad data), it reads everything, as with Any.
+  VectorsOnly,
+};
+
 class OcpQpSolver {
  public:
   /// Sizes the workspace for these dimensions. Throws std::invalid_argument with the message of
@@ -122,9 +134,12 @@ class OcpQpSolver {
 
   /// Solves qp from a cold start (mu0). sol must be sized for dims() (OcpQpSolution(dims)).
   /// Cheap checks only (sizes, NaN); call checkData() once when the data change shape.
-  SolveInfo solve(const OcpQp& qp, OcpQpSolution& sol);
+  /// change: see DataChange. A VectorsOnly promise that does not hold is not detected: the
+  /// answer then belongs to a mix of the old and the new matrices.
+  SolveInfo solve(const OcpQp& qp, OcpQpSolution& sol, DataChange change = DataChange::Any);
   /// Solves qp starting from the primal-dual point in sol (e.g. the previous, shifted solution).
-  SolveInfo solveWarm(const OcpQp& qp, OcpQpSolution& sol);
+  SolveInfo solveWarm(const OcpQp& qp, OcpQpSolution& sol,
+                      DataChange change = DataChange::Any);
 
  private:
   struct Impl;

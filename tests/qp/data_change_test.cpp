@@ -1,0 +1,146 @@
+// DataChange::VectorsOnly: a solve told that only the vectors and bounds changed gives exactly the
+// answer of a solve that reads everything, on the split and the coupled path; where the solver
+// has no loaded matrices to rely on (first solve, after prepare(), after bad data) it reads them.
+#include "alloc_counter.hpp"
+#include "random_problem.hpp"
+#include "slung/io/qp_problem_json.hpp"
+#include "slung/qp/ocp_qp_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace slung::qp {
+namespace {
+
+const std::string kProblem = std::string(SLUNG_SOURCE_DIR) + "/data/qp/uav_payload_N100.json";
+
+/// The shipped reference problem (3 independent chains) and a coupled random one.
+std::vector<OcpQp> problems() {
+  return {io::loadQpProblem(kProblem), test::randomProblem(12, 5, 2, test::Bounds::Mixed, 4)};
+}
+
+/// qp with every vector and bound moved (what a receding-horizon tick changes), matrices kept.
+OcpQp movedVectors(OcpQp qp, double by) {
+  qp.x0 *= 1.0 + by;
+  for (int k = 0; k <= qp.dims.N; ++k) {
+    OcpQpStage& s = qp.stage[k];
+    s.q.array() += by;
+    if (k < qp.dims.N) {
+      s.r.array() -= by;
+      s.b.array() += 0.1 * by;
+    }
+    for (SoftBox* b : {&s.su, &s.sx}) {
+      b->lower.array() -= by;
+      b->zl.array() += by;
+    }
+    s.bu.upper.array() += by;
+  }
+  return qp;
+}
+
+void expectIdentical(const OcpQpSolution& a, const OcpQpSolution& b, int N) {
+  for (int k = 0; k < N; ++k) {
+    EXPECT_EQ(a.u[k], b.u[k]) << "u_" << k;
+    EXPECT_EQ(a.pi[k], b.pi[k]) << "pi_" << k;
+  }
+  for (int k = 0; k <= N; ++k) EXPECT_EQ(a.x[k], b.x[k]) << "x_" << k;
+  EXPECT_EQ(a.K0, b.K0);
+}
+
+TEST(DataChange, VectorsOnlyGivesExactlyTheAnswerOfReadingEverything) {
+  for (const bool decompose : {true, false}) {
+    for (const OcpQp& qp : problems()) {
+      OcpQpSettings set;
+      set.decompose = decompose;
+      OcpQpSolver told(qp.dims, set), fresh(qp.dims, set);
+      OcpQpSolution sol(qp.dims), ref(qp.dims);
+      told.prepare(qp);
+      fresh.prepare(qp);
+      ASSERT_EQ(told.solve(qp, sol).status, SolveStatus::Solved);
+      ASSERT_EQ(fresh.solve(qp, ref).status, SolveStatus::Solved);
+      // Three receding ticks: warm from the last point, only vectors and bounds changed.
+      for (int tick = 1; tick <= 3; ++tick) {
+        const OcpQp next = movedVectors(qp, 0.05 * tick);
+        shiftSolution(sol);
+        shiftSolution(ref);
+        SolveInfo a;
+        {
+          slung::test::AllocationScope scope;
+          a = told.solveWarm(next, sol, DataChange::VectorsOnly);
+          EXPECT_EQ(scope.count(), 0u);
+        }
+        const SolveInfo b = fresh.solveWarm(next, ref, DataChange::Any);
+        ASSERT_EQ(a.status, SolveStatus::Solved) << toString(a.status);
+        EXPECT_EQ(a.components, b.components);
+        EXPECT_EQ(a.iterations, b.iterations);
+        EXPECT_EQ(a.objective, b.objective);
+        expectIdentical(sol, ref, qp.dims.N);
+      }
+    }
+  }
+}
+
+TEST(DataChange, VectorsOnlyWithoutALoadedProblemReadsEverything) {
+  for (const OcpQp& qp : problems()) {
+    // The first solve, and the first after prepare(): nothing loaded to rely on.
+    OcpQpSolver solver(qp.dims), fresh(qp.dims);
+    OcpQpSolution sol(qp.dims), ref(qp.dims);
+    ASSERT_EQ(fresh.solve(qp, ref).status, SolveStatus::Solved);
+    ASSERT_EQ(solver.solve(qp, sol, DataChange::VectorsOnly).status, SolveStatus::Solved);
+    expectIdentical(sol, ref, qp.dims.N);
+    solver.prepare(qp);
+    ASSERT_EQ(solver.solve(qp, sol, DataChange::VectorsOnly).status, SolveStatus::Solved);
+    expectIdentical(sol, ref, qp.dims.N);
+  }
+}
+
+TEST(DataChange, BadMatricesAreReadAgainByTheNextSolve) {
+  for (const OcpQp& qp : problems()) {
+    OcpQpSolver solver(qp.dims), fresh(qp.dims);
+    OcpQpSolution sol(qp.dims), ref(qp.dims);
+    solver.prepare(qp);
+    OcpQp bad = qp;
+    bad.stage[3].R(0, 0) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(solver.solve(bad, sol).status, SolveStatus::NanInData);
+    // Told only the vectors changed, the solver still reads the mended matrices: the NaN it
+    // loaded last time is not what it solves with.
+    const SolveInfo info = solver.solve(qp, sol, DataChange::VectorsOnly);
+    ASSERT_EQ(info.status, SolveStatus::Solved) << toString(info.status);
+    ASSERT_EQ(fresh.solve(qp, ref).status, SolveStatus::Solved);
+    expectIdentical(sol, ref, qp.dims.N);
+    // NaN in a vector is still found when the matrices are vouched for.
+    bad = qp;
+    bad.stage[5].q[1] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(solver.solve(bad, sol, DataChange::VectorsOnly).status, SolveStatus::NanInData);
+  }
+}
+
+TEST(DataChange, TheSplitIsKeptOnlyWhereItWasFound) {
+  const OcpQp qp = io::loadQpProblem(kProblem);
+  OcpQpSettings set;
+  set.decompose = false;
+  OcpQpSolver solver(qp.dims, set);
+  OcpQpSolution sol(qp.dims);
+  EXPECT_EQ(solver.solve(qp, sol).components, 1);
+  // Split allowed: the first such solve looks for it, so it reads everything.
+  set.decompose = true;
+  ASSERT_TRUE(solver.setSettings(set).empty());
+  EXPECT_EQ(solver.solve(qp, sol, DataChange::VectorsOnly).components, 3);
+  // Split turned off: the parts' matrices are not used.
+  set.decompose = false;
+  ASSERT_TRUE(solver.setSettings(set).empty());
+  EXPECT_EQ(solver.solve(qp, sol, DataChange::VectorsOnly).components, 1);
+  // On again: the matrices were last loaded on the coupled path, so a vouched-for solve stays
+  // there (correct either way); reading everything finds the split again.
+  set.decompose = true;
+  ASSERT_TRUE(solver.setSettings(set).empty());
+  EXPECT_EQ(solver.solve(qp, sol, DataChange::VectorsOnly).components, 1);
+  EXPECT_EQ(solver.solve(qp, sol, DataChange::Any).components, 3);
+  EXPECT_EQ(solver.solve(qp, sol, DataChange::VectorsOnly).components, 3);
+}
+
+}  // namespace
+}  // namespace slung::qp
