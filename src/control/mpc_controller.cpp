@@ -198,15 +198,15 @@ bool MpcController::buildProblem(const MpcInput& in, double frame_yaw) noexcept 
     rotateXY(uh(iu::THETA_D), uh(iu::PHI_D), -frame_yaw);
     if (!xh_ref.allFinite() || !uh.allFinite()) return false;
   }
+  // The disturbance's effect over one stage: the same for every stage after the first.
+  const model::State gd0 = gamma0_.B * dh, gd = gamma_.B * dh;
   for (int k = 0; k <= N; ++k) {
     auto& st = qp_.stage[k];
-    st.q.noalias() = -(st.Q * ref_x_[k]);
+    // Fixed-size views: Eigen's coefficient-based product, not its general matrix-vector kernel.
+    st.q.noalias() = -Eigen::Map<const MatrixXX>(st.Q.data()).lazyProduct(ref_x_[k]);
     if (k < N) {
-      st.r.noalias() = -(st.R * ref_u_[k]);
-      const auto& g = k == 0 ? gamma0_ : gamma_;
-      const auto& m = k == 0 ? model0_ : model_;
-      st.b = m.c;
-      st.b.noalias() += g.B * dh;
+      st.r.noalias() = -Eigen::Map<const MatrixUU>(st.R.data()).lazyProduct(ref_u_[k]);
+      st.b = (k == 0 ? model0_ : model_).c + (k == 0 ? gd0 : gd);
     }
   }
   return true;
