@@ -285,13 +285,13 @@ EstimatorStatus SwingEstimator::advance(double t) noexcept {
   discretiseFor(dt);
   setOffsetColumns();
   tmp_.col(0) = z_;  // z⁺ = Φ z + Γ u + c_d, via a temporary to avoid aliasing
-  z_.noalias() = step_.A * tmp_.col(0);
+  z_.noalias() = step_.A.lazyProduct(tmp_.col(0));
   z_.noalias() += step_.B * u_;
   z_ += step_.c;
   thrustTiltCorrection(dt, tmp_.col(0));
   const double blend = flightBlend();  // at the predicted speed
-  tmp_.noalias() = step_.A * P_;
-  P_.noalias() = tmp_ * step_.A.transpose();
+  tmp_.noalias() = step_.A.lazyProduct(P_);
+  P_.noalias() = tmp_.lazyProduct(step_.A.transpose());
   // Q_d is linear in Q_c, so blending the two discretised noises blends the tunings exactly.
   if (blend >= 1.0) {
     P_ += Qd_;
@@ -328,8 +328,8 @@ template <int M>
 bool SwingEstimator::fuse(const Eigen::Matrix<double, M, 1>& innovation,
                           const Eigen::Matrix<double, M, kNumStates>& H,
                           const Eigen::Matrix<double, M, 1>& r_diag) noexcept {
-  const Eigen::Matrix<double, kNumStates, M> PHt = P_ * H.transpose();
-  Eigen::Matrix<double, M, M> S = H * PHt;
+  const Eigen::Matrix<double, kNumStates, M> PHt = P_.lazyProduct(H.transpose());
+  Eigen::Matrix<double, M, M> S = H.lazyProduct(PHt);
   S.diagonal() += r_diag;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   if (llt.info() != Eigen::Success) return false;
@@ -337,12 +337,16 @@ bool SwingEstimator::fuse(const Eigen::Matrix<double, M, 1>& innovation,
   const Eigen::Matrix<double, kNumStates, M> K = llt.solve(PHt.transpose()).transpose();
   if (watchingForKicks()) kicks_.observe<M>(innovation, H, K, llt);
   z_.noalias() += K * innovation;
-  // Joseph form P = (I − K H) P (I − K H)ᵀ + K R Kᵀ: stays PSD even with rounding in K.
-  ikh_.setIdentity();
-  ikh_.noalias() -= K * H;
-  tmp_.noalias() = ikh_ * P_;
-  P_.noalias() = tmp_ * ikh_.transpose();
-  P_.noalias() += K * r_diag.asDiagonal() * K.transpose();
+  // Joseph form P = (I − K H) P (I − K H)ᵀ + K R Kᵀ: stays PSD even with rounding in K. I − KH
+  // differs from I by rank M, so it is applied as two rank-M updates (M·n² multiply-adds each,
+  // not n³): T = P − K (H P), P = T − (T Hᵀ) Kᵀ + K R Kᵀ, with H P = (P Hᵀ)ᵀ as P is symmetric.
+  // Fixed-size products throughout: Eigen's coefficient-based kernel, no packing.
+  tmp_ = P_;
+  tmp_.noalias() -= K.lazyProduct(PHt.transpose());
+  const Eigen::Matrix<double, kNumStates, M> THt = tmp_.lazyProduct(H.transpose());
+  P_ = tmp_;
+  P_.noalias() -= THt.lazyProduct(K.transpose());
+  P_.noalias() += (K * r_diag.asDiagonal()).lazyProduct(K.transpose());
   P_ = 0.5 * (P_ + P_.transpose()).eval();
   checkForKick();
   return true;

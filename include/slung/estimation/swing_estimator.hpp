@@ -213,7 +213,6 @@ class SwingEstimator {
   Covariance Qd_hover_ = Covariance::Zero();
   Covariance P0_ = Covariance::Zero();  // initial covariance
   Covariance tmp_ = Covariance::Zero();
-  Covariance ikh_ = Covariance::Zero();
   Eigen::Matrix<double, 3, kNumStates> Hp_ = Eigen::Matrix<double, 3, kNumStates>::Zero();
   Eigen::Matrix<double, 2, kNumStates> Ha_ = Eigen::Matrix<double, 2, kNumStates>::Zero();
   // Accelerometer, horizontal axes: y_f = Hf z + Df u + cf (+ the held thrust's tilt term).
