@@ -1,8 +1,11 @@
 // `slung bench qp [FILE.json] [--runs R] [--receding STEPS] [--horizon N] [--no-decompose]
+// [--reread-matrices]
 // [--mu0 M] [--tol T] [--tol-stat T] [--warm-start-min M]`: times the OCP-QP solver on a problem
 // file (slung/io/qp_problem_json.hpp; default: the shipped N = 100 UAV + payload MPC problem,
 // data/qp/uav_payload_N100.json of the build or install tree) and prints one JSON line. Cold solves: median/min/max over R runs. --receding:
-// a closed loop on the nominal model (apply u_0, shift, warm start) with per-step median/max.
+// a closed loop on the nominal model (apply u_0, shift, warm start) with per-step median/max;
+// only x0 changes, so each step tells the solver so (DataChange::VectorsOnly) unless
+// --reread-matrices.
 // --horizon N rebuilds the problem for horizon N with T = 2.5·2π·sqrt(l/g)/N (exact ZOH).
 // --no-decompose solves the coupled problem (OcpQpSettings::decompose = false). The other
 // options override the OcpQpSettings field of the same name (--tol: all four tolerances).
@@ -36,6 +39,7 @@ struct Options {
   double tol_stat = 0.0;  // 0: the default (or --tol)
   double warm_start_min = slung::qp::OcpQpSettings{}.warm_start_min;
   bool no_decompose = false;
+  bool reread_matrices = false;  // receding steps with DataChange::Any
 };
 
 struct Stats {
@@ -128,12 +132,13 @@ int runQp(const Options& o) {
     solver.solve(qp, sol);
     std::vector<double> step_us, step_cpu_us, iters;
     int failures = 0, restarts = 0;
+    const DataChange change = o.reread_matrices ? DataChange::Any : DataChange::VectorsOnly;
     for (int step = 0; step < o.receding; ++step) {
       qp.x0 = qp.stage[0].A * qp.x0 + qp.stage[0].B * sol.u[0] + qp.stage[0].b;
       shiftSolution(sol);
       const double c0 = threadCpuMicroseconds();
       const auto t0 = Clock::now();
-      const SolveInfo w = solver.solveWarm(qp, sol);
+      const SolveInfo w = solver.solveWarm(qp, sol, change);
       step_us.push_back(microseconds(Clock::now() - t0));
       step_cpu_us.push_back(threadCpuMicroseconds() - c0);
       iters.push_back(w.iterations);
@@ -145,7 +150,8 @@ int runQp(const Options& o) {
                        {"cpu_median_us", sc.median},
                        {"max_us", s.max},           {"min_us", s.min},
                        {"mean_iterations", it.mean}, {"max_iterations", it.max},
-                       {"not_solved", failures},     {"cold_restarts", restarts}};
+                       {"not_solved", failures},     {"cold_restarts", restarts},
+                       {"data_change", o.reread_matrices ? "any" : "vectors_only"}};
   }
   std::cout << out.dump() << "\n";
   return info.status == SolveStatus::Solved ? 0 : 2;
@@ -175,6 +181,8 @@ const bool registered = slung::app::registerCommand(
            ->check(CLI::PositiveNumber);
        qp->add_flag("--no-decompose", o->no_decompose,
                     "solve the coupled problem, not its independent sub-problems");
+       qp->add_flag("--reread-matrices", o->reread_matrices,
+                    "receding steps read and check every matrix again (DataChange::Any)");
        return [o, qp] { return qp->parsed() ? runQp(*o) : 1; };
      }});
 

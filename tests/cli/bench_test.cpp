@@ -34,4 +34,18 @@ TEST(BenchQp, PrintsWallAndCpuTimesAndTheReferenceOptimum) {
   EXPECT_GT(number(r.output, "median_us", receding), 0.0) << r.output;
 }
 
+TEST(BenchQp, RecedingStepsSayWhetherTheyRereadTheMatrices) {
+  // Only x0 changes in the receding loop: by default the steps tell the solver so; with
+  // --reread-matrices they read everything. The same problems, so the same iterations.
+  const auto told = runSlung("bench qp --runs 1 --receding 20");
+  const auto reread = runSlung("bench qp --runs 1 --receding 20 --reread-matrices");
+  ASSERT_EQ(told.exit_code, 0) << told.output;
+  ASSERT_EQ(reread.exit_code, 0) << reread.output;
+  EXPECT_NE(told.output.find("\"data_change\":\"vectors_only\""), std::string::npos) << told.output;
+  EXPECT_NE(reread.output.find("\"data_change\":\"any\""), std::string::npos) << reread.output;
+  const std::size_t a = told.output.find("\"receding\":"), b = reread.output.find("\"receding\":");
+  EXPECT_EQ(number(told.output, "mean_iterations", a), number(reread.output, "mean_iterations", b));
+  EXPECT_EQ(number(told.output, "not_solved", a), 0.0);
+}
+
 }  // namespace
