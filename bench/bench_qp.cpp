@@ -77,7 +77,7 @@ void BM_RecedingStep(benchmark::State& st) {
     qp.x0 = qp.stage[0].A * qp.x0 + qp.stage[0].B * sol.u[0];
     shiftSolution(sol);
     st.ResumeTiming();
-    iters += solver.solveWarm(qp, sol).iterations;
+    iters += solver.solveWarm(qp, sol, DataChange::VectorsOnly).iterations;  // only x0 moved
     ++n;
   }
   st.counters["iterations"] = n ? iters / static_cast<double>(n) : 0.0;
