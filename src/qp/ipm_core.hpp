@@ -107,6 +107,9 @@ class Core final : public CoreBase {
   void reduceRows(double reg);
   /// Riccati factorisation of the reduced stage Hessians; false if an input Hessian is not ≻ 0.
   bool riccatiFactor(const OcpQp& qp);
+  /// One stage of riccatiFactor after the input Hessian's Cholesky factor, on the blocked
+  /// kernels (kBlockedStage sizes only).
+  void factorStageBlocked(const OcpQp& qp, int k);
   /// Newton step for the complementarity right-hand sides rcl_, rcu_, rcsl_, rcsu_.
   void step(const OcpQp& qp);
   void reducedGradients();

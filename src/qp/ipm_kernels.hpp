@@ -40,6 +40,107 @@ auto mul(const L& a, const R& b) {
     return a * b;
 }
 
+/// The SIMD packet the blocked kernels use for an M-row column-major operand: the widest of
+/// this build whose width divides M (SSE2: 2 doubles; AVX and AVX-512: 4 for M = 12).
+template <int M>
+struct Packing {
+  using Packet = typename Eigen::internal::find_best_packet<double, M>::type;
+  static constexpr int size = Eigen::internal::unpacket_traits<Packet>::size;
+  /// The kernels apply: M fixed, a whole number of packets per column.
+  static constexpr bool fits = M != Eigen::Dynamic && size > 1 && M % size == 0;
+  static constexpr int per_col = fits ? M / size : 1;
+  /// Result columns per register block: about 12 accumulators, which leaves the operand and
+  /// broadcast registers of SSE2's and AVX2's 16.
+  static constexpr int cols = per_col >= 12 ? 1 : 12 / per_col;
+};
+
+/// The stages take the register-blocked kernels below for NX fixed, a whole number of packets
+/// and at least 8: below that Eigen's unrolled coefficient-based product is as fast.
+template <int NX, int NU>
+inline constexpr bool kBlockedStage = NX != Eigen::Dynamic && NU != Eigen::Dynamic &&
+                                      NX >= 8 && Packing<NX>::fits;
+
+/// One register block of a column-major product: columns j0 … j0+JB−1 of
+/// c = [c0] + a1·b1 − a2·b2, packet rows P0 … of M (a lower-triangle caller skips the packets
+/// above the block's diagonal). a1: M×K1 and a2: M×K2 contiguous column-major; b1(r, j), b2(r, j)
+/// return the right operands' elements. The JB·(M/size) accumulators stay in registers over the
+/// inner dimension: each packet of a is loaded once per block, each element of b broadcast once.
+template <int M, int K1, int K2, int JB, int P0, bool Init, class B1, class B2>
+EIGEN_ALWAYS_INLINE void productBlock(const double* a1, const B1& b1, const double* a2,
+                                      const B2& b2, const double* c0, double* c, int j0) {
+  namespace ei = Eigen::internal;
+  using Pk = typename Packing<M>::Packet;
+  constexpr int S = Packing<M>::size, PC = M / S;
+  Pk acc[PC][JB];
+  for (int jj = 0; jj < JB; ++jj)
+    for (int p = P0; p < PC; ++p)
+      acc[p][jj] = Init ? ei::ploadu<Pk>(c0 + (j0 + jj) * M + p * S) : ei::pset1<Pk>(0.0);
+  for (int r = 0; r < K1; ++r)
+    for (int jj = 0; jj < JB; ++jj) {
+      const Pk bb = ei::pset1<Pk>(b1(r, j0 + jj));
+      for (int p = P0; p < PC; ++p)
+        acc[p][jj] = ei::pmadd(ei::ploadu<Pk>(a1 + r * M + p * S), bb, acc[p][jj]);
+    }
+  for (int r = 0; r < K2; ++r)
+    for (int jj = 0; jj < JB; ++jj) {
+      const Pk bb = ei::pset1<Pk>(-b2(r, j0 + jj));
+      for (int p = P0; p < PC; ++p)
+        acc[p][jj] = ei::pmadd(ei::ploadu<Pk>(a2 + r * M + p * S), bb, acc[p][jj]);
+    }
+  for (int jj = 0; jj < JB; ++jj)
+    for (int p = P0; p < PC; ++p) ei::pstoreu(c + (j0 + jj) * M + p * S, acc[p][jj]);
+}
+
+/// The blocks of columns J0 … N−1 (unrolled at compile time, so every index is a constant
+/// and the accumulators are registers).
+template <int M, int K1, int K2, int N, bool Lower, bool Init, int J0 = 0, class B1, class B2>
+EIGEN_ALWAYS_INLINE void productCols(const double* a1, const B1& b1, const double* a2,
+                                     const B2& b2, const double* c0, double* c) {
+  if constexpr (J0 < N) {
+    constexpr int JB = J0 + Packing<M>::cols <= N ? Packing<M>::cols : N - J0;
+    constexpr int P0 = Lower ? J0 / Packing<M>::size : 0;
+    productBlock<M, K1, K2, JB, P0, Init>(a1, b1, a2, b2, c0, c, J0);
+    productCols<M, K1, K2, N, Lower, Init, J0 + JB>(a1, b1, a2, b2, c0, c);
+  }
+}
+
+/// Column-major view of a contiguous K×N operand as b(r, j).
+struct ColMajor {
+  const double* p;
+  int ld;
+  double operator()(int r, int j) const { return p[r + j * ld]; }
+};
+/// The transpose of a contiguous column-major N×K operand as b(r, j) = m(j, r).
+struct Transposed {
+  const double* p;
+  int ld;
+  double operator()(int r, int j) const { return p[j + r * ld]; }
+};
+
+/// c = a·b; a: M×K, b: K×N, c: M×N, all fixed-size contiguous column-major (Packing<M>::fits).
+template <int M, int K, int N>
+inline void gemm(const double* a, const double* b, double* c) {
+  productCols<M, K, 0, N, false, false>(a, ColMajor{b, K}, nullptr, ColMajor{nullptr, 0}, nullptr, c);
+}
+/// c = c0 + a·b (c0 may be c).
+template <int M, int K, int N>
+inline void gemmAdd(const double* a, const double* b, const double* c0, double* c) {
+  productCols<M, K, 0, N, false, true>(a, ColMajor{b, K}, nullptr, ColMajor{nullptr, 0}, c0, c);
+}
+/// The lower triangle (and the packets above it up to the block's diagonal) of the symmetric
+/// c = c0 + a·b − g·gᵀ; a: M×K, b: K×M, g: M×KG. The strict upper triangle is left to the caller.
+template <int M, int K, int KG>
+inline void symmLowerUpdate(const double* a, const double* b, const double* g, const double* c0,
+                            double* c) {
+  productCols<M, K, KG, M, true, true>(a, ColMajor{b, K}, g, Transposed{g, M}, c0, c);
+}
+/// y = [y0 +] m·x for a fixed-size contiguous column-major M×K m: the M/size accumulators see
+/// each x(r) broadcast once.
+template <int M, int K, bool Init>
+inline void gemv(const double* m, const double* x, const double* y0, double* y) {
+  productCols<M, K, 0, 1, false, Init>(m, ColMajor{x, K}, nullptr, ColMajor{nullptr, 0}, y0, y);
+}
+
 /// Largest α ∈ (0, amax] with v + α·dv ≥ 0 on the first n elements (amax when no component
 /// tightens). v + amax·dv < 0 (dv < 0) is the test, so only a component that tightens divides.
 inline double boundaryStep(const Eigen::VectorXd& v, const Eigen::VectorXd& dv, int n,

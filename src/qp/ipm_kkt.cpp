@@ -52,41 +52,84 @@ bool Core<NX, NU>::riccatiFactor(const OcpQp& qp) {
   for (int k = N_ - 1; k >= 0; --k) {
     const auto Ak = A(qp, k);
     const auto Bk = B(qp, k);
-    PB_.noalias() = mul(P_[k + 1], Bk);
+    if constexpr (kBlockedStage<NX, NU>) gemm<NX, NX, NU>(P_[k + 1].data(), Bk.data(), PB_.data());
+    else PB_.noalias() = mul(P_[k + 1], Bk);
     Rb_ = R(qp, k);
     Rb_.diagonal() += dR_[k];
     Rb_.noalias() += mul(Bk.transpose(), PB_);
     if (!cholesky(Rb_, L_[k], nu_)) return false;
-    PA_.noalias() = mul(P_[k + 1], Ak);
-    Sb_ = S(qp, k);
-    Sb_.noalias() += mul(PB_.transpose(), Ak);  // Bᵀ P A (P symmetric)
-    // Square-root form: Ls = L⁻¹S̄, P = Q̄ − LsᵀLs (symmetric by construction), K = −L⁻ᵀLs.
-    lowerSolve(L_[k], Sb_, nu_);
-    K_[k] = -Sb_;
-    upperSolve(L_[k], K_[k], nu_);
-    // Closed-loop A + BK: step()'s recursions then carry one matrix-vector product per stage
-    // on their critical path instead of two dependent ones.
-    Acl_[k] = Ak;
-    Acl_[k].noalias() += mul(Bk, K_[k]);
-    if (k > 0) {
-      // P = Q̄ + Aᵀ(PA) − LsᵀLs on the lower triangle, mirrored: P is symmetric, so the upper
-      // half would repeat the same dot products.
-      const auto Qk = Q(qp, k);
-      // Compile-time bounds where the sizes are fixed: the loops unroll.
-      const int n = NX != Eigen::Dynamic ? NX : nx_, m = NU != Eigen::Dynamic ? NU : nu_;
-      for (int j = 0; j < n; ++j) {
-        for (int i = j; i < n; ++i) {
-          double v = Qk(i, j);
-          for (int r = 0; r < n; ++r) v += Ak(r, i) * PA_(r, j);
-          for (int r = 0; r < m; ++r) v -= Sb_(r, i) * Sb_(r, j);
-          P_[k](i, j) = v;
-          P_[k](j, i) = v;
+    if constexpr (kBlockedStage<NX, NU>) {
+      factorStageBlocked(qp, k);
+    } else {
+      PA_.noalias() = mul(P_[k + 1], Ak);
+      Sb_ = S(qp, k);
+      Sb_.noalias() += mul(PB_.transpose(), Ak);  // Bᵀ P A (P symmetric)
+      // Square-root form: Ls = L⁻¹S̄, P = Q̄ − LsᵀLs (symmetric by construction), K = −L⁻ᵀLs.
+      lowerSolve(L_[k], Sb_, nu_);
+      K_[k] = -Sb_;
+      upperSolve(L_[k], K_[k], nu_);
+      // Closed-loop A + BK: step()'s recursions then carry one matrix-vector product per stage
+      // on their critical path instead of two dependent ones.
+      Acl_[k] = Ak;
+      Acl_[k].noalias() += mul(Bk, K_[k]);
+      if (k > 0) {
+        // P = Q̄ + Aᵀ(PA) − LsᵀLs on the lower triangle, mirrored: P is symmetric, so the upper
+        // half would repeat the same dot products.
+        const auto Qk = Q(qp, k);
+        // Compile-time bounds where the sizes are fixed: the loops unroll.
+        const int n = NX != Eigen::Dynamic ? NX : nx_, m = NU != Eigen::Dynamic ? NU : nu_;
+        for (int j = 0; j < n; ++j) {
+          for (int i = j; i < n; ++i) {
+            double v = Qk(i, j);
+            for (int r = 0; r < n; ++r) v += Ak(r, i) * PA_(r, j);
+            for (int r = 0; r < m; ++r) v -= Sb_(r, i) * Sb_(r, j);
+            P_[k](i, j) = v;
+            P_[k](j, i) = v;
+          }
+          P_[k](j, j) += dQ_[k][j];
         }
-        P_[k](j, j) += dQ_[k][j];
       }
     }
   }
   return true;
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::factorStageBlocked(const OcpQp& qp, int k) {
+  if constexpr (kBlockedStage<NX, NU>) {
+    // The same recursion as the general path, with every product column-major × column-major
+    // (the register-blocked kernels' form): Aᵀ is copied once per stage so that S̄ᵀ = Sᵀ + Aᵀ(PB)
+    // and Aᵀ(PA) need no dot products, and Ls, K are kept transposed (NX-long columns).
+    const auto Ak = A(qp, k);
+    const auto& Lk = L_[k];
+    gemm<NX, NX, NX>(P_[k + 1].data(), Ak.data(), PA_.data());
+    const MXX At = Ak.transpose();
+    MXU LsT = S(qp, k).transpose();
+    gemmAdd<NX, NX, NU>(At.data(), PB_.data(), LsT.data(), LsT.data());
+    // Lsᵀ = S̄ᵀL⁻ᵀ and Kᵀ = −LsᵀL⁻¹ (Ls = L⁻¹S̄, K = −L⁻ᵀLs), column by column.
+    for (int j = 0; j < NU; ++j) {
+      for (int p = 0; p < j; ++p) LsT.col(j) -= Lk(j, p) * LsT.col(p);
+      LsT.col(j) *= Lk(j, j);
+    }
+    MXU KT;
+    for (int j = NU - 1; j >= 0; --j) {
+      KT.col(j) = -LsT.col(j);
+      for (int p = j + 1; p < NU; ++p) KT.col(j) -= Lk(p, j) * KT.col(p);
+      KT.col(j) *= Lk(j, j);
+    }
+    K_[k] = KT.transpose();
+    // Closed-loop A + BK (see the general path).
+    gemmAdd<NX, NU, NX>(B(qp, k).data(), K_[k].data(), Ak.data(), Acl_[k].data());
+    if (k > 0) {
+      // P = Q̄ + Aᵀ(PA) − LsᵀLs: the lower triangle by the kernel, mirrored.
+      MXX& Pk = P_[k];
+      symmLowerUpdate<NX, NX, NU>(At.data(), PA_.data(), LsT.data(), Q(qp, k).data(), Pk.data());
+      for (int j = 0; j < NX; ++j) {
+        Pk(j, j) += dQ_[k][j];
+        for (int i = j + 1; i < NX; ++i) Pk(j, i) = Pk(i, j);
+      }
+    }
+  }
 }
 
 template <int NX, int NU>
