@@ -114,6 +114,7 @@ class Core final : public CoreBase {
   void step(const OcpQp& qp);
   void reducedGradients();
   void riccatiSolve(const OcpQp& qp);
+  void riccatiSolveBlocked(const OcpQp& qp);
   void boundRowsStep();
   // the iteration (ipm_iterate.cpp)
   /// The status the iteration ends with before iteration it, or nullopt to go on.
@@ -200,7 +201,8 @@ class Core final : public CoreBase {
   std::vector<VU> dR_, gu_, kff_;
   std::vector<MXX> P_;
   std::vector<MUX> K_;
-  std::vector<MXX> Acl_;  // A + BK per stage
+  std::vector<MXX> Acl_;  // A + BK per stage (general path only)
+  std::vector<MXU> KT_;   // Kᵀ per stage (blocked path only)
   std::vector<MUU> L_;  // Cholesky factor (lower) of the reduced input Hessian, 1/L(i,i) on the diagonal
   MXX PA_;
   MXU PB_;

@@ -99,7 +99,9 @@ void Core<NX, NU>::factorStageBlocked(const OcpQp& qp, int k) {
   if constexpr (kBlockedStage<NX, NU>) {
     // The same recursion as the general path, with every product column-major × column-major
     // (the register-blocked kernels' form): Aᵀ is copied once per stage so that S̄ᵀ = Sᵀ + Aᵀ(PB)
-    // and Aᵀ(PA) need no dot products, and Ls, K are kept transposed (NX-long columns).
+    // and Aᵀ(PA) need no dot products, and Ls, K are kept transposed (NX-long columns). No
+    // A + BK: riccatiSolve's blocked path uses A, B and Kᵀ, as many products per stage, and
+    // the factorisation saves the NX²·NU product.
     const auto Ak = A(qp, k);
     const auto& Lk = L_[k];
     gemm<NX, NX, NX>(P_[k + 1].data(), Ak.data(), PA_.data());
@@ -111,15 +113,13 @@ void Core<NX, NU>::factorStageBlocked(const OcpQp& qp, int k) {
       for (int p = 0; p < j; ++p) LsT.col(j) -= Lk(j, p) * LsT.col(p);
       LsT.col(j) *= Lk(j, j);
     }
-    MXU KT;
+    MXU& KT = KT_[k];
     for (int j = NU - 1; j >= 0; --j) {
       KT.col(j) = -LsT.col(j);
       for (int p = j + 1; p < NU; ++p) KT.col(j) -= Lk(p, j) * KT.col(p);
       KT.col(j) *= Lk(j, j);
     }
     K_[k] = KT.transpose();
-    // Closed-loop A + BK (see the general path).
-    gemmAdd<NX, NU, NX>(B(qp, k).data(), K_[k].data(), Ak.data(), Acl_[k].data());
     if (k > 0) {
       // P = Q̄ + Aᵀ(PA) − LsᵀLs: the lower triangle by the kernel, mirrored.
       MXX& Pk = P_[k];
@@ -166,6 +166,10 @@ void Core<NX, NU>::reducedGradients() {
 
 template <int NX, int NU>
 void Core<NX, NU>::riccatiSolve(const OcpQp& qp) {
+  if constexpr (kBlockedStage<NX, NU>) {
+    riccatiSolveBlocked(qp);
+    return;
+  }
   // Backward pass for the linear terms.
   p_[N_] = gx_[N_];
   for (int k = N_ - 1; k >= 0; --k) {
@@ -193,6 +197,36 @@ void Core<NX, NU>::riccatiSolve(const OcpQp& qp) {
     dx_[k + 1].noalias() += mul(Acl_[k], dx_[k]);
     dpi_[k] = p_[k + 1];
     dpi_[k].noalias() += mul(P_[k + 1], dx_[k + 1]);
+  }
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::riccatiSolveBlocked(const OcpQp& qp) {
+  if constexpr (kBlockedStage<NX, NU>) {
+    // The general path's recursions without A + BK: gx + Kᵀgu + (A + BK)ᵀw = gx + Aᵀw + Kᵀrb
+    // with rb = gu + Bᵀw, and dx' = rdyn + A dx + B du.
+    p_[N_] = gx_[N_];
+    for (int k = N_ - 1; k >= 0; --k) {
+      gemv<NX, NX, true>(P_[k + 1].data(), rdyn_[k].data(), p_[k + 1].data(), w_.data());
+      rb_ = gu_[k];
+      rb_.noalias() += mul(B(qp, k).transpose(), w_);
+      kff_[k] = -rb_;
+      lowerSolve(L_[k], kff_[k], nu_);
+      upperSolve(L_[k], kff_[k], nu_);
+      if (k > 0) {
+        p_[k] = gx_[k];
+        p_[k].noalias() += mul(A(qp, k).transpose(), w_);
+        gemv<NX, NU, true>(KT_[k].data(), rb_.data(), p_[k].data(), p_[k].data());
+      }
+    }
+    dx_[0].setZero();
+    for (int k = 0; k < N_; ++k) {
+      du_[k] = kff_[k];
+      du_[k].noalias() += mul(KT_[k].transpose(), dx_[k]);
+      gemv<NX, NX, true>(A(qp, k).data(), dx_[k].data(), rdyn_[k].data(), dx_[k + 1].data());
+      gemv<NX, NU, true>(B(qp, k).data(), du_[k].data(), dx_[k + 1].data(), dx_[k + 1].data());
+      gemv<NX, NX, true>(P_[k + 1].data(), dx_[k + 1].data(), p_[k + 1].data(), dpi_[k].data());
+    }
   }
 }
 
