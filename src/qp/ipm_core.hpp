@@ -203,6 +203,7 @@ class Core final : public CoreBase {
   std::vector<MUX> K_;
   std::vector<MXX> Acl_;  // A + BK per stage (general path only)
   std::vector<MXU> KT_;   // Kᵀ per stage (blocked path only)
+  std::vector<MXX> At_;   // Aᵀ per stage, copied by the factorisation (blocked path only)
   std::vector<MUU> L_;  // Cholesky factor (lower) of the reduced input Hessian, 1/L(i,i) on the diagonal
   MXX PA_;
   MXU PB_;

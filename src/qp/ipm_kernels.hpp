@@ -75,17 +75,17 @@ EIGEN_ALWAYS_INLINE void productBlock(const double* a1, const B1& b1, const doub
   for (int jj = 0; jj < JB; ++jj)
     for (int p = P0; p < PC; ++p)
       acc[p][jj] = Init ? ei::ploadu<Pk>(c0 + (j0 + jj) * M + p * S) : ei::pset1<Pk>(0.0);
+  for (int r = 0; r < K2; ++r)
+    for (int jj = 0; jj < JB; ++jj) {
+      const Pk bb = ei::pset1<Pk>(b2(r, j0 + jj));
+      for (int p = P0; p < PC; ++p)
+        acc[p][jj] = ei::psub(acc[p][jj], ei::pmul(ei::ploadu<Pk>(a2 + r * M + p * S), bb));
+    }
   for (int r = 0; r < K1; ++r)
     for (int jj = 0; jj < JB; ++jj) {
       const Pk bb = ei::pset1<Pk>(b1(r, j0 + jj));
       for (int p = P0; p < PC; ++p)
         acc[p][jj] = ei::pmadd(ei::ploadu<Pk>(a1 + r * M + p * S), bb, acc[p][jj]);
-    }
-  for (int r = 0; r < K2; ++r)
-    for (int jj = 0; jj < JB; ++jj) {
-      const Pk bb = ei::pset1<Pk>(-b2(r, j0 + jj));
-      for (int p = P0; p < PC; ++p)
-        acc[p][jj] = ei::pmadd(ei::ploadu<Pk>(a2 + r * M + p * S), bb, acc[p][jj]);
     }
   for (int jj = 0; jj < JB; ++jj)
     for (int p = P0; p < PC; ++p) ei::pstoreu(c + (j0 + jj) * M + p * S, acc[p][jj]);
@@ -134,11 +134,27 @@ inline void symmLowerUpdate(const double* a, const double* b, const double* g, c
                             double* c) {
   productCols<M, K, KG, M, true, true>(a, ColMajor{b, K}, g, Transposed{g, M}, c0, c);
 }
-/// y = [y0 +] m·x for a fixed-size contiguous column-major M×K m: the M/size accumulators see
-/// each x(r) broadcast once.
+/// y = [y0 +] m·x for a fixed-size contiguous column-major M×K m (Packing<M>::fits). Each x(r)
+/// is broadcast once; the even and the odd r accumulate apart and y0 is added last, which
+/// halves the dependent additions from x and y0 to y: the Riccati recursions run through
+/// these products.
 template <int M, int K, bool Init>
 inline void gemv(const double* m, const double* x, const double* y0, double* y) {
-  productCols<M, K, 0, 1, false, Init>(m, ColMajor{x, K}, nullptr, ColMajor{nullptr, 0}, y0, y);
+  namespace ei = Eigen::internal;
+  using Pk = typename Packing<M>::Packet;
+  constexpr int S = Packing<M>::size, PC = M / S;
+  Pk acc[2][PC];
+  for (int p = 0; p < PC; ++p) acc[0][p] = acc[1][p] = ei::pset1<Pk>(0.0);
+  for (int r = 0; r < K; ++r) {
+    const Pk xr = ei::pset1<Pk>(x[r]);
+    for (int p = 0; p < PC; ++p)
+      acc[r % 2][p] = ei::pmadd(ei::ploadu<Pk>(m + r * M + p * S), xr, acc[r % 2][p]);
+  }
+  for (int p = 0; p < PC; ++p) {
+    Pk v = ei::padd(acc[0][p], acc[1][p]);
+    if constexpr (Init) v = ei::padd(ei::ploadu<Pk>(y0 + p * S), v);
+    ei::pstoreu(y + p * S, v);
+  }
 }
 
 /// Largest α ∈ (0, amax] with v + α·dv ≥ 0 on the first n elements (amax when no component

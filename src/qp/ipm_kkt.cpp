@@ -98,14 +98,16 @@ template <int NX, int NU>
 void Core<NX, NU>::factorStageBlocked(const OcpQp& qp, int k) {
   if constexpr (kBlockedStage<NX, NU>) {
     // The same recursion as the general path, with every product column-major × column-major
-    // (the register-blocked kernels' form): Aᵀ is copied once per stage so that S̄ᵀ = Sᵀ + Aᵀ(PB)
-    // and Aᵀ(PA) need no dot products, and Ls, K are kept transposed (NX-long columns). No
+    // (the register-blocked kernels' form): Aᵀ is copied once per stage (and kept for the
+    // solve's Aᵀw) so that S̄ᵀ = Sᵀ + Aᵀ(PB) and Aᵀ(PA) need no dot products, and Ls, K are kept
+    // transposed (NX-long columns). No
     // A + BK: riccatiSolve's blocked path uses A, B and Kᵀ, as many products per stage, and
     // the factorisation saves the NX²·NU product.
     const auto Ak = A(qp, k);
     const auto& Lk = L_[k];
     gemm<NX, NX, NX>(P_[k + 1].data(), Ak.data(), PA_.data());
-    const MXX At = Ak.transpose();
+    MXX& At = At_[k];
+    At = Ak.transpose();
     MXU LsT = S(qp, k).transpose();
     gemmAdd<NX, NX, NU>(At.data(), PB_.data(), LsT.data(), LsT.data());
     // Lsᵀ = S̄ᵀL⁻ᵀ and Kᵀ = −LsᵀL⁻¹ (Ls = L⁻¹S̄, K = −L⁻ᵀLs), column by column.
@@ -204,18 +206,19 @@ template <int NX, int NU>
 void Core<NX, NU>::riccatiSolveBlocked(const OcpQp& qp) {
   if constexpr (kBlockedStage<NX, NU>) {
     // The general path's recursions without A + BK: gx + Kᵀgu + (A + BK)ᵀw = gx + Aᵀw + Kᵀrb
-    // with rb = gu + Bᵀw, and dx' = rdyn + A dx + B du.
+    // with rb = gu + Bᵀw, and dx' = rdyn + A dx + B du. P·rdyn is off the recursion's chain
+    // (p_{k+1} is added after it).
     p_[N_] = gx_[N_];
     for (int k = N_ - 1; k >= 0; --k) {
-      gemv<NX, NX, true>(P_[k + 1].data(), rdyn_[k].data(), p_[k + 1].data(), w_.data());
+      gemv<NX, NX, false>(P_[k + 1].data(), rdyn_[k].data(), nullptr, w_.data());
+      w_ += p_[k + 1];
       rb_ = gu_[k];
       rb_.noalias() += mul(B(qp, k).transpose(), w_);
       kff_[k] = -rb_;
       lowerSolve(L_[k], kff_[k], nu_);
       upperSolve(L_[k], kff_[k], nu_);
       if (k > 0) {
-        p_[k] = gx_[k];
-        p_[k].noalias() += mul(A(qp, k).transpose(), w_);
+        gemv<NX, NX, true>(At_[k].data(), w_.data(), gx_[k].data(), p_[k].data());
         gemv<NX, NU, true>(KT_[k].data(), rb_.data(), p_[k].data(), p_[k].data());
       }
     }

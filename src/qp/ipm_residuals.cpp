@@ -17,14 +17,25 @@ void Core<NX, NU>::residuals(const OcpQp& qp) {
       ru_[k].noalias() += mul(R(qp, k), u_[k]);
       ru_[k].noalias() += mul(S(qp, k), x_[k]);
       ru_[k].noalias() += mul(B(qp, k).transpose(), pi_[k]);
-      rdyn_[k] = bv(qp, k) - x_[k + 1];
-      rdyn_[k].noalias() += mul(A(qp, k), x_[k]);
-      rdyn_[k].noalias() += mul(B(qp, k), u_[k]);
+      if constexpr (kBlockedStage<NX, NU>) {
+        gemv<NX, NX, true>(A(qp, k).data(), x_[k].data(), bv(qp, k).data(), rdyn_[k].data());
+        rdyn_[k] -= x_[k + 1];
+        gemv<NX, NU, true>(B(qp, k).data(), u_[k].data(), rdyn_[k].data(), rdyn_[k].data());
+      } else {
+        rdyn_[k] = bv(qp, k) - x_[k + 1];
+        rdyn_[k].noalias() += mul(A(qp, k), x_[k]);
+        rdyn_[k].noalias() += mul(B(qp, k), u_[k]);
+      }
       eq = std::max(eq, rdyn_[k].cwiseAbs().maxCoeff());
     }
     if (k > 0) {
-      rx_[k] = qv(qp, k) - pi_[k - 1];
-      rx_[k].noalias() += mul(Q(qp, k), x_[k]);
+      if constexpr (kBlockedStage<NX, NU>) {
+        gemv<NX, NX, true>(Q(qp, k).data(), x_[k].data(), qv(qp, k).data(), rx_[k].data());
+        rx_[k] -= pi_[k - 1];
+      } else {
+        rx_[k] = qv(qp, k) - pi_[k - 1];
+        rx_[k].noalias() += mul(Q(qp, k), x_[k]);
+      }
       if (k < N_) {
         rx_[k].noalias() += mul(S(qp, k).transpose(), u_[k]);
         rx_[k].noalias() += mul(A(qp, k).transpose(), pi_[k]);

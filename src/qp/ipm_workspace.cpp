@@ -79,8 +79,12 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
   sizeAll(kff_, n, nu_);
   sizeAll(P_, n1, nx_, nx_);
   sizeAll(K_, n, nu_, nx_);
-  if constexpr (kBlockedStage<NX, NU>) sizeAll(KT_, n, nx_, nu_);
-  else sizeAll(Acl_, n, nx_, nx_);
+  if constexpr (kBlockedStage<NX, NU>) {
+    sizeAll(KT_, n, nx_, nu_);
+    sizeAll(At_, n, nx_, nx_);
+  } else {
+    sizeAll(Acl_, n, nx_, nx_);
+  }
   sizeAll(L_, n, nu_, nu_);
   PA_ = MXX::Zero(nx_, nx_);
   PB_ = MXU::Zero(nx_, nu_);
