@@ -143,15 +143,22 @@ inline void gemv(const double* m, const double* x, const double* y0, double* y) 
   namespace ei = Eigen::internal;
   using Pk = typename Packing<M>::Packet;
   constexpr int S = Packing<M>::size, PC = M / S;
-  Pk acc[2][PC];
-  for (int p = 0; p < PC; ++p) acc[0][p] = acc[1][p] = ei::pset1<Pk>(0.0);
-  for (int r = 0; r < K; ++r) {
-    const Pk xr = ei::pset1<Pk>(x[r]);
+  Pk even[PC], odd[PC];  // constant indices only, so that they stay registers
+  for (int p = 0; p < PC; ++p) even[p] = odd[p] = ei::pset1<Pk>(0.0);
+  for (int r = 0; r + 1 < K; r += 2) {
+    const Pk x0 = ei::pset1<Pk>(x[r]), x1 = ei::pset1<Pk>(x[r + 1]);
+    for (int p = 0; p < PC; ++p) {
+      even[p] = ei::pmadd(ei::ploadu<Pk>(m + r * M + p * S), x0, even[p]);
+      odd[p] = ei::pmadd(ei::ploadu<Pk>(m + (r + 1) * M + p * S), x1, odd[p]);
+    }
+  }
+  if constexpr (K % 2 != 0) {
+    const Pk xl = ei::pset1<Pk>(x[K - 1]);
     for (int p = 0; p < PC; ++p)
-      acc[r % 2][p] = ei::pmadd(ei::ploadu<Pk>(m + r * M + p * S), xr, acc[r % 2][p]);
+      even[p] = ei::pmadd(ei::ploadu<Pk>(m + (K - 1) * M + p * S), xl, even[p]);
   }
   for (int p = 0; p < PC; ++p) {
-    Pk v = ei::padd(acc[0][p], acc[1][p]);
+    Pk v = ei::padd(even[p], odd[p]);
     if constexpr (Init) v = ei::padd(ei::ploadu<Pk>(y0 + p * S), v);
     ei::pstoreu(y + p * S, v);
   }
