@@ -104,6 +104,22 @@ EIGEN_ALWAYS_INLINE void productCols(const double* a1, const B1& b1, const doubl
   }
 }
 
+/// at = aᵀ for a fixed-size contiguous column-major M×M a (Packing<M>::fits), by packet-square
+/// blocks transposed in registers rather than element by element.
+template <int M>
+inline void transposeSquare(const double* a, double* at) {
+  namespace ei = Eigen::internal;
+  using Pk = typename Packing<M>::Packet;
+  constexpr int S = Packing<M>::size;
+  for (int bj = 0; bj < M; bj += S)
+    for (int bi = 0; bi < M; bi += S) {
+      ei::PacketBlock<Pk, S> blk;
+      for (int c = 0; c < S; ++c) blk.packet[c] = ei::ploadu<Pk>(a + (bj + c) * M + bi);
+      ei::ptranspose(blk);
+      for (int c = 0; c < S; ++c) ei::pstoreu(at + (bi + c) * M + bj, blk.packet[c]);
+    }
+}
+
 /// Column-major view of a contiguous K×N operand as b(r, j).
 struct ColMajor {
   const double* p;

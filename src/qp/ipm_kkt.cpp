@@ -107,7 +107,7 @@ void Core<NX, NU>::factorStageBlocked(const OcpQp& qp, int k) {
     const auto& Lk = L_[k];
     gemm<NX, NX, NX>(P_[k + 1].data(), Ak.data(), PA_.data());
     MXX& At = At_[k];
-    At = Ak.transpose();
+    transposeSquare<NX>(Ak.data(), At.data());
     MXU LsT = S(qp, k).transpose();
     gemmAdd<NX, NX, NU>(At.data(), PB_.data(), LsT.data(), LsT.data());
     // Lsᵀ = S̄ᵀL⁻ᵀ and Kᵀ = −LsᵀL⁻¹ (Ls = L⁻¹S̄, K = −L⁻ᵀLs), column by column.

@@ -1,0 +1,211 @@
+// The solver's register-blocked stage kernels (src/qp/ipm_kernels.hpp) against Eigen's products,
+// on the sizes the cores use and on others that exercise the block edges (a last column block
+// narrower than the others, an odd inner dimension), with ill-conditioned symmetric operands.
+#include "ipm_core.hpp"
+#include "ipm_kernels.hpp"
+#include "random_problem.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/QR>
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+#include <utility>
+
+namespace slung::qp::detail {
+namespace {
+
+template <int R, int C>
+Eigen::Matrix<double, R, C> randn(std::mt19937& rng) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::Matrix<double, R, C> m;
+  for (int j = 0; j < C; ++j)
+    for (int i = 0; i < R; ++i) m(i, j) = n01(rng);
+  return m;
+}
+
+/// Symmetric positive definite with condition number 10^decades (P of a Riccati recursion whose
+/// bound rows are active spans many decades).
+template <int M>
+Eigen::Matrix<double, M, M> illConditioned(std::mt19937& rng, double decades) {
+  const Eigen::Matrix<double, M, M> Qm = randn<M, M>(rng).householderQr().householderQ();
+  Eigen::Matrix<double, M, 1> d;
+  for (int i = 0; i < M; ++i) d[i] = std::pow(10.0, decades * i / (M - 1));
+  return Qm * d.asDiagonal() * Qm.transpose();
+}
+
+/// Relative error ‖x − ref‖∞ / (‖|a|·|b|‖∞): the bound of a product's round-off (a cancelling
+/// product may be far smaller than its terms).
+template <class X, class Y>
+double relErr(const X& x, const Y& ref, double scale) {
+  return (x - ref).template lpNorm<Eigen::Infinity>() / scale;
+}
+
+template <int M, int K, int N>
+void checkGemm(unsigned seed) {
+  std::mt19937 rng(seed);
+  const Eigen::Matrix<double, M, K> a = randn<M, K>(rng);
+  const Eigen::Matrix<double, K, N> b = randn<K, N>(rng);
+  const Eigen::Matrix<double, M, N> c0 = randn<M, N>(rng);
+  const double scale = (a.cwiseAbs() * b.cwiseAbs()).template lpNorm<Eigen::Infinity>();
+  Eigen::Matrix<double, M, N> c;
+  gemm<M, K, N>(a.data(), b.data(), c.data());
+  EXPECT_LT(relErr(c, (a * b).eval(), scale), 1e-14) << M << "×" << K << "×" << N;
+  gemmAdd<M, K, N>(a.data(), b.data(), c0.data(), c.data());
+  EXPECT_LT(relErr(c, (c0 + a * b).eval(), scale + 1.0), 1e-14) << M << "×" << K << "×" << N;
+  c = c0;  // in place: c0 = c
+  gemmAdd<M, K, N>(a.data(), b.data(), c.data(), c.data());
+  EXPECT_LT(relErr(c, (c0 + a * b).eval(), scale + 1.0), 1e-14) << M << "×" << K << "×" << N;
+}
+
+TEST(Kernels, GemmEqualsEigenProduct) {
+  checkGemm<12, 12, 12>(1);  // P·A
+  checkGemm<12, 12, 3>(2);   // P·B, Aᵀ(PB)
+  checkGemm<12, 3, 12>(3);   // B·K
+  checkGemm<8, 5, 7>(4);     // odd inner size, last block narrower
+  checkGemm<16, 9, 1>(5);
+  checkGemm<4, 2, 13>(6);
+  checkGemm<2, 7, 3>(7);
+}
+
+template <int M, int K>
+void checkGemv(unsigned seed) {
+  std::mt19937 rng(seed);
+  const Eigen::Matrix<double, M, K> m = randn<M, K>(rng);
+  const Eigen::Matrix<double, K, 1> x = randn<K, 1>(rng);
+  const Eigen::Matrix<double, M, 1> y0 = randn<M, 1>(rng);
+  const double scale = (m.cwiseAbs() * x.cwiseAbs()).template lpNorm<Eigen::Infinity>();
+  Eigen::Matrix<double, M, 1> y;
+  gemv<M, K, false>(m.data(), x.data(), nullptr, y.data());
+  EXPECT_LT(relErr(y, (m * x).eval(), scale), 1e-14) << M << "×" << K;
+  y = y0;  // in place, as the solve's p_k = gx + Aᵀw, then += Kᵀrb
+  gemv<M, K, true>(m.data(), x.data(), y.data(), y.data());
+  EXPECT_LT(relErr(y, (y0 + m * x).eval(), scale + 1.0), 1e-14) << M << "×" << K;
+}
+
+TEST(Kernels, GemvEqualsEigenProduct) {
+  checkGemv<12, 12>(11);
+  checkGemv<12, 3>(12);  // even and odd inner sizes: the odd one's last column goes alone
+  checkGemv<12, 1>(13);
+  checkGemv<8, 5>(14);
+  checkGemv<2, 2>(15);
+}
+
+template <int M, int K, int KG>
+void checkSymmLower(unsigned seed, double decades) {
+  // The Riccati update P = Q̄ + Aᵀ(PA) − LsᵀLs with an ill-conditioned P: the lower triangle of
+  // the kernel's result against Eigen's (upper triangle not written by contract).
+  std::mt19937 rng(seed);
+  const Eigen::Matrix<double, M, M> P = illConditioned<M>(rng, decades);
+  const Eigen::Matrix<double, M, M> Q = illConditioned<M>(rng, 2.0);
+  const Eigen::Matrix<double, K, M> A = randn<K, M>(rng);
+  const Eigen::Matrix<double, M, KG> g = randn<M, KG>(rng);
+  const Eigen::Matrix<double, K, M> PA = P.topLeftCorner(K, K) * A;  // K = M here
+  const Eigen::Matrix<double, M, K> At = A.transpose();
+  Eigen::Matrix<double, M, M> c = Eigen::Matrix<double, M, M>::Constant(1e300);
+  symmLowerUpdate<M, K, KG>(At.data(), PA.data(), g.data(), Q.data(), c.data());
+  const Eigen::Matrix<double, M, M> ref = Q + At * PA - g * g.transpose();
+  const double scale =
+      (Q.cwiseAbs() + At.cwiseAbs() * PA.cwiseAbs() + g.cwiseAbs() * g.cwiseAbs().transpose())
+          .template lpNorm<Eigen::Infinity>();
+  for (int j = 0; j < M; ++j)
+    for (int i = j; i < M; ++i)
+      EXPECT_LT(std::abs(c(i, j) - ref(i, j)) / scale, 1e-14) << i << "," << j;
+}
+
+TEST(Kernels, SymmetricLowerUpdateEqualsEigen) {
+  checkSymmLower<12, 12, 3>(21, 1.0);
+  checkSymmLower<12, 12, 3>(22, 12.0);  // cond(P) = 1e12
+  checkSymmLower<8, 8, 1>(23, 8.0);
+  checkSymmLower<16, 16, 5>(24, 10.0);
+  checkSymmLower<6, 6, 2>(25, 3.0);
+}
+
+template <int M>
+void checkTranspose(unsigned seed) {
+  std::mt19937 rng(seed);
+  const Eigen::Matrix<double, M, M> a = randn<M, M>(rng);
+  Eigen::Matrix<double, M, M> at;
+  transposeSquare<M>(a.data(), at.data());
+  EXPECT_EQ(at, a.transpose()) << M;
+}
+
+TEST(Kernels, TransposeIsExact) {
+  checkTranspose<12>(31);
+  checkTranspose<8>(32);
+  checkTranspose<2>(33);
+}
+
+TEST(Kernels, BlockedStagesAreTheFixedSizesWithWholePackets) {
+  // The 12×3 coupled core takes the blocked path; the 5×1 and 2×1 chains and the dynamic
+  // fallback keep the general one.
+  EXPECT_TRUE((kBlockedStage<12, 3>));
+  EXPECT_FALSE((kBlockedStage<5, 1>));
+  EXPECT_FALSE((kBlockedStage<2, 1>));
+  EXPECT_FALSE((kBlockedStage<Eigen::Dynamic, Eigen::Dynamic>));
+}
+
+/// The full problem solved cold by one core type: status, iterations, objective and solution.
+template <int NX, int NU>
+std::pair<SolveInfo, OcpQpSolution> solveWith(const OcpQp& qp, const OcpQpSettings& set) {
+  Core<NX, NU> core(qp.dims);
+  OcpQpSolution sol(qp.dims);
+  SolveInfo info;
+  if (core.load(qp) == Load::Ok) info = core.iterate(qp, sol, false, set);
+  return {info, sol};
+}
+
+/// qp with stage k's state costs scaled by 10^(lo … hi) along the state: P spans as many decades.
+void scaleStateCosts(OcpQp& qp, double lo, double hi) {
+  const int nx = qp.dims.nx;
+  Eigen::VectorXd d(nx);
+  for (int i = 0; i < nx; ++i) d[i] = std::pow(10.0, lo + (hi - lo) * i / (nx - 1));
+  for (auto& st : qp.stage) {
+    st.Q = d.asDiagonal() * st.Q * d.asDiagonal();
+    st.q = d.asDiagonal() * st.q;
+    st.S = st.S * d.asDiagonal();
+  }
+}
+
+TEST(Kernels, BlockedStagesEqualTheGeneralPath) {
+  // The 12×3 core (blocked factorisation and solve) and the dynamic-size core (the general
+  // recursion with A + BK) solve the same problems to the same optimum. Without bounds the
+  // gain K0 is the LQR gain of the data alone and must agree too, also when the state costs
+  // span 8 or 10 decades (an ill-conditioned P); with active bounds it depends on lam/t of the
+  // last iterate, which round-off moves, so only the solution is compared there. (Bounded
+  // problems with badly scaled costs at tol_comp = 1e-13 can end in StepFailure on either path,
+  // depending on round-off alone: not a comparison of the two.)
+  OcpQpSettings set;
+  set.tol_comp = 1e-13;
+  struct Case {
+    test::Bounds bounds;
+    unsigned seed;
+    double decades;
+  };
+  for (const Case c : {Case{test::Bounds::None, 3, 0.0}, Case{test::Bounds::None, 4, 8.0},
+                       Case{test::Bounds::Mixed, 3, 0.0}, Case{test::Bounds::Mixed, 4, 0.0},
+                       Case{test::Bounds::Hard, 6, 0.0}, Case{test::Bounds::None, 5, 10.0}}) {
+    OcpQp qp = test::randomProblem(20, 12, 3, c.bounds, c.seed);
+    if (c.decades > 0) scaleStateCosts(qp, -c.decades / 2, c.decades / 2);
+    const auto [fi, fs] = solveWith<12, 3>(qp, set);
+    const auto [gi, gs] = solveWith<Eigen::Dynamic, Eigen::Dynamic>(qp, set);
+    const std::string what = "seed " + std::to_string(c.seed) + " decades " +
+                             std::to_string(c.decades);
+    ASSERT_EQ(fi.status, SolveStatus::Solved) << what;
+    ASSERT_EQ(gi.status, SolveStatus::Solved) << what;
+    EXPECT_NEAR(fi.objective, gi.objective, 1e-9 * std::abs(gi.objective)) << what;
+    for (int k = 0; k < qp.dims.N; ++k) {
+      EXPECT_LT((fs.u[k] - gs.u[k]).lpNorm<Eigen::Infinity>(), 1e-6 * (1.0 + gs.u[k].norm()))
+          << what << " k " << k;
+      EXPECT_LT((fs.x[k + 1] - gs.x[k + 1]).lpNorm<Eigen::Infinity>(),
+                1e-6 * (1.0 + gs.x[k + 1].norm()))
+          << what << " k " << k;
+    }
+    if (c.bounds == test::Bounds::None)
+      EXPECT_LT((fs.K0 - gs.K0).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + gs.K0.norm())) << what;
+  }
+}
+
+}  // namespace
+}  // namespace slung::qp::detail
