@@ -114,6 +114,7 @@ class Core final : public CoreBase {
   void step(const OcpQp& qp);
   void reducedGradients();
   void riccatiSolve(const OcpQp& qp);
+  /// riccatiSolve on the blocked kernels (kBlockedStage sizes only).
   void riccatiSolveBlocked(const OcpQp& qp);
   void boundRowsStep();
   // the iteration (ipm_iterate.cpp)

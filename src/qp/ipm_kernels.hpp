@@ -104,6 +104,42 @@ EIGEN_ALWAYS_INLINE void productCols(const double* a1, const B1& b1, const doubl
   }
 }
 
+/// y = [y0 +] mᵀ·x for a fixed-size contiguous column-major K×M m (Packing<K>::fits): output i
+/// is column i's dot product with x, accumulated along the column in two chains; `size` of them
+/// are reduced together by one packet transpose (the last M % size one by one) instead of a
+/// horizontal sum each.
+template <int K, int M, bool Init>
+inline void gemvT(const double* m, const double* x, const double* y0, double* y) {
+  namespace ei = Eigen::internal;
+  using Pk = typename Packing<K>::Packet;
+  constexpr int S = Packing<K>::size, PK = K / S, MS = M - M % S;
+  Pk xs[PK];
+  for (int p = 0; p < PK; ++p) xs[p] = ei::ploadu<Pk>(x + p * S);
+  const auto dot = [&](int i) {
+    Pk even = ei::pmul(ei::ploadu<Pk>(m + i * K), xs[0]);
+    Pk odd = ei::pset1<Pk>(0.0);
+    for (int p = 1; p < PK; ++p) {
+      const Pk t = ei::ploadu<Pk>(m + i * K + p * S);
+      if (p % 2 == 0) even = ei::pmadd(t, xs[p], even);
+      else odd = ei::pmadd(t, xs[p], odd);
+    }
+    return ei::padd(even, odd);
+  };
+  for (int i = 0; i < MS; i += S) {
+    ei::PacketBlock<Pk, S> t;
+    for (int c = 0; c < S; ++c) t.packet[c] = dot(i + c);
+    ei::ptranspose(t);
+    Pk v = t.packet[0];
+    for (int c = 1; c < S; ++c) v = ei::padd(v, t.packet[c]);
+    if constexpr (Init) v = ei::padd(ei::ploadu<Pk>(y0 + i), v);
+    ei::pstoreu(y + i, v);
+  }
+  for (int i = MS; i < M; ++i) {
+    const double v = ei::predux(dot(i));
+    y[i] = Init ? y0[i] + v : v;
+  }
+}
+
 /// at = aᵀ for a fixed-size contiguous column-major M×M a (Packing<M>::fits), by packet-square
 /// blocks transposed in registers rather than element by element.
 template <int M>

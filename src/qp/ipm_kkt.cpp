@@ -56,7 +56,12 @@ bool Core<NX, NU>::riccatiFactor(const OcpQp& qp) {
     else PB_.noalias() = mul(P_[k + 1], Bk);
     Rb_ = R(qp, k);
     Rb_.diagonal() += dR_[k];
-    Rb_.noalias() += mul(Bk.transpose(), PB_);
+    if constexpr (kBlockedStage<NX, NU>) {
+      for (int j = 0; j < NU; ++j)
+        gemvT<NX, NU, true>(Bk.data(), PB_.col(j).data(), Rb_.col(j).data(), Rb_.col(j).data());
+    } else {
+      Rb_.noalias() += mul(Bk.transpose(), PB_);
+    }
     if (!cholesky(Rb_, L_[k], nu_)) return false;
     if constexpr (kBlockedStage<NX, NU>) {
       factorStageBlocked(qp, k);
@@ -212,8 +217,7 @@ void Core<NX, NU>::riccatiSolveBlocked(const OcpQp& qp) {
     for (int k = N_ - 1; k >= 0; --k) {
       gemv<NX, NX, false>(P_[k + 1].data(), rdyn_[k].data(), nullptr, w_.data());
       w_ += p_[k + 1];
-      rb_ = gu_[k];
-      rb_.noalias() += mul(B(qp, k).transpose(), w_);
+      gemvT<NX, NU, true>(B(qp, k).data(), w_.data(), gu_[k].data(), rb_.data());
       kff_[k] = -rb_;
       lowerSolve(L_[k], kff_[k], nu_);
       upperSolve(L_[k], kff_[k], nu_);
@@ -224,8 +228,7 @@ void Core<NX, NU>::riccatiSolveBlocked(const OcpQp& qp) {
     }
     dx_[0].setZero();
     for (int k = 0; k < N_; ++k) {
-      du_[k] = kff_[k];
-      du_[k].noalias() += mul(KT_[k].transpose(), dx_[k]);
+      gemvT<NX, NU, true>(KT_[k].data(), dx_[k].data(), kff_[k].data(), du_[k].data());
       gemv<NX, NX, true>(A(qp, k).data(), dx_[k].data(), rdyn_[k].data(), dx_[k + 1].data());
       gemv<NX, NU, true>(B(qp, k).data(), du_[k].data(), dx_[k + 1].data(), dx_[k + 1].data());
       gemv<NX, NX, true>(P_[k + 1].data(), dx_[k + 1].data(), p_[k + 1].data(), dpi_[k].data());

@@ -16,7 +16,10 @@ void Core<NX, NU>::residuals(const OcpQp& qp) {
       ru_[k] = rv(qp, k);
       ru_[k].noalias() += mul(R(qp, k), u_[k]);
       ru_[k].noalias() += mul(S(qp, k), x_[k]);
-      ru_[k].noalias() += mul(B(qp, k).transpose(), pi_[k]);
+      if constexpr (kBlockedStage<NX, NU>)
+        gemvT<NX, NU, true>(B(qp, k).data(), pi_[k].data(), ru_[k].data(), ru_[k].data());
+      else
+        ru_[k].noalias() += mul(B(qp, k).transpose(), pi_[k]);
       if constexpr (kBlockedStage<NX, NU>) {
         gemv<NX, NX, true>(A(qp, k).data(), x_[k].data(), bv(qp, k).data(), rdyn_[k].data());
         rdyn_[k] -= x_[k + 1];
@@ -38,7 +41,10 @@ void Core<NX, NU>::residuals(const OcpQp& qp) {
       }
       if (k < N_) {
         rx_[k].noalias() += mul(S(qp, k).transpose(), u_[k]);
-        rx_[k].noalias() += mul(A(qp, k).transpose(), pi_[k]);
+        if constexpr (kBlockedStage<NX, NU>)
+          gemvT<NX, NX, true>(A(qp, k).data(), pi_[k].data(), rx_[k].data(), rx_[k].data());
+        else
+          rx_[k].noalias() += mul(A(qp, k).transpose(), pi_[k]);
       }
     }
     for (int i = off_[k]; i < off_[k + 1]; ++i) {

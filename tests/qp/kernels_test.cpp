@@ -84,6 +84,29 @@ void checkGemv(unsigned seed) {
   EXPECT_LT(relErr(y, (y0 + m * x).eval(), scale + 1.0), 1e-14) << M << "×" << K;
 }
 
+template <int K, int M>
+void checkGemvT(unsigned seed) {
+  std::mt19937 rng(seed);
+  const Eigen::Matrix<double, K, M> m = randn<K, M>(rng);
+  const Eigen::Matrix<double, K, 1> x = randn<K, 1>(rng);
+  const Eigen::Matrix<double, M, 1> y0 = randn<M, 1>(rng);
+  const double scale = (m.cwiseAbs().transpose() * x.cwiseAbs()).template lpNorm<Eigen::Infinity>();
+  Eigen::Matrix<double, M, 1> y;
+  gemvT<K, M, false>(m.data(), x.data(), nullptr, y.data());
+  EXPECT_LT(relErr(y, (m.transpose() * x).eval(), scale), 1e-14) << K << "×" << M;
+  y = y0;
+  gemvT<K, M, true>(m.data(), x.data(), y.data(), y.data());
+  EXPECT_LT(relErr(y, (y0 + m.transpose() * x).eval(), scale + 1.0), 1e-14) << K << "×" << M;
+}
+
+TEST(Kernels, TransposedGemvEqualsEigenProduct) {
+  checkGemvT<12, 12>(16);  // Aᵀπ
+  checkGemvT<12, 3>(17);   // Bᵀw, Kᵀ… with outputs left over after the packet groups
+  checkGemvT<8, 5>(18);
+  checkGemvT<16, 1>(19);
+  checkGemvT<2, 7>(20);
+}
+
 TEST(Kernels, GemvEqualsEigenProduct) {
   checkGemv<12, 12>(11);
   checkGemv<12, 3>(12);  // even and odd inner sizes: the odd one's last column goes alone
@@ -202,8 +225,9 @@ TEST(Kernels, BlockedStagesEqualTheGeneralPath) {
                 1e-6 * (1.0 + gs.x[k + 1].norm()))
           << what << " k " << k;
     }
-    if (c.bounds == test::Bounds::None)
+    if (c.bounds == test::Bounds::None) {
       EXPECT_LT((fs.K0 - gs.K0).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + gs.K0.norm())) << what;
+    }
   }
 }
 
