@@ -201,7 +201,7 @@ class Core final : public CoreBase {
   std::vector<VX> dQ_, gx_, p_;
   std::vector<VU> dR_, gu_, kff_;
   std::vector<MXX> P_;
-  std::vector<MUX> K_;
+  std::vector<MUX> K_;     // the gain per stage (blocked path: K_[0] only, the output's K0)
   std::vector<MXX> Acl_;  // A + BK per stage (general path only)
   std::vector<MXU> KT_;   // Kᵀ per stage (blocked path only)
   std::vector<MXX> At_;   // Aᵀ per stage, copied by the factorisation (blocked path only)

@@ -126,7 +126,7 @@ void Core<NX, NU>::factorStageBlocked(const OcpQp& qp, int k) {
       for (int p = j + 1; p < NU; ++p) KT.col(j) -= Lk(p, j) * KT.col(p);
       KT.col(j) *= Lk(j, j);
     }
-    K_[k] = KT.transpose();
+    if (k == 0) K_[0] = KT.transpose();  // the output's K0; the solve reads Kᵀ
     if (k > 0) {
       // P = Q̄ + Aᵀ(PA) − LsᵀLs: the lower triangle by the kernel, mirrored.
       MXX& Pk = P_[k];
