@@ -109,10 +109,15 @@ class Core final : public CoreBase {
   void reduceRows(double reg);
   /// Riccati factorisation of the reduced stage Hessians; false if an input Hessian is not ≻ 0.
   bool riccatiFactor(const OcpQp& qp);
+  /// One stage of riccatiFactor after the input Hessian's Cholesky factor, on the blocked
+  /// kernels (kBlockedStage sizes only).
+  void factorStageBlocked(const OcpQp& qp, int k);
   /// Newton step for the complementarity right-hand sides rcl_, rcu_, rcsl_, rcsu_.
   void step(const OcpQp& qp);
   void reducedGradients();
   void riccatiSolve(const OcpQp& qp);
+  /// riccatiSolve on the blocked kernels (kBlockedStage sizes only).
+  void riccatiSolveBlocked(const OcpQp& qp);
   void boundRowsStep();
   // the iteration (ipm_iterate.cpp)
   /// The status the iteration ends with before iteration it, or nullopt to go on.
@@ -200,8 +205,10 @@ class Core final : public CoreBase {
   std::vector<VX> dQ_, gx_, p_;
   std::vector<VU> dR_, gu_, kff_;
   std::vector<MXX> P_;
-  std::vector<MUX> K_;
-  std::vector<MXX> Acl_;  // A + BK per stage
+  std::vector<MUX> K_;     // the gain per stage (blocked path: K_[0] only, the output's K0)
+  std::vector<MXX> Acl_;  // A + BK per stage (general path only)
+  std::vector<MXU> KT_;   // Kᵀ per stage (blocked path only)
+  std::vector<MXX> At_;   // Aᵀ per stage, copied by the factorisation (blocked path only)
   std::vector<MUU> L_;  // Cholesky factor (lower) of the reduced input Hessian, 1/L(i,i) on the diagonal
   MXX PA_;
   MXU PB_;

@@ -52,41 +52,91 @@ bool Core<NX, NU>::riccatiFactor(const OcpQp& qp) {
   for (int k = N_ - 1; k >= 0; --k) {
     const auto Ak = A(qp, k);
     const auto Bk = B(qp, k);
-    PB_.noalias() = mul(P_[k + 1], Bk);
+    if constexpr (kBlockedStage<NX, NU>) gemm<NX, NX, NU>(P_[k + 1].data(), Bk.data(), PB_.data());
+    else PB_.noalias() = mul(P_[k + 1], Bk);
     Rb_ = R(qp, k);
     Rb_.diagonal() += dR_[k];
-    Rb_.noalias() += mul(Bk.transpose(), PB_);
+    if constexpr (kBlockedStage<NX, NU>) {
+      for (int j = 0; j < NU; ++j)
+        gemvT<NX, NU, true>(Bk.data(), PB_.col(j).data(), Rb_.col(j).data(), Rb_.col(j).data());
+    } else {
+      Rb_.noalias() += mul(Bk.transpose(), PB_);
+    }
     if (!cholesky(Rb_, L_[k], nu_)) return false;
-    PA_.noalias() = mul(P_[k + 1], Ak);
-    Sb_ = S(qp, k);
-    Sb_.noalias() += mul(PB_.transpose(), Ak);  // Bᵀ P A (P symmetric)
-    // Square-root form: Ls = L⁻¹S̄, P = Q̄ − LsᵀLs (symmetric by construction), K = −L⁻ᵀLs.
-    lowerSolve(L_[k], Sb_, nu_);
-    K_[k] = -Sb_;
-    upperSolve(L_[k], K_[k], nu_);
-    // Closed-loop A + BK: step()'s recursions then carry one matrix-vector product per stage
-    // on their critical path instead of two dependent ones.
-    Acl_[k] = Ak;
-    Acl_[k].noalias() += mul(Bk, K_[k]);
-    if (k > 0) {
-      // P = Q̄ + Aᵀ(PA) − LsᵀLs on the lower triangle, mirrored: P is symmetric, so the upper
-      // half would repeat the same dot products.
-      const auto Qk = Q(qp, k);
-      // Compile-time bounds where the sizes are fixed: the loops unroll.
-      const int n = NX != Eigen::Dynamic ? NX : nx_, m = NU != Eigen::Dynamic ? NU : nu_;
-      for (int j = 0; j < n; ++j) {
-        for (int i = j; i < n; ++i) {
-          double v = Qk(i, j);
-          for (int r = 0; r < n; ++r) v += Ak(r, i) * PA_(r, j);
-          for (int r = 0; r < m; ++r) v -= Sb_(r, i) * Sb_(r, j);
-          P_[k](i, j) = v;
-          P_[k](j, i) = v;
+    if constexpr (kBlockedStage<NX, NU>) {
+      factorStageBlocked(qp, k);
+    } else {
+      PA_.noalias() = mul(P_[k + 1], Ak);
+      Sb_ = S(qp, k);
+      Sb_.noalias() += mul(PB_.transpose(), Ak);  // Bᵀ P A (P symmetric)
+      // Square-root form: Ls = L⁻¹S̄, P = Q̄ − LsᵀLs (symmetric by construction), K = −L⁻ᵀLs.
+      lowerSolve(L_[k], Sb_, nu_);
+      K_[k] = -Sb_;
+      upperSolve(L_[k], K_[k], nu_);
+      // Closed-loop A + BK: step()'s recursions then carry one matrix-vector product per stage
+      // on their critical path instead of two dependent ones.
+      Acl_[k] = Ak;
+      Acl_[k].noalias() += mul(Bk, K_[k]);
+      if (k > 0) {
+        // P = Q̄ + Aᵀ(PA) − LsᵀLs on the lower triangle, mirrored: P is symmetric, so the upper
+        // half would repeat the same dot products.
+        const auto Qk = Q(qp, k);
+        // Compile-time bounds where the sizes are fixed: the loops unroll.
+        const int n = NX != Eigen::Dynamic ? NX : nx_, m = NU != Eigen::Dynamic ? NU : nu_;
+        for (int j = 0; j < n; ++j) {
+          for (int i = j; i < n; ++i) {
+            double v = Qk(i, j);
+            for (int r = 0; r < n; ++r) v += Ak(r, i) * PA_(r, j);
+            for (int r = 0; r < m; ++r) v -= Sb_(r, i) * Sb_(r, j);
+            P_[k](i, j) = v;
+            P_[k](j, i) = v;
+          }
+          P_[k](j, j) += dQ_[k][j];
         }
-        P_[k](j, j) += dQ_[k][j];
       }
     }
   }
   return true;
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::factorStageBlocked(const OcpQp& qp, int k) {
+  if constexpr (kBlockedStage<NX, NU>) {
+    // The same recursion as the general path, with every product column-major × column-major
+    // (the register-blocked kernels' form): Aᵀ is copied once per stage (and kept for the
+    // solve's Aᵀw) so that S̄ᵀ = Sᵀ + Aᵀ(PB) and Aᵀ(PA) need no dot products, and Ls, K are kept
+    // transposed (NX-long columns). No
+    // A + BK: riccatiSolve's blocked path uses A, B and Kᵀ, as many products per stage, and
+    // the factorisation saves the NX²·NU product.
+    const auto Ak = A(qp, k);
+    const auto& Lk = L_[k];
+    gemm<NX, NX, NX>(P_[k + 1].data(), Ak.data(), PA_.data());
+    MXX& At = At_[k];
+    transposeSquare<NX>(Ak.data(), At.data());
+    MXU LsT = S(qp, k).transpose();
+    gemmAdd<NX, NX, NU>(At.data(), PB_.data(), LsT.data(), LsT.data());
+    // Lsᵀ = S̄ᵀL⁻ᵀ and Kᵀ = −LsᵀL⁻¹ (Ls = L⁻¹S̄, K = −L⁻ᵀLs), column by column.
+    for (int j = 0; j < NU; ++j) {
+      for (int p = 0; p < j; ++p) LsT.col(j) -= Lk(j, p) * LsT.col(p);
+      LsT.col(j) *= Lk(j, j);
+    }
+    MXU& KT = KT_[k];
+    for (int j = NU - 1; j >= 0; --j) {
+      KT.col(j) = -LsT.col(j);
+      for (int p = j + 1; p < NU; ++p) KT.col(j) -= Lk(p, j) * KT.col(p);
+      KT.col(j) *= Lk(j, j);
+    }
+    if (k == 0) K_[0] = KT.transpose();  // the output's K0; the solve reads Kᵀ
+    if (k > 0) {
+      // P = Q̄ + Aᵀ(PA) − LsᵀLs: the lower triangle by the kernel, mirrored.
+      MXX& Pk = P_[k];
+      symmLowerUpdate<NX, NX, NU>(At.data(), PA_.data(), LsT.data(), Q(qp, k).data(), Pk.data());
+      for (int j = 0; j < NX; ++j) {
+        Pk(j, j) += dQ_[k][j];
+        for (int i = j + 1; i < NX; ++i) Pk(j, i) = Pk(i, j);
+      }
+    }
+  }
 }
 
 template <int NX, int NU>
@@ -123,6 +173,10 @@ void Core<NX, NU>::reducedGradients() {
 
 template <int NX, int NU>
 void Core<NX, NU>::riccatiSolve(const OcpQp& qp) {
+  if constexpr (kBlockedStage<NX, NU>) {
+    riccatiSolveBlocked(qp);
+    return;
+  }
   // Backward pass for the linear terms.
   p_[N_] = gx_[N_];
   for (int k = N_ - 1; k >= 0; --k) {
@@ -150,6 +204,35 @@ void Core<NX, NU>::riccatiSolve(const OcpQp& qp) {
     dx_[k + 1].noalias() += mul(Acl_[k], dx_[k]);
     dpi_[k] = p_[k + 1];
     dpi_[k].noalias() += mul(P_[k + 1], dx_[k + 1]);
+  }
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::riccatiSolveBlocked(const OcpQp& qp) {
+  if constexpr (kBlockedStage<NX, NU>) {
+    // The general path's recursions without A + BK: gx + Kᵀgu + (A + BK)ᵀw = gx + Aᵀw + Kᵀrb
+    // with rb = gu + Bᵀw, and dx' = rdyn + A dx + B du. P·rdyn is off the recursion's chain
+    // (p_{k+1} is added after it).
+    p_[N_] = gx_[N_];
+    for (int k = N_ - 1; k >= 0; --k) {
+      gemv<NX, NX, false>(P_[k + 1].data(), rdyn_[k].data(), nullptr, w_.data());
+      w_ += p_[k + 1];
+      gemvT<NX, NU, true>(B(qp, k).data(), w_.data(), gu_[k].data(), rb_.data());
+      kff_[k] = -rb_;
+      lowerSolve(L_[k], kff_[k], nu_);
+      upperSolve(L_[k], kff_[k], nu_);
+      if (k > 0) {
+        gemv<NX, NX, true>(At_[k].data(), w_.data(), gx_[k].data(), p_[k].data());
+        gemv<NX, NU, true>(KT_[k].data(), rb_.data(), p_[k].data(), p_[k].data());
+      }
+    }
+    dx_[0].setZero();
+    for (int k = 0; k < N_; ++k) {
+      gemvT<NX, NU, true>(KT_[k].data(), dx_[k].data(), kff_[k].data(), du_[k].data());
+      gemv<NX, NX, true>(A(qp, k).data(), dx_[k].data(), rdyn_[k].data(), dx_[k + 1].data());
+      gemv<NX, NU, true>(B(qp, k).data(), du_[k].data(), dx_[k + 1].data(), dx_[k + 1].data());
+      gemv<NX, NX, true>(P_[k + 1].data(), dx_[k + 1].data(), p_[k + 1].data(), dpi_[k].data());
+    }
   }
 }
 
