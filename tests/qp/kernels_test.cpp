@@ -175,7 +175,7 @@ std::pair<SolveInfo, OcpQpSolution> solveWith(const OcpQp& qp, const OcpQpSettin
   Core<NX, NU> core(qp.dims);
   OcpQpSolution sol(qp.dims);
   SolveInfo info;
-  if (core.load(qp) == Load::Ok) info = core.iterate(qp, sol, false, set);
+  if (core.load(qp, true) == Load::Ok) info = core.iterate(qp, sol, false, set);
   return {info, sol};
 }
 
