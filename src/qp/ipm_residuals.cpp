@@ -13,21 +13,23 @@ void Core<NX, NU>::residuals(const OcpQp& qp) {
   double stat = 0.0, eq = 0.0, ineq = 0.0, comp = 0.0, musum = 0.0;
   for (int k = 0; k <= N_; ++k) {
     if (k < N_) {
-      ru_[k] = rv(qp, k);
-      ru_[k].noalias() += mul(R(qp, k), u_[k]);
-      ru_[k].noalias() += mul(S(qp, k), x_[k]);
-      if constexpr (kBlockedStage<NX, NU>)
+      // The small and dynamic cores keep one expression per residual: one pass, products
+      // accumulated in place by Eigen.
+      if constexpr (kBlockedStage<NX, NU>) {
+        ru_[k] = rv(qp, k);
+        ru_[k].noalias() += mul(R(qp, k), u_[k]);
+        ru_[k].noalias() += mul(S(qp, k), x_[k]);
         gemvT<NX, NU, true>(B(qp, k).data(), pi_[k].data(), ru_[k].data(), ru_[k].data());
-      else
-        ru_[k].noalias() += mul(B(qp, k).transpose(), pi_[k]);
+      } else {
+        ru_[k].noalias() =
+            R(qp, k) * u_[k] + S(qp, k) * x_[k] + rv(qp, k) + B(qp, k).transpose() * pi_[k];
+      }
       if constexpr (kBlockedStage<NX, NU>) {
         gemv<NX, NX, true>(A(qp, k).data(), x_[k].data(), bv(qp, k).data(), rdyn_[k].data());
         rdyn_[k] -= x_[k + 1];
         gemv<NX, NU, true>(B(qp, k).data(), u_[k].data(), rdyn_[k].data(), rdyn_[k].data());
       } else {
-        rdyn_[k] = bv(qp, k) - x_[k + 1];
-        rdyn_[k].noalias() += mul(A(qp, k), x_[k]);
-        rdyn_[k].noalias() += mul(B(qp, k), u_[k]);
+        rdyn_[k].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + bv(qp, k) - x_[k + 1];
       }
       eq = std::max(eq, rdyn_[k].cwiseAbs().maxCoeff());
     }
@@ -36,8 +38,7 @@ void Core<NX, NU>::residuals(const OcpQp& qp) {
         gemv<NX, NX, true>(Q(qp, k).data(), x_[k].data(), qv(qp, k).data(), rx_[k].data());
         rx_[k] -= pi_[k - 1];
       } else {
-        rx_[k] = qv(qp, k) - pi_[k - 1];
-        rx_[k].noalias() += mul(Q(qp, k), x_[k]);
+        rx_[k].noalias() = Q(qp, k) * x_[k] + qv(qp, k) - pi_[k - 1];
       }
       if (k < N_) {
         rx_[k].noalias() += mul(S(qp, k).transpose(), u_[k]);
