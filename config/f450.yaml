@@ -74,6 +74,7 @@ generator:
   arrival_weight: 30        # on the position at each waypoint's arrival [1/m^2]
   tilt_rate_weight: 1       # on (theta_d - theta)^2 + (phi_d - phi)^2: smooth tilt commands [1/rad^2]
   hold_weight: 300          # on position and payload offset while the path holds before a move [1/m^2]
+  start_radius: 0.1         # a first waypoint this close to the vehicle counts as reached [m]
   tilt_max: 0.3             # hard |theta_d|, |phi_d|, soft |theta|, |phi| [rad]
   speed_max: 4.0            # soft |vx|, |vy| [m/s]
   swing_max: 0.3            # soft |phi_l|, |theta_l| [rad]

@@ -63,7 +63,7 @@ control::MpcSettings readMpcSettings(const YamlMap& m, const control::MpcSetting
 control::TrajectoryGeneratorSettings readGeneratorSettings(const YamlMap& m,
                                                            const control::TrajectoryGeneratorSettings& base) {
   m.allowOnly({"horizon", "step", "step_min", "step_max", "q", "r", "terminal_scale",
-               "terminal_rate_weight", "arrival_weight", "tilt_rate_weight", "hold_weight", "tilt_max", "speed_max", "swing_max",
+               "terminal_rate_weight", "arrival_weight", "tilt_rate_weight", "hold_weight", "start_radius", "tilt_max", "speed_max", "swing_max",
                "thrust_min_ratio", "thrust_max_ratio", "soft_linear", "soft_quadratic", "retime_accel",
                "retime_settle", "vz_nominal", "yaw_rate_max", "max_waypoints", "max_iterations",
                "discretization", "planner"});
@@ -79,6 +79,7 @@ control::TrajectoryGeneratorSettings readGeneratorSettings(const YamlMap& m,
   m.read("arrival_weight", s.arrival_weight);
   m.read("tilt_rate_weight", s.tilt_rate_weight);
   m.read("hold_weight", s.hold_weight);
+  m.read("start_radius", s.start_radius);
   m.read("tilt_max", s.tilt_max);
   m.read("speed_max", s.speed_max);
   m.read("swing_max", s.swing_max);

@@ -57,6 +57,7 @@ FieldErrors validate(const TrajectoryGeneratorSettings& s) {
   c.nonNegative("arrival_weight", s.arrival_weight, "1/m^2");
   c.nonNegative("tilt_rate_weight", s.tilt_rate_weight, "1/rad^2");
   c.nonNegative("hold_weight", s.hold_weight, "1/m^2");
+  c.nonNegative("start_radius", s.start_radius, "m");
   c.check("tilt_max", s.tilt_max, s.tilt_max > 0.0 && s.tilt_max <= 1.2, "in (0, 1.2]", "rad");
   c.check("swing_max", s.swing_max, s.swing_max > 0.0 && s.swing_max <= 1.2, "in (0, 1.2]", "rad");
   c.positive("speed_max", s.speed_max, "m/s");
@@ -506,6 +507,8 @@ PlanInfo TrajectoryGenerator::plan(double t, const model::State& x0, double yaw0
   }
   if (!anchored_) {
     anchor_ = x0.head<3>();
+    // Hovering at the first waypoint, within the fix's noise: there (start_radius).
+    if ((waypoints_.front().position - anchor_).norm() <= s_.start_radius) anchor_ = waypoints_.front().position;
     anchor_yaw_ = yaw0;
     anchored_ = true;
     retime_t_ = t;

@@ -166,6 +166,50 @@ TEST(TrajectoryGenerator, AHoldBeforeAnAnnouncedMoveIsHeld) {
   EXPECT_GT(free.command_step, 0.4);
 }
 
+TEST(TrajectoryGenerator, AStartMillimetresOffTheFirstWaypointIsAHold) {
+  // A vehicle hovering at its first waypoint, as a 1 cm position fix sees it: a few millimetres
+  // off. The same figure-8 announced 2 s ahead as above, on a 2.76 m cable.
+  model::VehicleParams vp;
+  vp.cable_length = 2.76;
+  vp.payload_mass = 0.48;
+  std::vector<Waypoint> wps{{0.0, {0, 0, 5}, 0.0}};
+  const double period = 15.5, ramp = 3.0, w = 2.0 * M_PI / period;
+  for (int k = 0; k <= 80; ++k) {
+    const double tau = 0.1 * k;
+    const double s = tau < ramp ? 0.5 * tau - ramp / (2.0 * M_PI) * std::sin(M_PI * tau / ramp) : tau - 0.5 * ramp;
+    wps.push_back({2.0 + tau, {10.0 * std::sin(w * s), 5.0 * std::sin(2.0 * w * s), 5.0}, 0.0});
+  }
+  struct Start {
+    double swing = 0, delay = 0;
+  };
+  const auto plan = [&](double radius, const Eigen::Vector3d& from) {
+    TrajectoryGeneratorSettings s;
+    s.start_radius = radius;
+    TrajectoryGenerator tg(vp, s);
+    EXPECT_TRUE(tg.setWaypoints(wps, 0.0));
+    const control::PlanInfo info = tg.plan(0.0, hoverAt(from));
+    EXPECT_TRUE(info.ok());
+    const auto& tr = tg.trajectory();
+    Start r;
+    r.delay = info.max_delay;
+    for (int k = 0; k < tr.count && tr.t0 + k * tr.dt < 1.95; ++k) r.swing = std::max(r.swing, model::swing(tr.x[k]));
+    return r;
+  };
+  const Eigen::Vector3d off(0.004, -0.003, 4.998);
+  const double radius = TrajectoryGeneratorSettings{}.start_radius;
+  const Start exact = plan(radius, {0, 0, 5}), near = plan(radius, off), strict = plan(0.0, off);
+  std::printf("swing before the move %.3f / %.3f / %.3f rad, latest arrival %.2f / %.2f / %.2f s late "
+              "(exact start / %.0f cm radius / none)\n",
+              exact.swing, near.swing, strict.swing, exact.delay, near.delay, strict.delay, radius * 100.0);
+  EXPECT_LT(near.swing, 0.05);                    // held, as from the waypoint itself
+  EXPECT_NEAR(near.delay, exact.delay, 1e-9);     // and on the same schedule
+  EXPECT_GT(strict.swing, 0.1);                   // a millimetre leg: a transfer, not a hold
+  EXPECT_GT(strict.delay, exact.delay + 0.5);     // re-timed by most of a pendulum period
+  TrajectoryGeneratorSettings bad;
+  bad.start_radius = -0.1;
+  EXPECT_FALSE(control::validate(bad).empty());
+}
+
 TEST(TrajectoryGenerator, ThirtyMetreStepRespectsSoftLimitsAndIsSwayFree) {
   TrajectoryGenerator tg(model::VehicleParams{});
   ASSERT_TRUE(tg.setWaypoints(std::vector<Waypoint>{{0.0, {30, 0, 2}, 0.0}}, 0.0));

@@ -111,6 +111,15 @@ struct TrajectoryGeneratorSettings {
   /// reference's first acceleration swings it 0.15 rad while the target holds. Default 300 (10× the
   /// arrival weight: the hold is kept to centimetres).
   double hold_weight = 300.0;
+  /// A first waypoint within this distance of where the vehicle is at the first plan after
+  /// setWaypoints [m], ≥ 0, is taken as reached: the timed path starts there, and the hold
+  /// before a move is held. A vehicle hovering at its first waypoint is never exactly on it (a
+  /// 1 cm fix is off by millimetres), and without this a leg of those millimetres was a
+  /// rest-to-rest transfer: re-timed to a pendulum period (the whole reference 1.7 s late on a
+  /// 2.7 m cable) and not a hold, so the plan pre-swung the payload for the first move (figure-8
+  /// announced 2 s ahead: 0.15 rad before the target moved). The MPC removes the offset. Default
+  /// 0.1 (the settling and on-time tolerance); 0: only an exact match.
+  double start_radius = 0.1;
   /// Hard limit on |θ_d|, |φ_d| and soft limit on |θ|, |φ| [rad], in (0, 1.2]; default 0.3.
   double tilt_max = 0.3;
   double speed_max = 4.0;  ///< soft limit on |ẋ|, |ẏ| [m/s], > 0; default 4
