@@ -33,6 +33,9 @@ estimator:
   estimate_attitude_offset: true
   attitude_offset_std: [0.001, 0.001]   # [rad/sqrt(s)]
   max_gap: 0.5                       # [s]
+  # The start: hovering at rest, the payload hanging (false: nothing known, initial_std's).
+  start_at_rest: true
+  at_rest_std: {velocity: 0.1, swing: 0.05, swing_rate: 0.1}   # [m/s], [rad], [rad/s]
 # Tracking MPC (thesis ch. 4, 5.3; Table 5.3 weights, Table 5.4 limits): io/include/slung/io/mpc_yaml.hpp
 # and docs/mpc.md. Every key is optional; these are the defaults. Weights are on
 # the state [x y z phi_l theta_l vx vy vz dphi_l dtheta_l theta phi] (entries left out: default,

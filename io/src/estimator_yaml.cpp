@@ -26,7 +26,7 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
                                                     const estimation::EstimatorSettings& base) {
   e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "specific_force_std_z", "specific_force_start_delay", "specific_force_max_tilt", "position_latency", "estimate_force",
                "force_std", "estimate_attitude_bias", "attitude_bias_std", "estimate_attitude_offset",
-               "attitude_offset_std", "initial_std", "max_gap",
+               "attitude_offset_std", "start_at_rest", "at_rest_std", "initial_std", "max_gap",
                "dt_reuse_tolerance", "discretization", "detect_kicks", "kick_threshold", "kick_window",
                "kick_confirm", "kick_holdoff", "kick_max_jump", "kick_max_tilt", "kick_max_speed", "hover_speed",
                "hover_velocity_scale", "hover_position_scale"});
@@ -45,6 +45,13 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
   readVector(e, "attitude_bias_std", s.attitude_bias_std);
   s.estimate_attitude_offset = e.get<bool>("estimate_attitude_offset", s.estimate_attitude_offset);
   readVector(e, "attitude_offset_std", s.attitude_offset_std);
+  s.start_at_rest = e.get<bool>("start_at_rest", s.start_at_rest);
+  if (auto rest = e.optionalMap("at_rest_std")) {
+    rest->allowOnly({"velocity", "swing", "swing_rate"});
+    rest->read("velocity", s.at_rest_velocity_std);
+    rest->read("swing", s.at_rest_swing_std);
+    rest->read("swing_rate", s.at_rest_swing_rate_std);
+  }
   if (auto init = e.optionalMap("initial_std")) {
     init->allowOnly({"position", "swing", "velocity", "swing_rate", "attitude", "force", "attitude_bias", "attitude_offset"});
     init->read("position", s.initial_position_std);
@@ -76,13 +83,16 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
     else e.fail("discretization", "expected 'zoh' or 'euler', got '" + d + "'");
   }
 
-  // Field names are the key names, with "[i]" for a list entry and "initial_<x>_std" for the
-  // initial_std map's <x> (the messages keep the field names).
+  // Field names are the key names, with "[i]" for a list entry and "initial_<x>_std" /
+  // "at_rest_<x>_std" for the initial_std / at_rest_std map's <x> (the messages keep the field
+  // names).
   const FieldErrors errors = estimation::validate(s);
   if (!errors.empty()) {
     std::string key = errors.front().field.substr(0, errors.front().field.find('['));
     if (key.rfind("initial_", 0) == 0)
       key = "initial_std." + key.substr(8, key.size() - 8 - 4);  // initial_<x>_std
+    else if (key.rfind("at_rest_", 0) == 0)
+      key = "at_rest_std." + key.substr(8, key.size() - 8 - 4);  // at_rest_<x>_std
     e.failAtPath(key, joinMessages(errors));
   }
   return s;

@@ -20,6 +20,9 @@ FieldErrors validate(const EstimatorSettings& s) {
   if (s.estimate_attitude_bias) c.eachPositive("attitude_bias_std", s.attitude_bias_std, "rad/sqrt(s)");
   if (s.estimate_attitude_offset)
     c.eachPositive("attitude_offset_std", s.attitude_offset_std, "rad/sqrt(s)");
+  c.positive("at_rest_velocity_std", s.at_rest_velocity_std, "m/s");
+  c.positive("at_rest_swing_std", s.at_rest_swing_std, "rad");
+  c.positive("at_rest_swing_rate_std", s.at_rest_swing_rate_std, "rad/s");
   c.positive("initial_position_std", s.initial_position_std, "m");
   c.positive("initial_swing_std", s.initial_swing_std, "rad");
   c.positive("initial_velocity_std", s.initial_velocity_std, "m/s");

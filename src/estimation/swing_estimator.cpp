@@ -71,6 +71,12 @@ SwingEstimator::SwingEstimator(const model::VehicleParams& params, const Estimat
     p0.segment<2>(iz::O_THETA).setConstant(settings.initial_attitude_offset_std);
   P0_.setZero();
   P0_.diagonal() = p0.cwiseAbs2();
+  P_start_ = P0_;
+  if (settings.start_at_rest) {
+    P_start_.diagonal().segment<3>(ix::VX).setConstant(settings.at_rest_velocity_std * settings.at_rest_velocity_std);
+    P_start_.diagonal().segment<2>(ix::PHI_L).setConstant(settings.at_rest_swing_std * settings.at_rest_swing_std);
+    P_start_.diagonal().segment<2>(ix::DPHI_L).setConstant(settings.at_rest_swing_rate_std * settings.at_rest_swing_rate_std);
+  }
 
   // Position fix taken τ ago: p(t − τ) ≈ p(t) − τ·v(t).
   Hp_.setZero();
@@ -111,7 +117,7 @@ SwingEstimator::SwingEstimator(const model::VehicleParams& params, const Estimat
 
 void SwingEstimator::reset() noexcept {
   z_.setZero();
-  P_ = P0_;
+  P_ = P_start_;
   u_ = model::hoverInput(params_);
   t_ = std::numeric_limits<double>::quiet_NaN();
   t_position_ = t_attitude_ = t_specific_force_ = t_;
@@ -454,9 +460,10 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   predicted(0) += thrust_ratio * Hf_(0, ix::THETA) * z_(ix::THETA);
   predicted(1) += thrust_ratio * Hf_(1, ix::PHI) * z_(ix::PHI);
   const Eigen::Vector3d innovation = y - predicted;
-  // Horizontally only from specific_force_start_delay after ready: at the start the covariance
-  // is large and a sample taken in a hard manoeuvre would throw the swing estimate far
-  // (measured: 0.7 rad). Vertically from the start: the vertical channel has no swing in it.
+  // Horizontally from specific_force_start_delay after ready (default at once: the at-rest start
+  // keeps the swing covariance small; a wide start lets the fixes narrow it first, or a sample
+  // taken in a hard manoeuvre throws the swing estimate far). Vertically from the start: the
+  // vertical channel has no swing in it.
   const bool horizontal = t - t_ready_ >= settings_.specific_force_start_delay;
   const bool fused = horizontal ? fuse<3>(innovation, Hf_, r_specific_force_)
                                 : fuse<1>(innovation.tail<1>(), Hf_.bottomRows<1>(), r_specific_force_.tail<1>());

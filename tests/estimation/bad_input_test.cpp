@@ -93,6 +93,27 @@ TEST(BadInput, RepeatedTimestampIsRejectedPerSensor) {
   EXPECT_EQ(r.kf.predict(r.t, model::hoverInput(r.p)), EstimatorStatus::Ok);
 }
 
+// The start is hovering at rest (start_at_rest); a gap forgets: velocity and swing go back to
+// initial_std's deviations, not to the at-rest ones.
+TEST(BadInput, TheStartIsAtRestAndAGapForgets) {
+  const estimation::EstimatorSettings defaults;
+  for (const bool at_rest : {true, false}) {
+    estimation::EstimatorSettings s;
+    s.start_at_rest = at_rest;
+    estimation::SwingEstimator kf(model::VehicleParams{}, s);
+    const auto sd = [&](int i) { return std::sqrt(kf.covariance()(i, i)); };
+    EXPECT_DOUBLE_EQ(sd(model::ix::VY), at_rest ? defaults.at_rest_velocity_std : defaults.initial_velocity_std);
+    EXPECT_DOUBLE_EQ(sd(model::ix::THETA_L), at_rest ? defaults.at_rest_swing_std : defaults.initial_swing_std);
+    EXPECT_DOUBLE_EQ(sd(model::ix::DPHI_L), at_rest ? defaults.at_rest_swing_rate_std : defaults.initial_swing_rate_std);
+    EXPECT_DOUBLE_EQ(sd(estimation::iz::FX), defaults.initial_force_std);  // the force: as wide either way
+    kf.updateAttitude(0.0, 0.0, 0.0, 0.0);
+    kf.updatePosition(0.0, Eigen::Vector3d(0, 0, 2));
+    EXPECT_EQ(kf.updateAttitude(2.0, 0.0, 0.0, 0.0), EstimatorStatus::GapReset);
+    EXPECT_DOUBLE_EQ(sd(model::ix::VX), defaults.initial_velocity_std);
+    EXPECT_DOUBLE_EQ(sd(model::ix::PHI_L), defaults.initial_swing_std);
+  }
+}
+
 TEST(BadInput, GapOfSecondsResetsAndRecovers) {
   Running r;
   r.fly(5.0);

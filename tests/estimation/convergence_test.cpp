@@ -20,6 +20,7 @@ double swingError(const estimation::SwingEstimator& kf, double phi_l, double the
 TEST(Convergence, LinearModelFromWrongInitialSwing) {
   const model::VehicleParams p;
   estimation::EstimatorSettings s;
+  s.start_at_rest = false;  // a payload swinging at the start: nothing known (initial_std)
   test::LinearTruth truth(p, s, 11);
   truth.noise = false;
   truth.z(model::ix::Z) = 2.0;

@@ -34,6 +34,8 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
       "  force_std: [1, 1, 1]\n"
       "  estimate_attitude_bias: true\n"
       "  attitude_bias_std: [0.003, 0.004]\n"
+      "  start_at_rest: false\n"
+      "  at_rest_std: {velocity: 0.2, swing: 0.04, swing_rate: 0.3}\n"
       "  initial_std: {position: 2, swing: 0.5, velocity: 3, swing_rate: 4, attitude: 0.2, force: 5, attitude_bias: 0.1}\n"
       "  max_gap: 1.5\n"
       "  dt_reuse_tolerance: 0.0\n"
@@ -54,6 +56,10 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
   EXPECT_FALSE(s.estimate_force);
   EXPECT_TRUE(s.estimate_attitude_bias);
   EXPECT_DOUBLE_EQ(s.attitude_bias_std(1), 0.004);
+  EXPECT_FALSE(s.start_at_rest);
+  EXPECT_DOUBLE_EQ(s.at_rest_velocity_std, 0.2);
+  EXPECT_DOUBLE_EQ(s.at_rest_swing_std, 0.04);
+  EXPECT_DOUBLE_EQ(s.at_rest_swing_rate_std, 0.3);
   EXPECT_DOUBLE_EQ(s.initial_swing_rate_std, 4.0);
   EXPECT_DOUBLE_EQ(s.initial_attitude_bias_std, 0.1);
   EXPECT_DOUBLE_EQ(s.max_gap, 1.5);
@@ -98,6 +104,13 @@ TEST(EstimatorYaml, ErrorsNameFileLineAndKey) {
   } catch (const io::YamlError& e) {
     EXPECT_THAT(e.what(), HasSubstr("estimator.initial_std.swing: initial_swing_std = 0 is out of range"));
   }
+  try {
+    io::readEstimatorSettings(section("estimator:\n  at_rest_std: {velocity: 0.1, swing: -0.05}\n"));
+    FAIL();
+  } catch (const io::YamlError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("estimator.at_rest_std.swing: at_rest_swing_std = -0.05 is out of range"));
+  }
+  EXPECT_THROW(io::readEstimatorSettings(section("estimator:\n  at_rest_std: {speed: 0.1}\n")), io::YamlError);
   try {
     io::readEstimatorSettings(section("estimator:\n  kick_threshold: -0.5\n"));
     FAIL();

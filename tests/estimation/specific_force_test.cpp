@@ -81,6 +81,7 @@ TEST(SpecificForce, ShowsTheSwingSoonerThanThePositionAlone) {
 TEST(SpecificForce, MatchesTheNonlinearModelAtHoverAndInATiltedAcceleration) {
   estimation::EstimatorSettings s;
   s.specific_force_start_delay = 0.0;  // fused from the first sample
+  s.start_at_rest = false;             // with initial_std's swing deviation: a useful gain
   for (const model::VehicleParams& p : {model::VehicleParams{}, test::otherVehicle()}) {
     for (const double tilt : {0.0, 0.05}) {
       SCOPED_TRACE(testing::Message() << "l = " << p.cable_length << ", tilt " << tilt);
@@ -217,7 +218,9 @@ namespace {
 
 TEST(SpecificForce, WaitsAfterTheStartAndSkipsHardTilt) {
   const model::VehicleParams p;
-  estimation::SwingEstimator kf(p);  // defaults: 1 s start delay, 0.6 rad tilt
+  estimation::EstimatorSettings s;
+  s.specific_force_start_delay = 1.0;  // the default tilt gate: 0.6 rad
+  estimation::SwingEstimator kf(p, s);
   kf.updateAttitude(0.0, 0, 0, 0);
   kf.updatePosition(0.0, Eigen::Vector3d(0, 0, 2));
   ASSERT_TRUE(kf.ready());
@@ -246,7 +249,9 @@ TEST(SpecificForce, NearHoverTheTimeUpdateTiltsTheWeightHeldAsTheAccelerometerMo
   double dv[2] = {0.0, 0.0};
   for (int i = 0; i < 2; ++i) {
     const double weight = i == 0 ? 1.0 : 1.2;  // the true weight over the told M_t·g
-    estimation::SwingEstimator kf(p, {});
+    estimation::EstimatorSettings s;
+    s.specific_force_start_delay = 1.0;  // the sample below is fused vertically only
+    estimation::SwingEstimator kf(p, s);
     estimation::SwingEstimator::AugState z = estimation::SwingEstimator::AugState::Zero();
     z(ix::THETA) = theta;
     z(iz::FZ) = -(weight - 1.0) * p.hoverThrust();  // f̂_z has read the heavier vehicle

@@ -38,10 +38,14 @@ struct EstimatorSettings {
   /// ... and on the vertical axis [m/s²], > 0: above the horizontal value for the rotors' lag
   /// behind the commanded thrust (the filter predicts with the command) and the vibration.
   double specific_force_std_z = 0.5;
-  /// The accelerometer is fused from this long after the filter became ready [s], ≥ 0: at the
-  /// start the covariance is large, and a sample taken in a hard manoeuvre (the hover model's
-  /// acceleration is off there) would throw the swing estimate far (measured: 0.7 rad).
-  double specific_force_start_delay = 1.0;
+  /// The horizontal accelerometer is fused from this long after the filter became ready [s],
+  /// ≥ 0; default 0 (from the first sample). With the at-rest start below the swing covariance
+  /// is small from the start and the accelerometer is what keeps the swing and velocity
+  /// estimates right while the fixes are few. A filter started without that prior
+  /// (start_at_rest false) has a large covariance at first, and a sample taken in a hard
+  /// manoeuvre then threw the swing estimate far (measured: 0.7 rad): a delay of about 1 s
+  /// lets the fixes narrow it first.
+  double specific_force_start_delay = 0.0;
   /// ... and only while the estimated tilt is below this [rad], > 0 (same reason; above the
   /// MPC's soft 0.5 rad: a tighter gate left the 2.5 m-cable step without it for seconds and
   /// cost 2 s of settling).
@@ -84,7 +88,22 @@ struct EstimatorSettings {
   double hover_velocity_scale = 0.5;   ///< (0, 1]
   double hover_position_scale = 3.0;   ///< ≥ 1
 
-  /// Initial standard deviations (also used after a gap or a covariance reset), each > 0.
+  /// The start: the filter's first covariance says "hovering at rest, the payload hanging"
+  /// (start_at_rest, default true): velocities, swing and swing rates start at zero with the
+  /// at_rest_* deviations below instead of initial_std's, the force and attitude offset with
+  /// initial_std's (the force prior holds the lean at rest, see swing_estimator.hpp). That is how
+  /// a flight starts: slung takes over from the autopilot's position hold. With initial_std's
+  /// 1 m/s and 0.3 rad the first second's velocity and swing estimates were the noise of the
+  /// first fixes, and the MPC acting on them swung a payload at rest (envelope: 0.075 rad median
+  /// before the target moved, 0.025 rad on the true state). false: a start with nothing known
+  /// (a vehicle taken over in flight, the payload swinging), as after a gap.
+  bool start_at_rest = true;
+  double at_rest_velocity_std = 0.1;     ///< ẋ, ẏ, ż at the start [m/s], > 0 (a hover's drift)
+  double at_rest_swing_std = 0.05;       ///< φ_l, θ_l at the start [rad], > 0 (≈ the settled band)
+  double at_rest_swing_rate_std = 0.1;   ///< φ̇_l, θ̇_l at the start [rad/s], > 0
+
+  /// Initial standard deviations, each > 0: after a gap or a covariance reset, and at the start
+  /// for the states start_at_rest leaves out (all of them when it is false).
   double initial_position_std = 1.0;    ///< [m] (replaced by position_std at the first fix)
   double initial_swing_std = 0.3;       ///< φ_l, θ_l [rad]
   double initial_velocity_std = 1.0;    ///< ẋ, ẏ, ż [m/s]

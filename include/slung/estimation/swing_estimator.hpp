@@ -77,7 +77,8 @@ class SwingEstimator {
   /// Validates params and settings; throws ValidationError naming each bad field.
   SwingEstimator(const model::VehicleParams& params, const EstimatorSettings& settings = {});
 
-  /// Back to the state after construction (not ready, no time, hover input held).
+  /// Back to the state after construction (not ready, no time, hover input held, the start's
+  /// covariance: EstimatorSettings::start_at_rest).
   void reset() noexcept;
 
   /// Time update to t [s] with the input held since the previous call, then holds `u` from t on.
@@ -211,7 +212,8 @@ class SwingEstimator {
   Covariance Qd_ = Covariance::Zero();  // discrete process noise for step_.dt
   Covariance Qc_hover_ = Covariance::Zero();  // the same near hover (hover_* scales)
   Covariance Qd_hover_ = Covariance::Zero();
-  Covariance P0_ = Covariance::Zero();  // initial covariance
+  Covariance P0_ = Covariance::Zero();       // nothing known: after a gap or a covariance reset
+  Covariance P_start_ = Covariance::Zero();  // the start (start_at_rest: hovering at rest)
   Covariance tmp_ = Covariance::Zero();
   Covariance ikh_ = Covariance::Zero();
   Eigen::Matrix<double, 3, kNumStates> Hp_ = Eigen::Matrix<double, 3, kNumStates>::Zero();

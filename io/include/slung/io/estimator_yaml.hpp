@@ -15,6 +15,8 @@
 //     attitude_bias_std: [0.002, 0.002]  # [rad/sqrt(s)]
 //     estimate_attitude_offset: true     # the offset the flight controller flies on, body frame
 //     attitude_offset_std: [0.001, 0.001]  # [rad/sqrt(s)]
+//     start_at_rest: true                # the start: hovering at rest, the payload hanging
+//     at_rest_std: {velocity: 0.1, swing: 0.05, swing_rate: 0.1}
 //     initial_std: {position: 1.0, swing: 0.3, velocity: 1.0, swing_rate: 1.0,
 //                   attitude: 0.1, force: 2.0, attitude_bias: 0.05, attitude_offset: 0.05}
 //     max_gap: 0.5                       # [s]
@@ -22,7 +24,7 @@
 //     discretization: zoh                # or euler
 //     specific_force_std: [0.2, 0.2]     # accelerometer (x, y) [m/s^2]
 //     specific_force_std_z: 0.5          # accelerometer, vertical [m/s^2]
-//     specific_force_start_delay: 1.0    # [s]
+//     specific_force_start_delay: 0.0    # [s]
 //     specific_force_max_tilt: 0.6       # [rad]
 //     hover_speed: 0.5                   # [m/s]; hover tuning (estimator_settings.hpp)
 //     hover_velocity_scale: 0.5
