@@ -118,6 +118,19 @@ TEST(TrajectoryGenerator, PreviewLowersPeakSwingAndTilt) {
   }
 }
 
+/// A figure-8 announced 2 s ahead, as the sim writes it: the centre (0, 0, 5) at 0 and 2 s, then
+/// a knot every 0.1 s of the 10 x 5 m figure (period 15.5 s) with a 3 s speed ramp.
+std::vector<Waypoint> announcedFigure8() {
+  std::vector<Waypoint> wps{{0.0, {0, 0, 5}, 0.0}};
+  const double period = 15.5, ramp = 3.0, w = 2.0 * M_PI / period;
+  for (int k = 0; k <= 80; ++k) {
+    const double tau = 0.1 * k;
+    const double s = tau < ramp ? 0.5 * tau - ramp / (2.0 * M_PI) * std::sin(M_PI * tau / ramp) : tau - 0.5 * ramp;
+    wps.push_back({2.0 + tau, {10.0 * std::sin(w * s), 5.0 * std::sin(2.0 * w * s), 5.0}, 0.0});
+  }
+  return wps;
+}
+
 // A figure-8 announced 2 s ahead (the sim's form: the centre at 0 and 2 s, then a knot every
 // 0.1 s of the 10 x 5 m figure with a 3 s speed ramp), on a 2.8 m cable. The plan holds: before
 // the reference moves the UAV stays within centimetres and the payload hangs still, and the tilt
@@ -128,13 +141,7 @@ TEST(TrajectoryGenerator, AHoldBeforeAnAnnouncedMoveIsHeld) {
   model::VehicleParams vp;
   vp.cable_length = 2.76;
   vp.payload_mass = 0.48;
-  std::vector<Waypoint> wps{{0.0, {0, 0, 5}, 0.0}};
-  const double period = 15.5, ramp = 3.0, w = 2.0 * M_PI / period;
-  for (int k = 0; k <= 80; ++k) {
-    const double tau = 0.1 * k;
-    const double s = tau < ramp ? 0.5 * tau - ramp / (2.0 * M_PI) * std::sin(M_PI * tau / ramp) : tau - 0.5 * ramp;
-    wps.push_back({2.0 + tau, {10.0 * std::sin(w * s), 5.0 * std::sin(2.0 * w * s), 5.0}, 0.0});
-  }
+  const std::vector<Waypoint> wps = announcedFigure8();
   struct Before {
     double swing = 0, offset = 0, command_step = 0;
   };
@@ -172,13 +179,7 @@ TEST(TrajectoryGenerator, AStartMillimetresOffTheFirstWaypointIsAHold) {
   model::VehicleParams vp;
   vp.cable_length = 2.76;
   vp.payload_mass = 0.48;
-  std::vector<Waypoint> wps{{0.0, {0, 0, 5}, 0.0}};
-  const double period = 15.5, ramp = 3.0, w = 2.0 * M_PI / period;
-  for (int k = 0; k <= 80; ++k) {
-    const double tau = 0.1 * k;
-    const double s = tau < ramp ? 0.5 * tau - ramp / (2.0 * M_PI) * std::sin(M_PI * tau / ramp) : tau - 0.5 * ramp;
-    wps.push_back({2.0 + tau, {10.0 * std::sin(w * s), 5.0 * std::sin(2.0 * w * s), 5.0}, 0.0});
-  }
+  const std::vector<Waypoint> wps = announcedFigure8();
   struct Start {
     double swing = 0, delay = 0;
   };
