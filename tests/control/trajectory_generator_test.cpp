@@ -1,5 +1,5 @@
 // Trajectory generator (thesis 5.3, 6.3) and its planner wrapper: arrival, soft limits on a 30 m
-// step, sway-free end, dynamic consistency, preview, bad waypoints, re-timing, solver failure,
+// step, sway-free end, dynamic consistency, preview, the knots' phase, bad waypoints, re-timing, solver failure,
 // warm start without allocation, deterministic and threaded hand-over.
 #include "slung/control/trajectory_generator.hpp"
 #include "slung/control/trajectory_planner.hpp"
@@ -209,6 +209,55 @@ TEST(TrajectoryGenerator, AStartMillimetresOffTheFirstWaypointIsAHold) {
   TrajectoryGeneratorSettings bad;
   bad.start_radius = -0.1;
   EXPECT_FALSE(control::validate(bad).empty());
+}
+
+// Where the waypoints fall between the plan's knots must not move the plan: the sim's figure-8
+// has a knot every 0.1 s and is planned on 0.2 s steps (its long horizon), and the controller
+// re-plans every second from the plan's own state, at a phase set by when the filter was ready.
+// Re-planned at whole seconds or 0.05, 0.1, 0.15 s later, the plan follows the figure equally
+// well. Two things made it depend on that phase (measured, mean distance to the figure at phases
+// 0 and 0.05 s: 0.148 and 0.062 m; with only one of the two fixed 0.046 / 0.066 and 0.151 /
+// 0.036 m): each waypoint's arrival cost on its nearest knot, aimed at the waypoint itself,
+// pulled the plan up to dt/2 early or late; and the path's acceleration by central differences
+// over ±0.05 s doubled on a knot at a waypoint and vanished on one between two.
+TEST(TrajectoryGenerator, TheKnotsPhaseDoesNotShiftThePlan) {
+  model::VehicleParams vp;  // the thesis's 0.5 kg on 1 m
+  const std::vector<Waypoint> wps = announcedFigure8();
+  const auto target = [&](double t) {
+    const auto it = std::lower_bound(wps.begin(), wps.end(), t, [](const Waypoint& w, double v) { return w.t < v; });
+    if (it == wps.begin()) return wps.front().position;
+    if (it == wps.end()) return wps.back().position;
+    const double a = (t - std::prev(it)->t) / (it->t - std::prev(it)->t);
+    return Eigen::Vector3d(std::prev(it)->position + a * (it->position - std::prev(it)->position));
+  };
+  const auto follow = [&](double phase) {
+    TrajectoryGeneratorSettings s;
+    s.step = 0.2;
+    TrajectoryGenerator tg(vp, s);
+    EXPECT_TRUE(tg.setWaypoints(wps, 0.0));
+    EXPECT_TRUE(tg.plan(0.0, hoverAt({0, 0, 5})).ok());
+    for (int i = 1; i <= 6; ++i) {  // receding re-plans from the plan's own state
+      const double t = i + phase;
+      model::State x;
+      model::Input u;
+      double yaw;
+      EXPECT_TRUE(tg.trajectory().sample(t, x, u, yaw));
+      EXPECT_TRUE(tg.plan(t, x).ok());
+    }
+    // The last plan over the figure's next 3 s (before its end at 10 s).
+    double sum = 0.0;
+    int n = 0;
+    for (double t = 6.0 + phase; t < 9.0; t += 0.01, ++n) sum += (positionAt(tg.trajectory(), t) - target(t)).norm();
+    return sum / n;
+  };
+  const double on_grid = follow(0.0);
+  EXPECT_LT(on_grid, 0.05);
+  for (double phase : {0.05, 0.1, 0.15}) {
+    const double off_grid = follow(phase);
+    std::printf("mean distance of the plan to the figure: %.3f m re-planned at whole seconds, %.3f m %.2f s later\n",
+                on_grid, off_grid, phase);
+    EXPECT_NEAR(off_grid, on_grid, 0.005) << "phase " << phase << " s";
+  }
 }
 
 TEST(TrajectoryGenerator, ThirtyMetreStepRespectsSoftLimitsAndIsSwayFree) {
