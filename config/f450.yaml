@@ -26,7 +26,7 @@ estimator:
   attitude_std: [0.005, 0.005]       # (pitch, roll) [rad]
   position_latency: 0.05             # RTK GPS fix age when it arrives [s]
   estimate_force: true
-  force_std: [0.05, 0.05, 0.05]      # [N/sqrt(s)]
+  force_std: [0.15, 0.15, 0.15]      # [N/sqrt(s)]
   estimate_attitude_bias: false
   # The offset of the flight controller's attitude estimate (body frame) that its inner loop
   # flies on: a force in W that turns with the UAV, told apart from the wind by a turn.

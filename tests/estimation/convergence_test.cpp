@@ -21,6 +21,7 @@ TEST(Convergence, LinearModelFromWrongInitialSwing) {
   const model::VehicleParams p;
   estimation::EstimatorSettings s;
   s.start_at_rest = false;  // a payload swinging at the start: nothing known (initial_std)
+  s.force_std.setConstant(0.05);  // no force in the truth: the slow walk sets the late noise
   test::LinearTruth truth(p, s, 11);
   truth.noise = false;
   truth.z(model::ix::Z) = 2.0;

@@ -15,6 +15,9 @@ namespace iz = estimation::iz;
 TEST(Disturbance, ConstantForceOnLinearModel) {
   const model::VehicleParams p;
   estimation::EstimatorSettings s;
+  // A constant force, so the slow walk its truth has: the default's faster one (gusts) follows
+  // it too, at the price of noise, checked at the end.
+  s.force_std.setConstant(0.05);
   test::LinearTruth truth(p, s, 5);
   truth.noise = false;
   truth.z(ix::Z) = 2.0;
@@ -33,6 +36,19 @@ TEST(Disturbance, ConstantForceOnLinearModel) {
   EXPECT_LT(std::hypot(kf.payloadAngles()(0) - truth.z(ix::PHI_L), kf.payloadAngles()(1) - truth.z(ix::THETA_L)), 0.01);
   // Offset-free: the hold cancels f̂, so the UAV ends near its target.
   EXPECT_LT((truth.z.head<3>() - Eigen::Vector3d(0, 0, 2)).norm(), 0.1);
+
+  // The default walk: the same force within 0.15 N (measured 0.09).
+  const estimation::EstimatorSettings d;
+  test::LinearTruth truth_d(p, d, 5);
+  truth_d.noise = false;
+  truth_d.z(ix::Z) = 2.0;
+  truth_d.z.segment<3>(iz::FX) = f;
+  estimation::SwingEstimator kf_d(p, d);
+  test::Plant plant_d{[&](double dt, const model::Input& u) { truth_d.step(dt, u); },
+                      [&] { return Eigen::Vector2d(truth_d.z(ix::THETA), truth_d.z(ix::PHI)); },
+                      [&] { return Eigen::Vector3d(truth_d.z.head<3>()); }};
+  test::runLoop(kf_d, plant_d, o, [](double) {});
+  EXPECT_LT((kf_d.totalForce() - f).norm(), 0.15) << kf_d.totalForce().transpose();
 }
 
 TEST(Disturbance, AttitudeOffsetTheFlightControllerFliesOnNonlinear) {
@@ -43,7 +59,9 @@ TEST(Disturbance, AttitudeOffsetTheFlightControllerFliesOnNonlinear) {
   const Eigen::Vector2d b(0.03, -0.02);  // (θ, φ) [rad]
   model::State x = model::State::Zero();
   x(ix::Z) = 2.0;
-  estimation::SwingEstimator kf(p);
+  estimation::EstimatorSettings s;
+  s.force_std.setConstant(0.05);  // a constant offset: the slow walk sets only the noise
+  estimation::SwingEstimator kf(p, s);
   test::Plant plant{[&](double dt, const model::Input& u) {
                       model::Input ut = u;
                       ut(model::iu::THETA_D) -= b(0) / p.pitch.gain;
@@ -87,6 +105,7 @@ TEST(Disturbance, ReportedAttitudeBiasWithBiasStates) {
   const model::VehicleParams p;
   estimation::EstimatorSettings s;
   s.estimate_attitude_bias = true;
+  s.force_std.setConstant(0.05);  // constant bias, no force: the slow walk sets only the noise
   test::LinearTruth truth(p, s, 9);
   truth.noise = false;
   truth.z(ix::Z) = 2.0;

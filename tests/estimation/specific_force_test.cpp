@@ -145,12 +145,14 @@ TEST(SpecificForce, BadSamplesGetTheirStatusAndChangeNothing) {
 
 /// A knock on the payload at t_kick: the swing rate jumps by 1 rad/s. Returns the mean error
 /// over one pendulum period starting from_periods after it and the number of detected kicks.
+/// force_std > 0 replaces the force's random walk [N/√s].
 std::pair<double, long> knock(bool detect, double duration = 8.0, bool accelerometer = true,
-                              bool estimate_force = true, double from_periods = 0.0) {
+                              bool estimate_force = true, double from_periods = 0.0, double force_std = -1.0) {
   const model::VehicleParams p;
   estimation::EstimatorSettings s;
   s.detect_kicks = detect;
   s.estimate_force = estimate_force;
+  if (force_std > 0.0) s.force_std.setConstant(force_std);
   s.specific_force_start_delay = 0.0;
   test::LinearTruth truth(p, s, 5);
   truth.z(ix::Z) = 2.0;
@@ -188,9 +190,12 @@ TEST(KickDetector, RefitsTheSwingAfterAKnock) {
 }
 
 TEST(KickDetector, FromPositionFixesAloneOnlyWithTheForceStates) {
-  // The fixes show the knock after about 1 s: compare over the second period after it.
-  const auto [err_off, kicks_off] = knock(false, 8.0, false, true, 1.0);
-  const auto [err_on, kicks_on] = knock(true, 8.0, false, true, 1.0);
+  // The fixes show the knock after about 1 s: compare over the second period after it. Without
+  // the accelerometer the detector pays only on a slow force walk (docs/estimation.md): with the
+  // default 0.15 N/√s the force takes the knock's first second (measured: 0.066 rad with the
+  // detector against 0.064 without).
+  const auto [err_off, kicks_off] = knock(false, 8.0, false, true, 1.0, 0.05);
+  const auto [err_on, kicks_on] = knock(true, 8.0, false, true, 1.0, 0.05);
   std::printf("no accelerometer, mean error over the second period after the knock: %.4f rad with the detector (%ld kicks), %.4f without\n", err_on, kicks_on, err_off);
   EXPECT_GE(kicks_on, 1);
   EXPECT_LT(err_on, 0.95 * err_off);  // a small gain here (the fixes hold little of a swing)

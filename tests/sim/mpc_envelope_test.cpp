@@ -61,9 +61,11 @@ payload_mass: 0.49
 plant: {cable_length_scale: 0.92, payload_mass_scale: 0.545}
 )";
 
-Result fly(const std::string& text, bool offset_states = true) {
+/// force_std > 0 replaces the force's random walk [N/√s].
+Result fly(const std::string& text, bool offset_states = true, double force_std = -1.0) {
   ScenarioFile f = parseScenario(text, "envelope_case", std::string(SLUNG_SOURCE_DIR) + "/scenarios");
   f.scenario.estimator.estimate_attitude_offset = offset_states;
+  if (force_std > 0.0) f.scenario.estimator.force_std.setConstant(force_std);
   auto c = makeController(f.scenario.controller, contextFor(f));
   return runScenario(f.scenario, *c);
 }
@@ -79,14 +81,18 @@ double lateness(const Result& r, const Eigen::Vector3d& p, double t_wp) {
 TEST(MpcEnvelope, AHalfTurnOnAnAttitudeOffsetArrivesOnTime) {
   // The offset the flight controller flies on turns with the UAV: after the half turn its force
   // in W has flipped (2·M_t·g·0.05 ≈ 2.7 N), which the world-frame force estimate alone learnt
-  // at its random walk's pace while the swing estimate took the error (measured: 3.3 s late).
+  // at its random walk's pace while the swing estimate took the error (measured: 3.3 s late
+  // at 0.05 N/√s). The offset states make the arrival independent of that pace: on time with
+  // the default walk and with the slow one, late with the slow one and no offset states.
   const Eigen::Vector3d wp(4.96, 0.0, 5.0);
   const Result on = fly(kHalfTurnOnOffset, true);
-  const Result off = fly(kHalfTurnOnOffset, false);
-  const double late_on = lateness(on, wp, 8.72), late_off = lateness(off, wp, 8.72);
-  std::printf("half turn on a 3 deg offset: %.2f s late with the offset states, %.2f s without\n", late_on,
-              late_off);
+  const Result slow = fly(kHalfTurnOnOffset, true, 0.05);
+  const Result off = fly(kHalfTurnOnOffset, false, 0.05);
+  const double late_on = lateness(on, wp, 8.72), late_slow = lateness(slow, wp, 8.72), late_off = lateness(off, wp, 8.72);
+  std::printf("half turn on a 3 deg offset: %.2f s late with the offset states, %.2f s on a 0.05 N/sqrt(s) force walk, "
+              "%.2f s on it without them\n", late_on, late_slow, late_off);
   EXPECT_LE(late_on, 0.5);  // docs/sweep.md on_time
+  EXPECT_LE(late_slow, 0.5);
   EXPECT_GT(late_off, 1.0);  // the states are what makes the difference
   EXPECT_LE(on.metrics.swing_max, 0.35);
 }

@@ -58,7 +58,7 @@ struct EstimatorSettings {
   /// attitude offset the flight controller flies on, which acts exactly like a horizontal force).
   bool estimate_force = true;
   /// Random-walk intensity of that force (x, y, z) [N/√s], > 0 when enabled.
-  Eigen::Vector3d force_std = Eigen::Vector3d(0.05, 0.05, 0.05);
+  Eigen::Vector3d force_std = Eigen::Vector3d(0.15, 0.15, 0.15);
   /// Estimate a constant bias of the reported attitude (θ, φ) relative to the attitude the
   /// inner loop achieves (reported = true + bias) [rad]. Off by default.
   bool estimate_attitude_bias = false;

@@ -10,7 +10,7 @@
 //     attitude_std: [0.005, 0.005]       # (pitch, roll) [rad]
 //     position_latency: 0.05             # [s]
 //     estimate_force: true
-//     force_std: [0.05, 0.05, 0.05]      # [N/sqrt(s)]
+//     force_std: [0.15, 0.15, 0.15]      # [N/sqrt(s)]
 //     estimate_attitude_bias: false
 //     attitude_bias_std: [0.002, 0.002]  # [rad/sqrt(s)]
 //     estimate_attitude_offset: true     # the offset the flight controller flies on, body frame
