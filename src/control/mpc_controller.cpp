@@ -371,25 +371,38 @@ MpcOutput MpcController::fallback(const MpcInput& in, bool state_ok, MpcOutput o
       return out;
     }
   }
-  // 2. Hover-safe: LQR hold of the position where the fallback began.
+  // 2. Hover-safe: LQR hold of the position where the fallback began. The estimated vertical
+  // force is held off in the thrust: at the told hover thrust a vehicle heavier than told
+  // (f̂_z < 0: a payload heavier than told) sank for as long as the fallback lasted.
   out.status = Status::HoverFallback;
   plan_valid_ = false;
-  if (!state_ok) {
+  model::Input u_hold = u_hover_;
+  if (settings_.use_disturbance && std::isfinite(in.disturbance(ix::VZ)))
+    u_hold(iu::F) -= vehicle_.totalMass() * in.disturbance(ix::VZ);  // d_z = f̂_z / M_t
+  // A swing estimate out of range (or not finite) with the UAV's own states usable: hold those,
+  // the payload taken as hanging still, rather than fly level without position feedback.
+  model::State x = in.x;
+  const bool uav_ok = std::isfinite(in.t) && std::isfinite(in.yaw) && x.head<3>().allFinite() &&
+                      x.segment<3>(ix::VX).allFinite() && std::isfinite(x(ix::THETA)) &&
+                      std::isfinite(x(ix::PHI));
+  if (!state_ok && uav_ok) {
+    x(ix::PHI_L) = x(ix::THETA_L) = x(ix::DPHI_L) = x(ix::DTHETA_L) = 0.0;
+  } else if (!state_ok) {
     const double yaw = std::isfinite(in.yaw) ? in.yaw : last_good_frame_yaw_;
-    out.command = clampCommand(u_hover_, yaw);  // level, hover thrust
+    out.command = clampCommand(u_hold, yaw);  // level
     out.frame_yaw = out.command.yaw;
     return out;
   }
   if (!hover_active_) {
     hover_active_ = true;
-    hover_hold_ = in.x.head<3>();
+    hover_hold_ = x.head<3>();
     hover_yaw_ = in.yaw;
   }
   model::State xh, target = model::State::Zero();
-  rotateStateToFrame(in.x, hover_yaw_, xh);
+  rotateStateToFrame(x, hover_yaw_, xh);
   target.head<3>() = hover_hold_;
   rotateXY(target(ix::X), target(ix::Y), hover_yaw_);
-  model::Input u = u_hover_;
+  model::Input u = u_hold;
   u.noalias() += lqr_.K * (xh - target);
   out.command = clampCommand(u, hover_yaw_);
   out.frame_yaw = hover_yaw_;

@@ -358,6 +358,36 @@ TEST(MpcFallback, NoReferenceOrBadStateGivesFiniteHoverCommand) {
   EXPECT_TRUE(std::isfinite(out.command.yaw));
 }
 
+// A swing estimate beyond range on a vehicle heavier than told (f̂_z = −4 N): the fallback holds
+// the UAV where it is with the thrust that carries it, and climbs back when it has sunk. At the
+// told hover thrust, level, it sank for as long as the fallback lasted (an envelope run with a
+// payload 50 % heavier than told fell 200 m).
+TEST(MpcFallback, ASwingOutOfRangeHoldsTheHeightOfAHeavierVehicle) {
+  const model::VehicleParams v;
+  MpcController mpc(v, fastSettings());
+  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(0, 0, 5));
+  MpcInput in;
+  in.reference = &ref;
+  in.x(ix::Z) = 5.0;
+  in.x(ix::THETA_L) = 1.5;  // beyond the 1.4 rad the MPC trusts
+  const double f_z = -4.0;  // [N]
+  in.disturbance(ix::VZ) = f_z / v.totalMass();
+  MpcOutput out = mpc.update(in);
+  EXPECT_EQ(out.status, Status::HoverFallback);
+  EXPECT_NEAR(out.command.thrust, v.hoverThrust() - f_z, 1e-9);  // at rest where the hold began
+  EXPECT_NEAR(out.command.pitch, 0.0, 1e-9);
+  in.t = 0.01;
+  in.x(ix::Z) = 4.8;  // sunk 0.2 m: more thrust
+  out = mpc.update(in);
+  EXPECT_EQ(out.status, Status::HoverFallback);
+  EXPECT_GT(out.command.thrust, v.hoverThrust() - f_z + 0.1);
+  in.x(ix::Z) = 5.0;
+  in.x(ix::VX) = std::numeric_limits<double>::quiet_NaN();  // no usable UAV state: level
+  out = mpc.update(in);
+  EXPECT_NEAR(out.command.thrust, v.hoverThrust() - f_z, 1e-9);
+  EXPECT_DOUBLE_EQ(out.command.pitch, 0.0);
+}
+
 TEST(MpcFallback, SolverFailureUsesPreviousPlanThenHover) {
   const model::VehicleParams v;
   MpcSettings s = fastSettings();

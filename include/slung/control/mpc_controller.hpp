@@ -29,8 +29,10 @@
 // Failure handling, in order: solver not `solved` (iteration or time budget, step failure) →
 // SolverFallback: the last good plan evaluated at the current time with its first-stage Riccati
 // feedback, u = u_plan(t) + K0·(x̂ − x_plan(t)), while it is younger than fallback_max_age →
-// HoverFallback: LQR hold of the position where the fallback began (or, with no usable state,
-// level hover thrust). Commands are clamped to the limits and always finite.
+// HoverFallback: LQR hold of the position where the fallback began, the payload taken as hanging
+// when the swing estimate is out of range, the estimated vertical force held off in the thrust
+// (with no usable UAV state: level, that thrust). Commands are clamped to the limits and always
+// finite.
 //
 // Setup (constructor) allocates; update() and setTuning() allocate nothing and never throw.
 // Not thread-safe: call setTuning() from the thread that calls update() (it applies at the next
