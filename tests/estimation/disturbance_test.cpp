@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 namespace {
 
 using namespace slung;
@@ -48,6 +50,8 @@ TEST(Disturbance, ConstantForceOnLinearModel) {
                       [&] { return Eigen::Vector2d(truth_d.z(ix::THETA), truth_d.z(ix::PHI)); },
                       [&] { return Eigen::Vector3d(truth_d.z.head<3>()); }};
   test::runLoop(kf_d, plant_d, o, [](double) {});
+  std::printf("constant force: %.3f N off on the slow walk, %.3f N on the default\n", (kf.totalForce() - f).norm(),
+              (kf_d.totalForce() - f).norm());
   EXPECT_LT((kf_d.totalForce() - f).norm(), 0.15) << kf_d.totalForce().transpose();
 }
 
