@@ -1,5 +1,5 @@
 // `slung bench qp [FILE.json] [--runs R] [--receding STEPS] [--horizon N] [--no-decompose]
-// [--reread-matrices]
+// [--no-simd-pairs] [--reread-matrices]
 // [--mu0 M] [--tol T] [--tol-stat T] [--warm-start-min M]`: times the OCP-QP solver on a problem
 // file (slung/io/qp_problem_json.hpp; default: the shipped N = 100 UAV + payload MPC problem,
 // data/qp/uav_payload_N100.json of the build or install tree) and prints one JSON line. Cold solves: median/min/max over R runs. --receding:
@@ -7,7 +7,8 @@
 // only x0 changes, so each step tells the solver so (DataChange::VectorsOnly) unless
 // --reread-matrices.
 // --horizon N rebuilds the problem for horizon N with T = 2.5·2π·sqrt(l/g)/N (exact ZOH).
-// --no-decompose solves the coupled problem (OcpQpSettings::decompose = false). The other
+// --no-decompose solves the coupled problem (OcpQpSettings::decompose = false); --no-simd-pairs
+// solves the split path's sub-problems one after the other (OcpQpSettings::simd_pairs = false). The other
 // options override the OcpQpSettings field of the same name (--tol: all four tolerances).
 // Every time is given twice: wall clock (median_us, ...) and the thread's CPU time (cpu_median_us,
 // ...), which a loaded machine's preemption does not inflate.
@@ -39,6 +40,7 @@ struct Options {
   double tol_stat = 0.0;  // 0: the default (or --tol)
   double warm_start_min = slung::qp::OcpQpSettings{}.warm_start_min;
   bool no_decompose = false;
+  bool no_simd_pairs = false;
   bool reread_matrices = false;  // receding steps with DataChange::Any
 };
 
@@ -86,6 +88,7 @@ int runQp(const Options& o) {
   OcpQpSettings set;
   set.mu0 = o.mu0;
   set.decompose = !o.no_decompose;
+  set.simd_pairs = !o.no_simd_pairs;
   set.warm_start_min = o.warm_start_min;
   if (o.tol > 0) set.tol_stat = set.tol_eq = set.tol_ineq = set.tol_comp = o.tol;
   if (o.tol_stat > 0) set.tol_stat = o.tol_stat;
@@ -123,6 +126,7 @@ int runQp(const Options& o) {
                         {"cpu_min_us", cold_cpu.min},
                         {"iterations", info.iterations},
                         {"components", info.components},
+                        {"simd_pairs", info.simd_pairs},
                         {"objective", info.objective},
                         {"status", toString(info.status)}};
 
@@ -181,6 +185,8 @@ const bool registered = slung::app::registerCommand(
            ->check(CLI::PositiveNumber);
        qp->add_flag("--no-decompose", o->no_decompose,
                     "solve the coupled problem, not its independent sub-problems");
+       qp->add_flag("--no-simd-pairs", o->no_simd_pairs,
+                    "solve equal-size sub-problems one after the other, not in SIMD lanes");
        qp->add_flag("--reread-matrices", o->reread_matrices,
                     "receding steps read and check every matrix again (DataChange::Any)");
        return [o, qp] { return qp->parsed() ? runQp(*o) : 1; };

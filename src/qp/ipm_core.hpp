@@ -34,6 +34,12 @@ inline double now(const OcpQpSettings& set) noexcept {
 /// instantiates the members it defines for every size: SLUNG_QP_CORE_SIZES(M) expands to
 /// M(NX, NU) once per size.
 #define SLUNG_QP_CORE_SIZES(M) M(Eigen::Dynamic, Eigen::Dynamic) M(12, 3) M(5, 1) M(2, 1)
+/// The sizes whose pairs of sub-problems are solved side by side in SIMD lanes (CorePair,
+/// ipm_pair.cpp): the hover model's x- and y-chains. Their cores take the recursions of
+/// ipm_lanes.hpp on double, so that one chain solved alone and in a lane agree bit for bit.
+#define SLUNG_QP_PAIR_SIZES(M) M(5, 1)
+template <int NX, int NU>
+inline constexpr bool kLaneStage = NX == 5 && NU == 1;
 
 /// Sizes of qp's data and of sol against dims (the only checks shared by every core).
 bool dataSized(const OcpQpDims& dims, const OcpQp& qp);
@@ -62,7 +68,12 @@ class CoreBase {
 /// coupling of A, B, Q, S, R (an independent sub-problem): its data are gathered into owned
 /// buffers by load() and the other components are not read.
 template <int NX, int NU>
+class CorePair;
+
+template <int NX, int NU>
 class Core final : public CoreBase {
+  friend class CorePair<NX, NU>;
+
  public:
   using VX = Eigen::Matrix<double, NX, 1>;
   using VU = Eigen::Matrix<double, NU, 1>;
@@ -87,6 +98,19 @@ class Core final : public CoreBase {
   struct StepLength {
     double alpha = 0.0, alpha_min_tau = 0.0;
   };
+  /// The state of one run of the iteration between its phases (CorePair interleaves the phases
+  /// of two cores).
+  struct Run {
+    double start = 0.0;
+    SolveInfo info;
+    SolveStatus status = SolveStatus::MaxIterations;
+    bool factorized = false;
+    bool adaptive_tau = true;
+    double overshoot = 0.0;  // step length the last step took beyond τ_min's
+    int it = 0;
+  };
+  /// What follows a factorisation attempt.
+  enum class AfterFactor { Step, Retry, Stop };
 
   // load (ipm_load.cpp)
   void gatherSlice(const OcpQp& qp, bool matrices);
@@ -119,7 +143,27 @@ class Core final : public CoreBase {
   /// riccatiSolve on the blocked kernels (kBlockedStage sizes only).
   void riccatiSolveBlocked(const OcpQp& qp);
   void boundRowsStep();
-  // the iteration (ipm_iterate.cpp)
+  // the iteration (ipm_iterate.cpp), in the phases CorePair interleaves
+  void begin(const OcpQp& qp, const OcpQpSolution& sol, bool warm, const OcpQpSettings& set,
+             Run& run);
+  /// The residuals and the stop test at the top of an iteration; true: stopped (run.status).
+  bool stopped(const OcpQp& qp, const OcpQpSettings& set, Run& run);
+  /// After factorizeRegularised: Step on success; Retry after stepping back to τ_min (the
+  /// iteration starts over); Stop with StepFailure.
+  AfterFactor afterFactor(bool ok, Run& run);
+  /// The end of an iteration: the step taken; false: stopped (StepFailure).
+  bool endIteration(const OcpQpSettings& set, const StepLength& s, Run& run);
+  /// The rest of the iteration on this core alone, from run's state; tested: the current
+  /// iteration has passed its stop test already.
+  void iterateFrom(const OcpQp& qp, const OcpQpSettings& set, Run& run, bool tested);
+  /// The output of a run (solution, K0, residuals, objective).
+  SolveInfo finish(const OcpQp& qp, OcpQpSolution& sol, const OcpQpSettings& set, Run& run);
+  /// predictorCorrector's parts: the affine right-hand side; after its step, the affine length
+  /// and (npairs_ > 0) the corrector's right-hand side; after the corrector's step, its length.
+  void predictorRhs();
+  StepLength affineLength();
+  void correctorRhs(double alpha, const OcpQpSettings& set);
+  StepLength correctedLength(const OcpQpSettings& set, bool adaptive_tau);
   /// The status the iteration ends with before iteration it, or nullopt to go on.
   std::optional<SolveStatus> stopStatus(const OcpQp& qp, const OcpQpSettings& set, int it,
                                         double start);

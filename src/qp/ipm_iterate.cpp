@@ -10,55 +10,91 @@ namespace slung::qp::detail {
 template <int NX, int NU>
 SolveInfo Core<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
                                 const OcpQpSettings& set) {
-  const double start = now(set);
-  SolveInfo info;
+  Run run;
+  begin(qp, sol, warm, set, run);
+  iterateFrom(qp, set, run, false);
+  return finish(qp, sol, set, run);
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::begin(const OcpQp& qp, const OcpQpSolution& sol, bool warm,
+                         const OcpQpSettings& set, Run& run) {
+  run = Run{};
+  run.start = now(set);
   if (warm) initWarm(qp, sol, set);
   else initCold(qp, set);
+}
 
-  SolveStatus status = SolveStatus::MaxIterations;
-  bool factorized = false;
-  bool adaptive_tau = true;
-  double overshoot = 0.0;  // step length the last step took beyond τ_min's
-  for (int it = 0;; ++it) {
-    residuals(qp);
-    if (const auto stop = stopStatus(qp, set, it, start)) {
-      status = *stop;
-      break;
-    }
-    if (!factorizeRegularised(qp, set)) {
-      if (overshoot > 0.0) {
-        // The last step went past the fixed fraction to the boundary (τ > τ_min): its W = lam/t
-        // may be what broke the factorisation. Step back to τ_min along the same direction
-        // (still in dx_, du_, ...) and keep τ_min from here on.
-        move(-overshoot);
-        overshoot = 0.0;
-        adaptive_tau = false;
-        continue;
-      }
-      status = SolveStatus::StepFailure;
-      break;
-    }
-    factorized = true;
-    const StepLength s = predictorCorrector(qp, set, adaptive_tau);
-    // A collapsed step, or a non-finite one (it would put NaN in the output), ends the solve.
-    if (!(s.alpha >= set.min_step) || !stepFinite()) {
-      status = SolveStatus::StepFailure;
-      break;
-    }
-    move(s.alpha);
-    overshoot = s.alpha - s.alpha_min_tau;
-    ++info.iterations;
+template <int NX, int NU>
+void Core<NX, NU>::iterateFrom(const OcpQp& qp, const OcpQpSettings& set, Run& run,
+                               bool tested) {
+  for (;; tested = false) {
+    if (!tested && stopped(qp, set, run)) return;
+    const AfterFactor a = afterFactor(factorizeRegularised(qp, set), run);
+    if (a == AfterFactor::Retry) continue;
+    if (a == AfterFactor::Stop) return;
+    if (!endIteration(set, predictorCorrector(qp, set, run.adaptive_tau), run)) return;
   }
-  if (!factorized) {
+}
+
+template <int NX, int NU>
+bool Core<NX, NU>::stopped(const OcpQp& qp, const OcpQpSettings& set, Run& run) {
+  residuals(qp);
+  if (const auto stop = stopStatus(qp, set, run.it, run.start)) {
+    run.status = *stop;
+    return true;
+  }
+  return false;
+}
+
+template <int NX, int NU>
+typename Core<NX, NU>::AfterFactor Core<NX, NU>::afterFactor(bool ok, Run& run) {
+  if (ok) {
+    run.factorized = true;
+    return AfterFactor::Step;
+  }
+  if (run.overshoot > 0.0) {
+    // The last step went past the fixed fraction to the boundary (τ > τ_min): its W = lam/t
+    // may be what broke the factorisation. Step back to τ_min along the same direction (still
+    // in dx_, du_, ...) and keep τ_min from here on.
+    move(-run.overshoot);
+    run.overshoot = 0.0;
+    run.adaptive_tau = false;
+    ++run.it;
+    return AfterFactor::Retry;
+  }
+  run.status = SolveStatus::StepFailure;
+  return AfterFactor::Stop;
+}
+
+template <int NX, int NU>
+bool Core<NX, NU>::endIteration(const OcpQpSettings& set, const StepLength& s, Run& run) {
+  // A collapsed step, or a non-finite one (it would put NaN in the output), ends the solve.
+  if (!(s.alpha >= set.min_step) || !stepFinite()) {
+    run.status = SolveStatus::StepFailure;
+    return false;
+  }
+  move(s.alpha);
+  run.overshoot = s.alpha - s.alpha_min_tau;
+  ++run.info.iterations;
+  ++run.it;
+  return true;
+}
+
+template <int NX, int NU>
+SolveInfo Core<NX, NU>::finish(const OcpQp& qp, OcpQpSolution& sol, const OcpQpSettings& set,
+                               Run& run) {
+  if (!run.factorized) {
     // Converged at the start point: factorise once so K0 belongs to this point.
     if (!factorize(qp, set.reg)) K_[0].setZero();
   }
+  SolveInfo info = run.info;
   info.residuals = {res_stat_, res_eq_, res_ineq_, res_comp_};
   writeSolution(sol);
   info.objective = objectiveValue(qp);
   if (full_) sol.objective = info.objective;
-  info.status = status;
-  info.solve_time = now(set) - start;
+  info.status = run.status;
+  info.solve_time = now(set) - run.start;
   return info;
 }
 
@@ -90,19 +126,37 @@ template <int NX, int NU>
 typename Core<NX, NU>::StepLength Core<NX, NU>::predictorCorrector(const OcpQp& qp,
                                                                    const OcpQpSettings& set,
                                                                    bool adaptive_tau) {
+  predictorRhs();
+  step(qp);
+  const StepLength len = affineLength();
+  if (npairs_ == 0) return len;
+  correctorRhs(len.alpha, set);
+  step(qp);
+  return correctedLength(set, adaptive_tau);
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::predictorRhs() {
   // Predictor (affine scaling): r_c = lam∘t.
   const Eigen::Index nr = nrows_, ns = nsoft_;
   rcl_.head(nr) = lam_l_.head(nr).cwiseProduct(t_l_.head(nr));
   rcu_.head(nr) = lam_u_.head(nr).cwiseProduct(t_u_.head(nr));
   rcsl_.head(ns) = lam_sl_.head(ns).cwiseProduct(s_l_.head(ns));
   rcsu_.head(ns) = lam_su_.head(ns).cwiseProduct(s_u_.head(ns));
-  step(qp);
+}
+
+template <int NX, int NU>
+typename Core<NX, NU>::StepLength Core<NX, NU>::affineLength() {
   StepLength len;
   len.alpha = std::min(1.0, maxStep());
   len.alpha_min_tau = len.alpha;
-  if (npairs_ == 0) return len;
+  return len;
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::correctorRhs(double alpha, const OcpQpSettings& set) {
   // Corrector: centring target and the second-order correction Δlam_aff∘Δt_aff.
-  const double smu = centringTarget(len.alpha, set);
+  const double smu = centringTarget(alpha, set);
   for (int i = 0; i < nrows_; ++i) {
     rcl_[i] = ml_[i] * (rcl_[i] + dlam_l_[i] * dt_l_[i] - smu);
     rcu_[i] = mu_[i] * (rcu_[i] + dlam_u_[i] * dt_u_[i] - smu);
@@ -111,7 +165,11 @@ typename Core<NX, NU>::StepLength Core<NX, NU>::predictorCorrector(const OcpQp& 
     rcsl_[i] += dlam_sl_[i] * ds_l_[i] - smu;
     rcsu_[i] += dlam_su_[i] * ds_u_[i] - smu;
   }
-  step(qp);
+}
+
+template <int NX, int NU>
+typename Core<NX, NU>::StepLength Core<NX, NU>::correctedLength(const OcpQpSettings& set,
+                                                                bool adaptive_tau) {
   // Fraction to the boundary τ = max(τ_min, 1 − mu), as IPOPT's (Wächter & Biegler 2006,
   // eq. 8): a fixed 0.995 caps every residual's reduction at 200× per iteration once the
   // full step reaches the boundary of the active rows (t → 0), which it does near the
@@ -120,6 +178,7 @@ typename Core<NX, NU>::StepLength Core<NX, NU>::predictorCorrector(const OcpQp& 
   const double tau = adaptive_tau
                          ? std::clamp(1.0 - mu_avg_, set.fraction_to_boundary, 1.0 - 1e-10)
                          : set.fraction_to_boundary;
+  StepLength len;
   len.alpha = std::min(1.0, tau * amax);
   len.alpha_min_tau = std::min(1.0, set.fraction_to_boundary * amax);
   return len;
@@ -223,6 +282,22 @@ void Core<NX, NU>::writeSolution(OcpQpSolution& sol) const {
   template SolveInfo Core<NX, NU>::iterate(const OcpQp&, OcpQpSolution&, bool,             \
                                            const OcpQpSettings&);
 SLUNG_QP_CORE_SIZES(SLUNG_INSTANTIATE)
+#undef SLUNG_INSTANTIATE
+// The phases CorePair (ipm_pair.cpp) interleaves.
+#define SLUNG_INSTANTIATE(NX, NU)                                                            \
+  template void Core<NX, NU>::begin(const OcpQp&, const OcpQpSolution&, bool,               \
+                                    const OcpQpSettings&, Run&);                             \
+  template bool Core<NX, NU>::stopped(const OcpQp&, const OcpQpSettings&, Run&);            \
+  template Core<NX, NU>::AfterFactor Core<NX, NU>::afterFactor(bool, Run&);                 \
+  template bool Core<NX, NU>::endIteration(const OcpQpSettings&, const StepLength&, Run&);  \
+  template void Core<NX, NU>::iterateFrom(const OcpQp&, const OcpQpSettings&, Run&, bool);  \
+  template SolveInfo Core<NX, NU>::finish(const OcpQp&, OcpQpSolution&, const OcpQpSettings&, \
+                                          Run&);                                             \
+  template void Core<NX, NU>::predictorRhs();                                                \
+  template Core<NX, NU>::StepLength Core<NX, NU>::affineLength();                            \
+  template void Core<NX, NU>::correctorRhs(double, const OcpQpSettings&);                    \
+  template Core<NX, NU>::StepLength Core<NX, NU>::correctedLength(const OcpQpSettings&, bool);
+SLUNG_QP_PAIR_SIZES(SLUNG_INSTANTIATE)
 #undef SLUNG_INSTANTIATE
 
 }  // namespace slung::qp::detail

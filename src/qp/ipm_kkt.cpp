@@ -2,6 +2,7 @@
 // Riccati factorisation, and the Newton step for a complementarity right-hand side.
 #include "ipm_core.hpp"
 #include "ipm_kernels.hpp"
+#include "ipm_lanes.hpp"
 
 namespace slung::qp::detail {
 
@@ -46,6 +47,25 @@ void Core<NX, NU>::reduceRows(double reg) {
 
 template <int NX, int NU>
 bool Core<NX, NU>::riccatiFactor(const OcpQp& qp) {
+  if constexpr (kLaneStage<NX, NU>) {
+    // The recursions a lane of CorePair runs, on this core's own buffers.
+    struct View {
+      Core& c;
+      const OcpQp& qp;
+      const double* A(int k) const { return c.A(qp, k).data(); }
+      const double* B(int k) const { return c.B(qp, k).data(); }
+      const double* Q(int k) const { return c.Q(qp, k).data(); }
+      const double* S(int k) const { return c.S(qp, k).data(); }
+      const double* R(int k) const { return c.R(qp, k).data(); }
+      const double* dQ(int k) const { return c.dQ_[k].data(); }
+      const double* dR(int k) const { return c.dR_[k].data(); }
+      double* P(int k) const { return c.P_[k].data(); }
+      double* L(int k) const { return c.L_[k].data(); }
+      double* K(int k) const { return c.K_[k].data(); }
+      double* Acl(int k) const { return c.Acl_[k].data(); }
+    } view{*this, qp};
+    return riccatiFactorLanes<double, NX, NU>(view, N_);
+  }
   // Backward recursion on the reduced Hessians.
   P_[N_] = Q(qp, N_);
   P_[N_].diagonal() += dQ_[N_];
@@ -177,6 +197,27 @@ void Core<NX, NU>::riccatiSolve(const OcpQp& qp) {
     riccatiSolveBlocked(qp);
     return;
   }
+  if constexpr (kLaneStage<NX, NU>) {
+    struct View {
+      Core& c;
+      const OcpQp& qp;
+      const double* B(int k) const { return c.B(qp, k).data(); }
+      const double* P(int k) const { return c.P_[k].data(); }
+      const double* L(int k) const { return c.L_[k].data(); }
+      const double* K(int k) const { return c.K_[k].data(); }
+      const double* Acl(int k) const { return c.Acl_[k].data(); }
+      const double* gx(int k) const { return c.gx_[k].data(); }
+      const double* gu(int k) const { return c.gu_[k].data(); }
+      const double* rdyn(int k) const { return c.rdyn_[k].data(); }
+      double* p(int k) const { return c.p_[k].data(); }
+      double* kff(int k) const { return c.kff_[k].data(); }
+      double* du(int k) const { return c.du_[k].data(); }
+      double* dx(int k) const { return c.dx_[k].data(); }
+      double* dpi(int k) const { return c.dpi_[k].data(); }
+    } view{*this, qp};
+    riccatiSolveLanes<double, NX, NU>(view, N_);
+    return;
+  }
   // Backward pass for the linear terms.
   p_[N_] = gx_[N_];
   for (int k = N_ - 1; k >= 0; --k) {
@@ -277,6 +318,13 @@ void Core<NX, NU>::boundRowsStep() {
   template bool Core<NX, NU>::factorize(const OcpQp&, double); \
   template void Core<NX, NU>::step(const OcpQp&);
 SLUNG_QP_CORE_SIZES(SLUNG_INSTANTIATE)
+#undef SLUNG_INSTANTIATE
+// The parts of a step CorePair (ipm_pair.cpp) runs per core around its two-lane recursions.
+#define SLUNG_INSTANTIATE(NX, NU)                         \
+  template void Core<NX, NU>::reduceRows(double);         \
+  template void Core<NX, NU>::reducedGradients();         \
+  template void Core<NX, NU>::boundRowsStep();
+SLUNG_QP_PAIR_SIZES(SLUNG_INSTANTIATE)
 #undef SLUNG_INSTANTIATE
 
 }  // namespace slung::qp::detail

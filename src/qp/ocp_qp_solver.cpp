@@ -3,8 +3,10 @@
 #include "slung/qp/ocp_qp_solver.hpp"
 
 #include "ipm_core.hpp"
+#include "ipm_pair.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -102,18 +104,40 @@ bool restartable(SolveStatus s) {
 // Runs core (loaded) from the warm start in sol, or cold; a failed warm start is repeated cold
 // once when the settings allow it and time is left. elapsed: seconds since the solve began.
 template <class Elapsed>
-SolveInfo runCore(CoreBase& core, const OcpQp& qp, OcpQpSolution& sol, bool warm,
-                  OcpQpSettings set, const Elapsed& elapsed) {
+void coldRestart(CoreBase& core, const OcpQp& qp, OcpQpSolution& sol, bool warm,
+                 OcpQpSettings set, const Elapsed& elapsed, SolveInfo& info) {
   const double limit = set.time_limit;
-  set.time_limit = std::max(limit - elapsed(), 1e-12);
-  SolveInfo info = core.iterate(qp, sol, warm, set);
-  if (!warm || !set.cold_restart || !restartable(info.status) || elapsed() >= limit) return info;
+  if (!warm || !set.cold_restart || !restartable(info.status) || elapsed() >= limit) return;
   set.time_limit = std::max(limit - elapsed(), 1e-12);
   const int warm_iterations = info.iterations;
   info = core.iterate(qp, sol, false, set);
   info.iterations += warm_iterations;
   info.cold_restart = true;
+}
+
+template <class Elapsed>
+SolveInfo runCore(CoreBase& core, const OcpQp& qp, OcpQpSolution& sol, bool warm,
+                  OcpQpSettings set, const Elapsed& elapsed) {
+  const double limit = set.time_limit;
+  set.time_limit = std::max(limit - elapsed(), 1e-12);
+  SolveInfo info = core.iterate(qp, sol, warm, set);
+  set.time_limit = limit;
+  coldRestart(core, qp, sol, warm, set, elapsed, info);
   return info;
+}
+
+// runCore for the two cores of a pair at once; each one that fails from its warm start
+// restarts cold alone.
+template <class Elapsed>
+void runPair(detail::PairBase& pair, CoreBase& a, CoreBase& b, const OcpQp& qp,
+             OcpQpSolution& sol, bool warm, OcpQpSettings set, const Elapsed& elapsed,
+             SolveInfo info[2]) {
+  const double limit = set.time_limit;
+  set.time_limit = std::max(limit - elapsed(), 1e-12);
+  pair.iterate(qp, sol, warm, set, info);
+  set.time_limit = limit;
+  coldRestart(a, qp, sol, warm, set, elapsed, info[0]);
+  coldRestart(b, qp, sol, warm, set, elapsed, info[1]);
 }
 
 }  // namespace
@@ -126,6 +150,12 @@ struct OcpQpSolver::Impl {
   // The split: one core per independent sub-problem (empty: none found yet / not separable).
   bool analysed = false;
   std::vector<std::unique_ptr<CoreBase>> parts;
+  // Pairs of equal-size parts solved side by side (OcpQpSettings::simd_pairs): pairs[i] runs
+  // parts pair_parts[i][0] and [1].
+  std::vector<std::unique_ptr<detail::PairBase>> pairs;
+  std::vector<std::array<int, 2>> pair_parts;
+  std::vector<int> paired;  // per part: its pair, or −1
+  std::vector<SolveInfo> part_info;  // per part: a pair's outcome until it is merged
   // 1 where an entry would couple two sub-problems (state/input labels differ), else 0.
   Eigen::MatrixXd crossXX, crossXU, crossUX, crossUU;
 
@@ -142,6 +172,10 @@ int OcpQpSolver::Impl::analyse(const OcpQp& qp) {
   analysed = true;
   known = Known::None;
   parts.clear();
+  pairs.clear();
+  pair_parts.clear();
+  paired.clear();
+  part_info.clear();
   if (!detail::dataSized(dims, qp)) return 1;
   const int nx = dims.nx, nu = dims.nu, n = nx + nu;
   // Union-find on the variables: states 0..nx-1, inputs nx..nx+nu-1.
@@ -207,6 +241,17 @@ int OcpQpSolver::Impl::analyse(const OcpQp& qp) {
       if (label[nx + i] == c) us.push_back(i);
     parts.push_back(makeCore(dims, std::move(xs), std::move(us)));
   }
+  paired.assign(parts.size(), -1);
+  part_info.assign(parts.size(), SolveInfo{});
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    for (std::size_t j = i + 1; j < parts.size() && paired[i] < 0; ++j) {
+      if (paired[j] >= 0) continue;
+      if (auto pair = detail::makePair(*parts[i], *parts[j])) {
+        paired[i] = paired[j] = static_cast<int>(pairs.size());
+        pairs.push_back(std::move(pair));
+        pair_parts.push_back({static_cast<int>(i), static_cast<int>(j)});
+      }
+    }
   auto cross = [&](int rows, int roff, int cols, int coff) {
     Eigen::MatrixXd m(rows, cols);
     for (int c = 0; c < cols; ++c)
@@ -272,11 +317,12 @@ SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool war
   info.components = static_cast<int>(parts.size());
   for (auto& p : parts)
     if (const Load l = loaded(p->load(qp, matrices)); l != Load::Ok) return fail(toStatus(l));
+  if (matrices)
+    for (auto& p : pairs) p->loadMatrices();
   sol.K0.setZero();  // the blocks coupling two sub-problems
   info.status = SolveStatus::Solved;
   info.objective = qp.constant;
-  for (auto& p : parts) {
-    const SolveInfo pi = runCore(*p, qp, sol, warm, settings, elapsed);
+  auto merge = [&](const SolveInfo& pi) {
     if (severity(pi.status) > severity(info.status)) info.status = pi.status;
     info.cold_restart = info.cold_restart || pi.cold_restart;
     info.iterations = std::max(info.iterations, pi.iterations);
@@ -285,6 +331,24 @@ SolveInfo OcpQpSolver::Impl::solve(const OcpQp& qp, OcpQpSolution& sol, bool war
     info.residuals.ineq = std::max(info.residuals.ineq, pi.residuals.ineq);
     info.residuals.comp = std::max(info.residuals.comp, pi.residuals.comp);
     info.objective += pi.objective;
+  };
+  // Merged in the parts' order (the objective's sum too), a pair when its first part comes.
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (settings.simd_pairs && paired[i] >= 0) {
+      const auto pr = static_cast<std::size_t>(paired[i]);
+      const auto a = static_cast<std::size_t>(pair_parts[pr][0]);
+      const auto b = static_cast<std::size_t>(pair_parts[pr][1]);
+      if (i == a) {
+        SolveInfo pi[2];
+        runPair(*pairs[pr], *parts[a], *parts[b], qp, sol, warm, settings, elapsed, pi);
+        part_info[a] = pi[0];
+        part_info[b] = pi[1];
+        ++info.simd_pairs;
+      }
+      merge(part_info[i]);
+    } else {
+      merge(runCore(*parts[i], qp, sol, warm, settings, elapsed));
+    }
   }
   sol.objective = info.objective;
   info.solve_time = elapsed();

@@ -70,6 +70,12 @@ struct OcpQpSettings {
   /// true. Every solve checks that the data still have no coupling entry across the split and
   /// otherwise solves the coupled problem. false: always the coupled problem.
   bool decompose = true;
+  /// With decompose: two sub-problems of the same fixed size (the hover model's x- and
+  /// y-chains, 5 states and 1 input each) are solved side by side, their Riccati recursions in
+  /// the two lanes of SIMD registers (docs/qp.md); default true. Each keeps its own step
+  /// lengths, barrier, convergence test, status and iteration count: the answer is the one of
+  /// solving them one after the other (false), bit for bit in the portable build.
+  bool simd_pairs = true;
   /// Repeat a warm-started solve (solveWarm) that ends in StepFailure or MaxIterations once from
   /// a cold start (mu0), in the same workspace (no allocation), within what is left of
   /// time_limit; default true. SolveInfo::cold_restart reports it. With decompose, only the
@@ -92,6 +98,8 @@ struct SolveInfo {
   /// Independent sub-problems solved (1: the coupled problem). With several, status is the
   /// worst of theirs, iterations the largest count and residuals the largest of each kind.
   int components = 1;
+  /// Pairs of those solved side by side in SIMD lanes (OcpQpSettings::simd_pairs).
+  int simd_pairs = 0;
   /// The warm start failed and the solve was repeated from a cold start (see
   /// OcpQpSettings::cold_restart); iterations then counts both attempts, status is the cold one's.
   bool cold_restart = false;
