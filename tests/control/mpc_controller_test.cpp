@@ -360,8 +360,8 @@ TEST(MpcFallback, NoReferenceOrBadStateGivesFiniteHoverCommand) {
 
 // A swing estimate beyond range on a vehicle heavier than told (f̂_z = −4 N): the fallback holds
 // the UAV where it is with the thrust that carries it, and climbs back when it has sunk. At the
-// told hover thrust, level, it sank for as long as the fallback lasted (an envelope run with a
-// payload 50 % heavier than told fell 200 m).
+// told hover thrust, level, it sank for as long as the fallback lasted (the F450 with 0.87 kg
+// told and 1.3 kg true: at 1.3 m/s²).
 TEST(MpcFallback, ASwingOutOfRangeHoldsTheHeightOfAHeavierVehicle) {
   const model::VehicleParams v;
   MpcController mpc(v, fastSettings());
