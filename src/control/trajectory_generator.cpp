@@ -114,6 +114,7 @@ TrajectoryGenerator::TrajectoryGenerator(const model::VehicleParams& vehicle,
   discretiseModel(s_.step > 0.0 ? s_.step : s_.step_min);
   solver_.prepare(qp_);
   traj_.reserve(n + 1);
+  arrival_weight_.assign(static_cast<std::size_t>(n) + 1, 0.0);
   waypoints_.reserve(static_cast<std::size_t>(s_.max_waypoints));
   arrival_.reserve(static_cast<std::size_t>(s_.max_waypoints));
   legs_.reserve(static_cast<std::size_t>(s_.max_waypoints));
@@ -417,10 +418,24 @@ void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d
   // them (θ_l = θ = a_x/g, φ_l = φ = −a_y/g): a state the hover model can follow, so the plan
   // tracks the path at every knot instead of trading position against swing.
   (void)p0;
+  // Arrival costs ½·w_a·|p(x_k) − p(t_k)|²: each (re-timed) arrival t_i shares w_a between the
+  // two knots around it by how near each is (s = (t_i − t)/dt, k0 = ⌊s⌋, α = s − k0: 1 − α on
+  // k0, α on k0 + 1), aimed at the timed path there, which passes p_i at t_i. A waypoint between
+  // two knots then pulls the plan neither early nor late, whatever the re-plans' phase.
+  std::fill(arrival_weight_.begin(), arrival_weight_.end(), 0.0);
+  if (s_.arrival_weight > 0.0) {
+    for (std::size_t i = 0; i < waypoints_.size(); ++i) {
+      const double s = (arrival_[i] - t) / dt;
+      if (!(s > 0.0) || s > n) continue;  // already past, or beyond the horizon
+      const int k0 = static_cast<int>(std::floor(s));
+      const double alpha = s - k0;
+      if (k0 >= 1) arrival_weight_[static_cast<std::size_t>(k0)] += (1.0 - alpha) * s_.arrival_weight;
+      if (k0 + 1 <= n) arrival_weight_[static_cast<std::size_t>(k0) + 1] += alpha * s_.arrival_weight;
+    }
+  }
   // The path's v and a by central differences over one knot step: a waypoint path is piecewise
-  // linear, and over ±dt its kinks are averaged into the acceleration a knot can represent.
-  // Over a fixed ±0.05 s, a knot on a waypoint of a 0.1 s path saw twice the acceleration and
-  // one between two saw none, so the swing and tilt references changed with the knots' phase.
+  // linear, and over ±dt its kinks average into the acceleration a knot can hold, the same at
+  // any phase of the knots against the waypoints.
   const double h = dt, g = vehicle_.gravity;
   for (int k = 0; k <= n; ++k) {
     auto& st = qp_.stage[static_cast<std::size_t>(k)];
@@ -457,25 +472,9 @@ void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d
       st.Q(ix::THETA, ix::THETA) += 2.0 * s_.tilt_rate_weight;
       st.Q(ix::PHI, ix::PHI) += 2.0 * s_.tilt_rate_weight;
     }
-  }
-  // Arrival costs ½·w_a·|p(x_k) − p(t_k)|² on the two knots around each (re-timed) arrival
-  // time t_i, shared linearly by how near each is (k0 = ⌊s⌋, s = (t_i − t)/dt: 1 − α on k0, α on
-  // k0 + 1) and aimed at the timed path there, which passes p_i at t_i. At the nearest knot and
-  // aimed at p_i itself, a waypoint half a knot off the grid pulled the plan dt/2 early or late:
-  // with waypoints every 0.1 s on 0.2 s knots the plan led or lagged the figure-8 by 0.05 s
-  // depending on the phase of the re-plans.
-  if (s_.arrival_weight > 0.0) {
-    for (std::size_t i = 0; i < waypoints_.size(); ++i) {
-      const double s = (arrival_[i] - t) / dt;
-      if (!(s > 0.0) || s > n) continue;  // already past, or beyond the horizon
-      const int k0 = static_cast<int>(std::floor(s));
-      const double alpha = s - k0;
-      for (const auto& [k, w] : {std::pair{k0, 1.0 - alpha}, std::pair{k0 + 1, alpha}}) {
-        if (k < 1 || k > n || !(w > 0.0)) continue;
-        auto& st = qp_.stage[static_cast<std::size_t>(k)];
-        st.Q.diagonal().head<3>().array() += w * s_.arrival_weight;
-        st.q.head<3>() -= w * s_.arrival_weight * pathPosition(t + k * dt);
-      }
+    if (const double w = arrival_weight_[static_cast<std::size_t>(k)]; w > 0.0) {
+      st.Q.diagonal().head<3>().array() += w;
+      st.q.head<3>() -= w * pc;
     }
   }
 }

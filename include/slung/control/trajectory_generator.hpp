@@ -264,6 +264,7 @@ class TrajectoryGenerator {
   std::vector<Waypoint> waypoints_;
   std::vector<double> arrival_;
   std::vector<PathLeg> legs_;
+  std::vector<double> arrival_weight_;  // per knot: the arrival costs' share of w_a [1/m²]
   Eigen::Vector3d anchor_ = Eigen::Vector3d::Zero();
   double anchor_yaw_ = 0.0;
   bool anchored_ = false;
