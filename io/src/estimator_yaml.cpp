@@ -24,7 +24,7 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e) {
 
 estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
                                                     const estimation::EstimatorSettings& base) {
-  e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "specific_force_std_z", "specific_force_start_delay", "specific_force_max_tilt", "position_latency", "estimate_force",
+  e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "specific_force_std_z", "specific_force_start_delay", "specific_force_max_tilt", "cable_tension_from_accelerometer", "cable_tension_time_constant", "position_latency", "estimate_force",
                "force_std", "estimate_attitude_bias", "attitude_bias_std", "estimate_attitude_offset",
                "attitude_offset_std", "start_at_rest", "at_rest_std", "initial_std", "max_gap",
                "dt_reuse_tolerance", "discretization", "detect_kicks", "kick_threshold", "kick_window",
@@ -38,6 +38,9 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
   e.read("specific_force_std_z", s.specific_force_std_z);
   e.read("specific_force_start_delay", s.specific_force_start_delay);
   e.read("specific_force_max_tilt", s.specific_force_max_tilt);
+  s.cable_tension_from_accelerometer =
+      e.get<bool>("cable_tension_from_accelerometer", s.cable_tension_from_accelerometer);
+  e.read("cable_tension_time_constant", s.cable_tension_time_constant);
   e.read("position_latency", s.position_latency);
   s.estimate_force = e.get<bool>("estimate_force", s.estimate_force);
   readVector(e, "force_std", s.force_std);

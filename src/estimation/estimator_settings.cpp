@@ -14,6 +14,7 @@ FieldErrors validate(const EstimatorSettings& s) {
   c.positive("specific_force_std_z", s.specific_force_std_z, "m/s^2");
   c.nonNegative("specific_force_start_delay", s.specific_force_start_delay, "s");
   c.positive("specific_force_max_tilt", s.specific_force_max_tilt, "rad");
+  c.positive("cable_tension_time_constant", s.cable_tension_time_constant, "s");
   c.check("position_latency", s.position_latency,
           s.position_latency >= 0.0 && s.position_latency < 1.0, ">= 0 and < 1", "s");
   if (s.estimate_force) c.eachPositive("force_std", s.force_std, "N/sqrt(s)");

@@ -131,6 +131,9 @@ void SwingEstimator::reset() noexcept {
   kicks_.clear();
   kick_seen_ = -1.0;
   kick_last_ = -1e300;
+  tension_ratio_ = 1.0;
+  t_tension_ = 0.0;
+  has_tension_ = false;
 }
 
 void SwingEstimator::markReady() noexcept {
@@ -251,6 +254,34 @@ void SwingEstimator::thrustTiltCorrection(double dt, const AugState& z_before) n
                       A_.block<5, 1>(ix::VX, ix::PHI) * z_before(ix::PHI));
 }
 
+void SwingEstimator::cablePullCorrection(double dt, const AugState& z_before) noexcept {
+  const double excess = tension_ratio_ - 1.0;
+  if (excess == 0.0) return;
+  // The hover model's pull on the UAV is m_l·g·(−θ_l, φ_l); the rest of the tension pulls the
+  // same way, and enters the UAV and the swing as any force on the UAV does (force_matrix_).
+  const double w_l = params_.payload_mass * params_.gravity;
+  const double fx = -excess * w_l * z_before(ix::THETA_L);
+  const double fy = excess * w_l * z_before(ix::PHI_L);
+  z_.head<ix::N>().noalias() += dt * (force_matrix_.col(0) * fx + force_matrix_.col(1) * fy);
+}
+
+void SwingEstimator::learnCableTension(double t, double f_z, double roll, double pitch) noexcept {
+  if (!settings_.cable_tension_from_accelerometer) return;
+  // The UAV's vertical balance: m_uav·f_z = F·n_z − T·cos φ_l·cos θ_l, with the thrust held
+  // (the command: the rotors' lag and the noise average out over the time constant).
+  const double n_z = std::cos(roll) * std::cos(pitch);
+  const double hang = std::max(std::cos(z_(ix::THETA_L)) * std::cos(z_(ix::PHI_L)), 0.3);
+  const double tension = (u_(iu::F) * n_z - params_.uav_mass * f_z) / hang;
+  const double ratio = std::clamp(tension / (params_.payload_mass * params_.gravity),
+                                  kTensionRatioMin, kTensionRatioMax);
+  if (has_tension_) {
+    const double a = std::min(1.0, (t - t_tension_) / settings_.cable_tension_time_constant);
+    tension_ratio_ += a * (ratio - tension_ratio_);
+  }
+  has_tension_ = true;
+  t_tension_ = t;
+}
+
 Eigen::Vector3d SwingEstimator::totalForce() const noexcept {
   Eigen::Vector3d f = force();
   f.head<2>() += offsetForceMatrix() * attitudeOffset();
@@ -295,6 +326,7 @@ EstimatorStatus SwingEstimator::advance(double t) noexcept {
   z_.noalias() += step_.B * u_;
   z_ += step_.c;
   thrustTiltCorrection(dt, tmp_.col(0));
+  cablePullCorrection(dt, tmp_.col(0));
   const double blend = flightBlend();  // at the predicted speed
   tmp_.noalias() = step_.A.lazyProduct(P_);
   P_.noalias() = tmp_.lazyProduct(step_.A.transpose());
@@ -463,14 +495,22 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   const double thrust_ratio = u_(iu::F) / params_.hoverThrust() - 1.0;
   predicted(0) += thrust_ratio * Hf_(0, ix::THETA) * z_(ix::THETA);
   predicted(1) += thrust_ratio * Hf_(1, ix::PHI) * z_(ix::PHI);
+  learnCableTension(t, y.z() + params_.gravity, roll, pitch);
+  // The cable pulls the UAV with its tension, which the hover model takes as the told payload
+  // weight m_l·g: scale the swing's columns by what the cable is seen to carry.
+  Eigen::Matrix<double, 3, kNumStates> H = Hf_;
+  H(0, ix::THETA_L) *= tension_ratio_;
+  H(1, ix::PHI_L) *= tension_ratio_;
+  predicted(0) += (tension_ratio_ - 1.0) * Hf_(0, ix::THETA_L) * z_(ix::THETA_L);
+  predicted(1) += (tension_ratio_ - 1.0) * Hf_(1, ix::PHI_L) * z_(ix::PHI_L);
   const Eigen::Vector3d innovation = y - predicted;
   // Horizontally from specific_force_start_delay after ready (default at once: the at-rest start
   // keeps the swing covariance small; a wide start lets the fixes narrow it first, or a sample
   // taken in a hard manoeuvre throws the swing estimate far). Vertically from the start: the
   // vertical channel has no swing in it.
   const bool horizontal = t - t_ready_ >= settings_.specific_force_start_delay;
-  const bool fused = horizontal ? fuse<3>(innovation, Hf_, r_specific_force_)
-                                : fuse<1>(innovation.tail<1>(), Hf_.bottomRows<1>(), r_specific_force_.tail<1>());
+  const bool fused = horizontal ? fuse<3>(innovation, H, r_specific_force_)
+                                : fuse<1>(innovation.tail<1>(), H.bottomRows<1>(), r_specific_force_.tail<1>());
   if (!fused || !covarianceHealthy()) {
     return count(resetCovariance());
   }

@@ -41,6 +41,8 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
       "  dt_reuse_tolerance: 0.0\n"
       "  discretization: euler\n"
       "  specific_force_std: [0.3, 0.4]\n"
+      "  cable_tension_from_accelerometer: false\n"
+      "  cable_tension_time_constant: 0.7\n"
       "  detect_kicks: false\n"
       "  kick_threshold: 5\n"
       "  kick_window: 0.3\n"
@@ -66,6 +68,8 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
   EXPECT_EQ(s.discretization, model::Discretization::Euler);
   EXPECT_DOUBLE_EQ(s.specific_force_std(0), 0.3);
   EXPECT_DOUBLE_EQ(s.specific_force_std(1), 0.4);
+  EXPECT_FALSE(s.cable_tension_from_accelerometer);
+  EXPECT_DOUBLE_EQ(s.cable_tension_time_constant, 0.7);
   EXPECT_FALSE(s.detect_kicks);
   EXPECT_DOUBLE_EQ(s.kick_threshold, 5.0);
   EXPECT_DOUBLE_EQ(s.kick_window, 0.3);

@@ -41,6 +41,15 @@ TEST(Settings, HoverScalesAreRangeChecked) {
   EXPECT_THAT(errors[1].message, HasSubstr("hover_position_scale = 0.5 is out of range: must be >= 1"));
 }
 
+TEST(Settings, TheTensionsTimeConstantIsRangeChecked) {
+  EstimatorSettings s;
+  s.cable_tension_time_constant = 0.0;
+  const auto errors = validate(s);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].field, "cable_tension_time_constant");
+  EXPECT_THAT(errors[0].message, HasSubstr("cable_tension_time_constant = 0 is out of range: must be > 0 s"));
+}
+
 TEST(Settings, DisabledDisturbanceNoiseIsNotChecked) {
   EstimatorSettings s;
   s.estimate_force = false;

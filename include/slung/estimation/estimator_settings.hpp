@@ -50,6 +50,15 @@ struct EstimatorSettings {
   /// MPC's soft 0.5 rad: a tighter gate left the 2.5 m-cable step without it for seconds and
   /// cost 2 s of settling).
   double specific_force_max_tilt = 0.6;
+  /// Learn the cable's tension from the accelerometer's vertical reading (cableTensionRatio(),
+  /// swing_estimator.hpp) and let the cable pull with it instead of the told payload weight
+  /// (default true): a payload whose mass is off by ±50 % is then estimated on its own pull.
+  bool cable_tension_from_accelerometer = true;
+  /// Time constant of that tension's low-pass [s], > 0; default 2: long against the rotors' lag
+  /// and the thrust chatter of the first second (the command is the thrust it assumes; 0.1 s put
+  /// their noise into the swing at the start), so what it learns is the payload's weight and the
+  /// swing's mean pull rather than their swing-by-swing variation.
+  double cable_tension_time_constant = 2.0;
   /// Age of a position fix when it arrives [s], ≥ 0 and < 1: the fix is modelled as
   /// p(t − τ) ≈ p(t) − τ·v(t), which removes the lag error at constant velocity.
   double position_latency = 0.0;

@@ -30,6 +30,11 @@
 // y_f = a + g·e_z = rows ẋ ẏ of (A z + B u + c), horizontal only: the UAV's acceleration, in which the
 // cable's pull −(m_l g/m_uav)·θ_l appears directly instead of twice integrated (the frame of the
 // reported attitude is the accelerometer's, so an attitude offset cancels out of y_f).
+// The cable pulls with its tension T, not with the told payload weight m_l·g: a payload heavier
+// than told pulls harder at the same angle, and the filter read the difference as swing (a 50 %
+// heavier payload on a hard figure-8: swing estimates 0.5 rad off). The vertical specific force
+// shows T (the UAV's vertical balance, with the thrust held), low-passed into
+// cableTensionRatio() = T/(m_l·g), which scales the pull in y_f and in the time update.
 //
 // For the MPC: state() is x̂ in model coordinates (θ, φ = world-aligned tilt without the bias),
 // and disturbanceTerm() = G·(f̂ + J(ψ)·ô) is an extra continuous affine term: predict with
@@ -144,6 +149,10 @@ class SwingEstimator {
   /// attitude sample (2 × 19, with the bias states when estimated).
   const Eigen::Matrix<double, 3, kNumStates>& positionMatrix() const noexcept { return Hp_; }
   const Eigen::Matrix<double, 2, kNumStates>& attitudeMatrix() const noexcept { return Ha_; }
+  /// The cable's tension over the told payload weight m_l·g [-], low-passed over
+  /// EstimatorSettings::cable_tension_time_constant (1 before the accelerometer's first sample,
+  /// and with cable_tension_from_accelerometer off; clamped to [0.3, 3]).
+  double cableTensionRatio() const noexcept { return tension_ratio_; }
   /// Filter time [s] (NaN before the first call).
   double time() const noexcept { return t_; }
   /// True once a position fix and an attitude sample have been fused.
@@ -175,6 +184,12 @@ class SwingEstimator {
   /// Adds the weight's excess over the told M_t·g (−f̂_z), tilted, to the velocity and swing-rate
   /// rows over a time update of dt [s] from z_before.
   void thrustTiltCorrection(double dt, const AugState& z_before) noexcept;
+  /// Adds the pull of the cable's tension beyond the told payload weight (cableTensionRatio())
+  /// to the velocity and swing-rate rows over a time update of dt [s] from z_before.
+  void cablePullCorrection(double dt, const AugState& z_before) noexcept;
+  /// Low-passes the cable's tension seen in an accelerometer sample stamped t [s]: f_z the
+  /// vertical specific force in W [m/s²], (roll, pitch) the reported attitude [rad].
+  void learnCableTension(double t, double f_z, double roll, double pitch) noexcept;
   /// 0 near hover, 1 in flight, linear in between (EstimatorSettings::hover_speed); 1 while the
   /// accelerometer is not in use (the hover tuning needs it).
   double flightBlend() const noexcept;
@@ -243,6 +258,11 @@ class SwingEstimator {
   double kick_seen_ = -1.0;     // when the best fit first passed kick_threshold (−1: not now) [s]
   double kick_last_ = -1e300;  // time of the last detected kick (or of the start) [s]
   double yaw_ = 0.0;
+  // The cable's tension over the told payload weight, learned from the accelerometer.
+  static constexpr double kTensionRatioMin = 0.3, kTensionRatioMax = 3.0;
+  double tension_ratio_ = 1.0;
+  double t_tension_ = 0.0;  // last sample that taught it [s]
+  bool has_tension_ = false;
   bool has_time_ = false;
   bool has_step_ = false;
   bool position_init_ = false;

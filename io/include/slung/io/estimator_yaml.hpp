@@ -26,6 +26,8 @@
 //     specific_force_std_z: 0.5          # accelerometer, vertical [m/s^2]
 //     specific_force_start_delay: 0.0    # [s]
 //     specific_force_max_tilt: 0.6       # [rad]
+//     cable_tension_from_accelerometer: true   # learn the cable's pull (swing_estimator.hpp)
+//     cable_tension_time_constant: 2.0   # [s]
 //     hover_speed: 0.5                   # [m/s]; hover tuning (estimator_settings.hpp)
 //     hover_velocity_scale: 0.5
 //     hover_position_scale: 3.0
