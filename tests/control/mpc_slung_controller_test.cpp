@@ -244,6 +244,40 @@ TEST(SlungController, RecedingReplanStartsFromThePlanWhileTrackingItElseFromTheE
   }
 }
 
+// The swing gate: a swing 0.15 rad off the plan's is within what the filter's estimate is off
+// by in gusts (a re-plan from it moved a reached target's reference by 0.4 m to damp a swing that
+// was not there); 0.25 rad is a knock the plan must start from.
+TEST(SlungController, ARecedingReplanLeavesThePlanOnlyForASwingBeyondTheGate) {
+  const model::VehicleParams v;
+  for (const double swing : {0.15, 0.25}) {
+    SCOPED_TRACE(swing);
+    SlungControllerSettings s = simSettings();
+    s.planner.replan_period = 0.5;
+    s.use_ground_truth = true;
+    ASSERT_DOUBLE_EQ(s.replan_from_plan_swing, 0.2);
+    SlungController c(v, s);
+    const std::vector<Waypoint> wps = {{0.0, Eigen::Vector3d(0, 0, 1), 0.0}};
+    ASSERT_TRUE(c.setWaypoints(wps));
+    Measurement m;
+    m.position = Eigen::Vector3d(0, 0, 1);
+    model::StateYaw x = model::StateYaw::Zero();
+    x(ix::Z) = 1.0;
+    for (int i = 0; i <= 50; ++i) {
+      m.t = 0.01 * i;
+      if (i == 50) x(ix::THETA_L) = swing;  // at the re-plan tick
+      c.setGroundTruth(m.t, x);
+      c.update(m);
+    }
+    ASSERT_DOUBLE_EQ(c.planner().current().t0, 0.5);
+    const double planned = c.planner().current().x[0](ix::THETA_L);
+    if (swing < 0.2) {
+      EXPECT_NEAR(planned, 0.0, 1e-6) << "the plan's own hanging payload";
+    } else {
+      EXPECT_NEAR(planned, swing, 1e-9) << "the swing seen";
+    }
+  }
+}
+
 // A vehicle leaning into the wind at rest (or flying on an attitude offset): the filter's force
 // prior holds that tilt, and the generator, whose model has no disturbance, must start from the
 // tilt that accelerates the vehicle — none — else its first plan steers against an acceleration

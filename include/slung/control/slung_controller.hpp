@@ -50,13 +50,15 @@ struct SlungControllerSettings {
   bool use_ground_truth = false;
   /// Receding re-plans start from the tracked plan's own state at t while the vehicle is within
   /// this distance of it [m] and its swing within replan_from_plan_swing [rad] of the plan's,
-  /// else from x̂ (the first plan always from x̂); defaults 0.3 m and 0.1 rad; any value not
+  /// else from x̂ (the first plan always from x̂); defaults 0.3 m and 0.2 rad; any value not
   /// > 0: always from x̂. Planning from the plan keeps consecutive plans consistent: from x̂
   /// every plan re-started from the filter's noise (swing estimate ±0.02 rad) and the plan
   /// wandered by ~9 cm around a reached target (2.5 m cable); the MPC corrects the deviation
-  /// from the plan.
+  /// from the plan. The swing gate sits above the estimate's error in gusts (up to about
+  /// 0.1 rad): with 0.1 a gust's error restarted the plan from a swing that was not there, whose
+  /// damping moved a reached target's reference by 0.4 m and swung the payload 0.2–0.4 rad.
   double replan_from_plan_radius = 0.3;
-  double replan_from_plan_swing = 0.1;  ///< [rad], see replan_from_plan_radius; default 0.1
+  double replan_from_plan_swing = 0.2;  ///< [rad], see replan_from_plan_radius; default 0.2
   /// Trust in the filter while it converges (from its covariance): the swing estimate (angles
   /// and rates) is used in full once its standard deviation is below swing_std_trusted [rad],
   /// not at all above swing_std_untrusted [rad] (the payload assumed hanging at rest), linearly
