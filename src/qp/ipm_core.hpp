@@ -38,8 +38,10 @@ inline double now(const OcpQpSettings& set) noexcept {
 /// ipm_pair.cpp): the hover model's x- and y-chains. Their cores take the recursions of
 /// ipm_lanes.hpp on double, so that one chain solved alone and in a lane agree bit for bit.
 #define SLUNG_QP_PAIR_SIZES(M) M(5, 1)
+/// The small cores (the hover model's 5×1 and 2×1 chains): the recursions of ipm_lanes.hpp on
+/// double and the residuals written out as loops, all unrolled at these sizes.
 template <int NX, int NU>
-inline constexpr bool kLaneStage = NX == 5 && NU == 1;
+inline constexpr bool kLaneStage = (NX == 5 && NU == 1) || (NX == 2 && NU == 1);
 
 /// Sizes of qp's data and of sol against dims (the only checks shared by every core).
 bool dataSized(const OcpQpDims& dims, const OcpQp& qp);

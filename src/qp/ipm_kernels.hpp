@@ -15,6 +15,9 @@ namespace slung::qp::detail {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// No other pointer of the function reaches the same elements (the row loops' arrays).
+#define SLUNG_RESTRICT __restrict
+
 /// v resized to n elements, each V::Zero(rows) (setup only: allocates).
 template <class V>
 void sizeAll(std::vector<V>& v, std::size_t n, Eigen::Index rows) {
@@ -218,10 +221,24 @@ inline void gemv(const double* m, const double* x, const double* y0, double* y) 
 
 /// Largest α ∈ (0, amax] with v + α·dv ≥ 0 on the first n elements (amax when no component
 /// tightens). v + amax·dv < 0 (dv < 0) is the test, so only a component that tightens divides.
+/// Four components are tested at a time without a branch each: a group none of which blocks at
+/// the current amax (nearly every group: dv's signs are a coin toss a predictor cannot learn)
+/// leaves amax as it is, and a group that may block takes the one-by-one test, so the result is
+/// that of testing every component in order.
 inline double boundaryStep(const Eigen::VectorXd& v, const Eigen::VectorXd& dv, int n,
                            double amax) {
-  for (int i = 0; i < n; ++i)
-    if (dv[i] < 0.0 && v[i] + amax * dv[i] < 0.0) amax = -v[i] / dv[i];
+  const double* pv = v.data();
+  const double* pd = dv.data();
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const bool any = (pv[i] + amax * pd[i] < 0.0) | (pv[i + 1] + amax * pd[i + 1] < 0.0) |
+                     (pv[i + 2] + amax * pd[i + 2] < 0.0) | (pv[i + 3] + amax * pd[i + 3] < 0.0);
+    if (!any) continue;
+    for (int j = i; j < i + 4; ++j)
+      if (pd[j] < 0.0 && pv[j] + amax * pd[j] < 0.0) amax = -pv[j] / pd[j];
+  }
+  for (; i < n; ++i)
+    if (pd[i] < 0.0 && pv[i] + amax * pd[i] < 0.0) amax = -pv[i] / pd[i];
   return amax;
 }
 

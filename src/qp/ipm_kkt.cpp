@@ -14,33 +14,67 @@ bool Core<NX, NU>::factorize(const OcpQp& qp, double reg) {
 
 template <int NX, int NU>
 void Core<NX, NU>::reduceRows(double reg) {
+  // The row arrays as restrict pointers, here and in the other per-row loops: the stores to one
+  // would otherwise make the compiler reload every other array's address and keep each row's
+  // loads behind the previous row's stores.
+  const double* SLUNG_RESTRICT ml = ml_.data();
+  const double* SLUNG_RESTRICT mu = mu_.data();
+  const double* SLUNG_RESTRICT tl = t_l_.data();
+  const double* SLUNG_RESTRICT tu = t_u_.data();
+  const double* SLUNG_RESTRICT laml = lam_l_.data();
+  const double* SLUNG_RESTRICT lamu = lam_u_.data();
+  const double* SLUNG_RESTRICT sl = s_l_.data();
+  const double* SLUNG_RESTRICT su = s_u_.data();
+  const double* SLUNG_RESTRICT lamsl = lam_sl_.data();
+  const double* SLUNG_RESTRICT lamsu = lam_su_.data();
+  const double* SLUNG_RESTRICT Zl = Zl_.data();
+  const double* SLUNG_RESTRICT Zu = Zu_.data();
+  double* SLUNG_RESTRICT itlp = itl_.data();
+  double* SLUNG_RESTRICT itup = itu_.data();
+  double* SLUNG_RESTRICT Wl = Wl_.data();
+  double* SLUNG_RESTRICT Wu = Wu_.data();
+  double* SLUNG_RESTRICT isl = isl_.data();
+  double* SLUNG_RESTRICT isu = isu_.data();
+  double* SLUNG_RESTRICT cl = cl_.data();
+  double* SLUNG_RESTRICT cu = cu_.data();
+  double* SLUNG_RESTRICT icl = icl_.data();
+  double* SLUNG_RESTRICT icu = icu_.data();
+  double* SLUNG_RESTRICT hrow = hrow_.data();
+  const int* comp = comp_.data();
+  const char* isU = is_u_.data();
+  const int* sidx = sidx_.data();
   for (int k = 0; k <= N_; ++k) {
+    double* dq = dQ_[k].data();
+    double* dr = k < N_ ? dR_[k].data() : nullptr;
     dQ_[k].setZero();
     if (k < N_) dR_[k].setConstant(reg);
     for (int i = off_[k]; i < off_[k + 1]; ++i) {
       // Reciprocals once per factorisation: step() (twice per iteration) only multiplies.
-      const double itl = ml_[i] / t_l_[i], itu = mu_[i] / t_u_[i];
-      itl_[i] = itl;
-      itu_[i] = itu;
-      const double wl = lam_l_[i] * itl, wu = lam_u_[i] * itu;
-      Wl_[i] = wl;
-      Wu_[i] = wu;
+      const double itl = ml[i] / tl[i], itu = mu[i] / tu[i];
+      itlp[i] = itl;
+      itup[i] = itu;
+      const double wl = laml[i] * itl, wu = lamu[i] * itu;
+      Wl[i] = wl;
+      Wu[i] = wu;
       double h = wl + wu;
-      const int si = sidx_[i];
+      const int si = sidx[i];
       if (si >= 0) {
         // Eliminate the slacks: [W, ±W; ±W, Z + W + lam_s/s] → W − W²/c = W·(Z + lam_s/s)/c,
         // c = Z + W + lam_s/s; the product form avoids cancellation when W ≫ Z (active row).
-        isl_[si] = 1.0 / s_l_[si];
-        isu_[si] = 1.0 / s_u_[si];
-        const double el = Zl_[si] + lam_sl_[si] * isl_[si], eu = Zu_[si] + lam_su_[si] * isu_[si];
-        cl_[si] = el + wl;
-        cu_[si] = eu + wu;
-        icl_[si] = 1.0 / cl_[si];
-        icu_[si] = 1.0 / cu_[si];
-        h = wl * el * icl_[si] + wu * eu * icu_[si];
+        const double il = 1.0 / sl[si], iu = 1.0 / su[si];
+        isl[si] = il;
+        isu[si] = iu;
+        const double el = Zl[si] + lamsl[si] * il, eu = Zu[si] + lamsu[si] * iu;
+        const double c1 = el + wl, c2 = eu + wu;
+        cl[si] = c1;
+        cu[si] = c2;
+        const double ic1 = 1.0 / c1, ic2 = 1.0 / c2;
+        icl[si] = ic1;
+        icu[si] = ic2;
+        h = wl * el * ic1 + wu * eu * ic2;
       }
-      hrow_[i] = h;
-      (is_u_[i] ? dR_[k][comp_[i]] : dQ_[k][comp_[i]]) += h;
+      hrow[i] = h;
+      (isU[i] ? dr : dq)[comp[i]] += h;
     }
   }
 }
@@ -169,24 +203,52 @@ void Core<NX, NU>::step(const OcpQp& qp) {
 template <int NX, int NU>
 void Core<NX, NU>::reducedGradients() {
   // g = r_d + Cᵀ T⁻¹(r_c + Λ r_p), with the slacks eliminated.
+  const double* SLUNG_RESTRICT rcl = rcl_.data();
+  const double* SLUNG_RESTRICT rcu = rcu_.data();
+  const double* SLUNG_RESTRICT laml = lam_l_.data();
+  const double* SLUNG_RESTRICT lamu = lam_u_.data();
+  const double* SLUNG_RESTRICT rpl = rpl_.data();
+  const double* SLUNG_RESTRICT rpu = rpu_.data();
+  const double* SLUNG_RESTRICT itl = itl_.data();
+  const double* SLUNG_RESTRICT itu = itu_.data();
+  const double* SLUNG_RESTRICT rsl = rsl_.data();
+  const double* SLUNG_RESTRICT rsu = rsu_.data();
+  const double* SLUNG_RESTRICT rcsl = rcsl_.data();
+  const double* SLUNG_RESTRICT rcsu = rcsu_.data();
+  const double* SLUNG_RESTRICT isl = isl_.data();
+  const double* SLUNG_RESTRICT isu = isu_.data();
+  const double* SLUNG_RESTRICT cl = cl_.data();
+  const double* SLUNG_RESTRICT cu = cu_.data();
+  const double* SLUNG_RESTRICT icl = icl_.data();
+  const double* SLUNG_RESTRICT icu = icu_.data();
+  const double* SLUNG_RESTRICT Wl = Wl_.data();
+  const double* SLUNG_RESTRICT Wu = Wu_.data();
+  double* SLUNG_RESTRICT gsl = gsl_.data();
+  double* SLUNG_RESTRICT gsu = gsu_.data();
+  double* SLUNG_RESTRICT grow = grow_.data();
+  const int* comp = comp_.data();
+  const char* isU = is_u_.data();
+  const int* sidx = sidx_.data();
   for (int k = 0; k <= N_; ++k) {
     if (k < N_) gu_[k] = ru_[k];
     if (k > 0) gx_[k] = rx_[k];
+    double* gu = k < N_ ? gu_[k].data() : nullptr;
+    double* gx = gx_[k].data();
     for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      const double rl = (rcl_[i] + lam_l_[i] * rpl_[i]) * itl_[i];
-      const double rr = (rcu_[i] + lam_u_[i] * rpu_[i]) * itu_[i];
+      const double rl = (rcl[i] + laml[i] * rpl[i]) * itl[i];
+      const double rr = (rcu[i] + lamu[i] * rpu[i]) * itu[i];
       double g = rl - rr;
-      const int si = sidx_[i];
+      const int si = sidx[i];
       if (si >= 0) {
-        const double al = rsl_[si] + rcsl_[si] * isl_[si], au = rsu_[si] + rcsu_[si] * isu_[si];
-        gsl_[si] = al + rl;
-        gsu_[si] = au + rr;
+        const double al = rsl[si] + rcsl[si] * isl[si], au = rsu[si] + rcsu[si] * isu[si];
+        gsl[si] = al + rl;
+        gsu[si] = au + rr;
         // rl − W·(al + rl)/c = (rl·(c − W) − W·al)/c, again without cancellation.
-        g = ((cl_[si] - Wl_[i]) * rl - Wl_[i] * al) * icl_[si] -
-            ((cu_[si] - Wu_[i]) * rr - Wu_[i] * au) * icu_[si];
+        g = ((cl[si] - Wl[i]) * rl - Wl[i] * al) * icl[si] -
+            ((cu[si] - Wu[i]) * rr - Wu[i] * au) * icu[si];
       }
-      grow_[i] = g;
-      (is_u_[i] ? gu_[k][comp_[i]] : gx_[k][comp_[i]]) += g;
+      grow[i] = g;
+      (isU[i] ? gu : gx)[comp[i]] += g;
     }
   }
 }
@@ -280,35 +342,74 @@ void Core<NX, NU>::riccatiSolveBlocked(const OcpQp& qp) {
 template <int NX, int NU>
 void Core<NX, NU>::boundRowsStep() {
   // The eliminated slacks and multipliers of every bound row, from du_, dx_.
+  const double* SLUNG_RESTRICT ml = ml_.data();
+  const double* SLUNG_RESTRICT mu = mu_.data();
+  const double* SLUNG_RESTRICT rpl = rpl_.data();
+  const double* SLUNG_RESTRICT rpu = rpu_.data();
+  const double* SLUNG_RESTRICT rcl = rcl_.data();
+  const double* SLUNG_RESTRICT rcu = rcu_.data();
+  const double* SLUNG_RESTRICT laml = lam_l_.data();
+  const double* SLUNG_RESTRICT lamu = lam_u_.data();
+  const double* SLUNG_RESTRICT itl = itl_.data();
+  const double* SLUNG_RESTRICT itu = itu_.data();
+  const double* SLUNG_RESTRICT Wl = Wl_.data();
+  const double* SLUNG_RESTRICT Wu = Wu_.data();
+  const double* SLUNG_RESTRICT hrow = hrow_.data();
+  const double* SLUNG_RESTRICT grow = grow_.data();
+  const double* SLUNG_RESTRICT gsl = gsl_.data();
+  const double* SLUNG_RESTRICT gsu = gsu_.data();
+  const double* SLUNG_RESTRICT icl = icl_.data();
+  const double* SLUNG_RESTRICT icu = icu_.data();
+  const double* SLUNG_RESTRICT rsl = rsl_.data();
+  const double* SLUNG_RESTRICT rsu = rsu_.data();
+  const double* SLUNG_RESTRICT Zl = Zl_.data();
+  const double* SLUNG_RESTRICT Zu = Zu_.data();
+  double* SLUNG_RESTRICT dtl = dt_l_.data();
+  double* SLUNG_RESTRICT dtu = dt_u_.data();
+  double* SLUNG_RESTRICT dlaml = dlam_l_.data();
+  double* SLUNG_RESTRICT dlamu = dlam_u_.data();
+  double* SLUNG_RESTRICT dsl = ds_l_.data();
+  double* SLUNG_RESTRICT dsu = ds_u_.data();
+  double* SLUNG_RESTRICT dlamsl = dlam_sl_.data();
+  double* SLUNG_RESTRICT dlamsu = dlam_su_.data();
+  const int* comp = comp_.data();
+  const char* isU = is_u_.data();
+  const int* sidx = sidx_.data();
   for (int k = 0; k <= N_; ++k) {
+    const double* du = k < N_ ? du_[k].data() : nullptr;
+    const double* dx = dx_[k].data();
     for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      const double dv = is_u_[i] ? du_[k][comp_[i]] : dx_[k][comp_[i]];
-      const int si = sidx_[i];
-      double dsl = 0.0, dsu = 0.0;
+      const double dv = (isU[i] ? du : dx)[comp[i]];
+      const int si = sidx[i];
+      double ds1 = 0.0, ds2 = 0.0;
       if (si >= 0) {
-        dsl = ds_l_[si] = -(gsl_[si] + Wl_[i] * dv) * icl_[si];
-        dsu = ds_u_[si] = -(gsu_[si] - Wu_[i] * dv) * icu_[si];
+        ds1 = dsl[si] = -(gsl[si] + Wl[i] * dv) * icl[si];
+        ds2 = dsu[si] = -(gsu[si] - Wu[i] * dv) * icu[si];
       }
-      dt_l_[i] = ml_[i] * (dv + dsl + rpl_[i]);
-      dt_u_[i] = mu_[i] * (-dv + dsu + rpu_[i]);
+      const double dt1 = ml[i] * (dv + ds1 + rpl[i]);
+      const double dt2 = mu[i] * (-dv + ds2 + rpu[i]);
+      dtl[i] = dt1;
+      dtu[i] = dt2;
       // The multiplier of the tighter side (larger W = lam/t) from the reduced stationarity the
       // Riccati step satisfied, dlam_l − dlam_u = −(h·dv + g), the other from its complementarity
       // (the same step in exact arithmetic): dividing by a tiny t would amplify round-off into
-      // the stationarity residual and stall the last iterations.
-      const double net = -(hrow_[i] * dv + grow_[i]);
-      if (Wu_[i] >= Wl_[i]) {
-        dlam_l_[i] = -(rcl_[i] + lam_l_[i] * dt_l_[i]) * itl_[i];
-        dlam_u_[i] = mu_[i] * (dlam_l_[i] - net);
-      } else {
-        dlam_u_[i] = -(rcu_[i] + lam_u_[i] * dt_u_[i]) * itu_[i];
-        dlam_l_[i] = ml_[i] * (dlam_u_[i] + net);
-      }
+      // the stationarity residual and stall the last iterations. Both candidates are computed
+      // and one is selected: which side is tighter changes from row to row and iteration to
+      // iteration, a branch no predictor learns.
+      const double net = -(hrow[i] * dv + grow[i]);
+      const double from_l = -(rcl[i] + laml[i] * dt1) * itl[i];
+      const double from_u = -(rcu[i] + lamu[i] * dt2) * itu[i];
+      const bool upper = Wu[i] >= Wl[i];
+      const double dl = upper ? from_l : ml[i] * (from_u + net);
+      const double dup = upper ? mu[i] * (from_l - net) : from_u;
+      dlaml[i] = dl;
+      dlamu[i] = dup;
       if (si >= 0) {
         // The slack multipliers from the linearised slack stationarity Z·s + z − lam − lam_s
         // rather than from lam_s·s (same step in exact arithmetic): on a degenerate soft row
         // (t, s → 0 together) dividing by s amplifies round-off into that residual.
-        dlam_sl_[si] = rsl_[si] + Zl_[si] * dsl - dlam_l_[i];
-        dlam_su_[si] = rsu_[si] + Zu_[si] * dsu - dlam_u_[i];
+        dlamsl[si] = rsl[si] + Zl[si] * ds1 - dl;
+        dlamsu[si] = rsu[si] + Zu[si] * ds2 - dup;
       }
     }
   }

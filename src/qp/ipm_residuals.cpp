@@ -8,64 +8,158 @@
 
 namespace slung::qp::detail {
 
+namespace {
+
+/// One stage's residuals of the small cores (kLaneStage) with their products written out over
+/// the column-major blocks: the compile-time sizes unroll them completely, where Eigen's
+/// products of 5-element operands would mix packets and scalars per product. ru, rdyn (stage
+/// k < N, A … r non-null) and rx (k > 0, pip non-null; the terms of u_k and pi_k only where
+/// k < N) before the bound rows' multipliers are subtracted.
+template <int NX, int NU>
+void smallStageResiduals(const double* A, const double* B, const double* Q, const double* S,
+                         const double* R, const double* b, const double* q, const double* r,
+                         const double* x, const double* u, const double* xn, const double* pi,
+                         const double* pip, double* ru, double* rdyn, double* rx) {
+  if (A != nullptr) {
+    // ru = r + R u + S x + Bᵀπ
+    for (int i = 0; i < NU; ++i) {
+      double v = r[i];
+      for (int j = 0; j < NU; ++j) v += R[i + j * NU] * u[j];
+      for (int j = 0; j < NX; ++j) v += S[i + j * NU] * x[j];
+      double w = B[i * NX] * pi[0];
+      for (int j = 1; j < NX; ++j) w += B[j + i * NX] * pi[j];
+      ru[i] = v + w;
+    }
+    // rdyn = A x + B u + b − x'
+    double v[NX];
+    for (int i = 0; i < NX; ++i) v[i] = A[i] * x[0];
+    for (int j = 1; j < NX; ++j)
+      for (int i = 0; i < NX; ++i) v[i] += A[i + j * NX] * x[j];
+    for (int j = 0; j < NU; ++j)
+      for (int i = 0; i < NX; ++i) v[i] += B[i + j * NX] * u[j];
+    for (int i = 0; i < NX; ++i) rdyn[i] = v[i] + (b[i] - xn[i]);
+  }
+  if (pip != nullptr) {
+    // rx = Q x + q − π_{k−1} [+ Sᵀu + Aᵀπ]
+    double v[NX];
+    for (int i = 0; i < NX; ++i) v[i] = Q[i] * x[0];
+    for (int j = 1; j < NX; ++j)
+      for (int i = 0; i < NX; ++i) v[i] += Q[i + j * NX] * x[j];
+    if (A != nullptr) {
+      for (int i = 0; i < NX; ++i) {
+        double w = A[i * NX] * pi[0];
+        for (int j = 1; j < NX; ++j) w += A[j + i * NX] * pi[j];
+        for (int j = 0; j < NU; ++j) w += S[j + i * NU] * u[j];
+        v[i] += w;
+      }
+    }
+    for (int i = 0; i < NX; ++i) rx[i] = v[i] + (q[i] - pip[i]);
+  }
+}
+
+}  // namespace
+
 template <int NX, int NU>
 void Core<NX, NU>::residuals(const OcpQp& qp) {
   double stat = 0.0, eq = 0.0, ineq = 0.0, comp = 0.0, musum = 0.0;
+  const double* SLUNG_RESTRICT ml = ml_.data();
+  const double* SLUNG_RESTRICT mu = mu_.data();
+  const double* SLUNG_RESTRICT lb = lb_.data();
+  const double* SLUNG_RESTRICT ub = ub_.data();
+  const double* SLUNG_RESTRICT laml = lam_l_.data();
+  const double* SLUNG_RESTRICT lamu = lam_u_.data();
+  const double* SLUNG_RESTRICT tl = t_l_.data();
+  const double* SLUNG_RESTRICT tu = t_u_.data();
+  const double* SLUNG_RESTRICT slp = s_l_.data();
+  const double* SLUNG_RESTRICT sup = s_u_.data();
+  const double* SLUNG_RESTRICT lamsl = lam_sl_.data();
+  const double* SLUNG_RESTRICT lamsu = lam_su_.data();
+  const double* SLUNG_RESTRICT Zl = Zl_.data();
+  const double* SLUNG_RESTRICT Zu = Zu_.data();
+  const double* SLUNG_RESTRICT zl = zl_.data();
+  const double* SLUNG_RESTRICT zu = zu_.data();
+  double* SLUNG_RESTRICT rpl = rpl_.data();
+  double* SLUNG_RESTRICT rpu = rpu_.data();
+  double* SLUNG_RESTRICT rsl = rsl_.data();
+  double* SLUNG_RESTRICT rsu = rsu_.data();
+  const int* compi = comp_.data();
+  const char* isU = is_u_.data();
+  const int* sidx = sidx_.data();
   for (int k = 0; k <= N_; ++k) {
-    if (k < N_) {
-      // The small and dynamic cores keep one expression per residual: one pass, products
-      // accumulated in place by Eigen.
-      if constexpr (kBlockedStage<NX, NU>) {
-        ru_[k] = rv(qp, k);
-        ru_[k].noalias() += mul(R(qp, k), u_[k]);
-        ru_[k].noalias() += mul(S(qp, k), x_[k]);
-        gemvT<NX, NU, true>(B(qp, k).data(), pi_[k].data(), ru_[k].data(), ru_[k].data());
-      } else {
-        ru_[k].noalias() =
-            R(qp, k) * u_[k] + S(qp, k) * x_[k] + rv(qp, k) + B(qp, k).transpose() * pi_[k];
-      }
-      if constexpr (kBlockedStage<NX, NU>) {
-        gemv<NX, NX, true>(A(qp, k).data(), x_[k].data(), bv(qp, k).data(), rdyn_[k].data());
-        rdyn_[k] -= x_[k + 1];
-        gemv<NX, NU, true>(B(qp, k).data(), u_[k].data(), rdyn_[k].data(), rdyn_[k].data());
-      } else {
-        rdyn_[k].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + bv(qp, k) - x_[k + 1];
-      }
-      eq = std::max(eq, rdyn_[k].cwiseAbs().maxCoeff());
-    }
-    if (k > 0) {
-      if constexpr (kBlockedStage<NX, NU>) {
-        gemv<NX, NX, true>(Q(qp, k).data(), x_[k].data(), qv(qp, k).data(), rx_[k].data());
-        rx_[k] -= pi_[k - 1];
-      } else {
-        rx_[k].noalias() = Q(qp, k) * x_[k] + qv(qp, k) - pi_[k - 1];
-      }
+    if constexpr (kLaneStage<NX, NU>) {
+      const bool dyn = k < N_;
+      smallStageResiduals<NX, NU>(
+          dyn ? A(qp, k).data() : nullptr, dyn ? B(qp, k).data() : nullptr, Q(qp, k).data(),
+          dyn ? S(qp, k).data() : nullptr, dyn ? R(qp, k).data() : nullptr,
+          dyn ? bv(qp, k).data() : nullptr, qv(qp, k).data(), dyn ? rv(qp, k).data() : nullptr,
+          x_[k].data(), dyn ? u_[k].data() : nullptr, dyn ? x_[k + 1].data() : nullptr,
+          dyn ? pi_[k].data() : nullptr, k > 0 ? pi_[k - 1].data() : nullptr,
+          dyn ? ru_[k].data() : nullptr, dyn ? rdyn_[k].data() : nullptr, rx_[k].data());
+      if (dyn) eq = std::max(eq, rdyn_[k].cwiseAbs().maxCoeff());
+    } else {
       if (k < N_) {
-        rx_[k].noalias() += mul(S(qp, k).transpose(), u_[k]);
-        if constexpr (kBlockedStage<NX, NU>)
-          gemvT<NX, NX, true>(A(qp, k).data(), pi_[k].data(), rx_[k].data(), rx_[k].data());
-        else
-          rx_[k].noalias() += mul(A(qp, k).transpose(), pi_[k]);
+        // The dynamic core keeps one expression per residual: one pass, products
+        // accumulated in place by Eigen.
+        if constexpr (kBlockedStage<NX, NU>) {
+          ru_[k] = rv(qp, k);
+          ru_[k].noalias() += mul(R(qp, k), u_[k]);
+          ru_[k].noalias() += mul(S(qp, k), x_[k]);
+          gemvT<NX, NU, true>(B(qp, k).data(), pi_[k].data(), ru_[k].data(), ru_[k].data());
+        } else {
+          ru_[k].noalias() =
+              R(qp, k) * u_[k] + S(qp, k) * x_[k] + rv(qp, k) + B(qp, k).transpose() * pi_[k];
+        }
+        if constexpr (kBlockedStage<NX, NU>) {
+          gemv<NX, NX, true>(A(qp, k).data(), x_[k].data(), bv(qp, k).data(), rdyn_[k].data());
+          rdyn_[k] -= x_[k + 1];
+          gemv<NX, NU, true>(B(qp, k).data(), u_[k].data(), rdyn_[k].data(), rdyn_[k].data());
+        } else {
+          rdyn_[k].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + bv(qp, k) - x_[k + 1];
+        }
+        eq = std::max(eq, rdyn_[k].cwiseAbs().maxCoeff());
+      }
+      if (k > 0) {
+        if constexpr (kBlockedStage<NX, NU>) {
+          gemv<NX, NX, true>(Q(qp, k).data(), x_[k].data(), qv(qp, k).data(), rx_[k].data());
+          rx_[k] -= pi_[k - 1];
+        } else {
+          rx_[k].noalias() = Q(qp, k) * x_[k] + qv(qp, k) - pi_[k - 1];
+        }
+        if (k < N_) {
+          rx_[k].noalias() += mul(S(qp, k).transpose(), u_[k]);
+          if constexpr (kBlockedStage<NX, NU>)
+            gemvT<NX, NX, true>(A(qp, k).data(), pi_[k].data(), rx_[k].data(), rx_[k].data());
+          else
+            rx_[k].noalias() += mul(A(qp, k).transpose(), pi_[k]);
+        }
       }
     }
+    double* ruk = k < N_ ? ru_[k].data() : nullptr;
+    double* rxk = rx_[k].data();
+    const double* uk = k < N_ ? u_[k].data() : nullptr;
+    const double* xk = x_[k].data();
     for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      const int c = comp_[i];
-      double& g = is_u_[i] ? ru_[k][c] : rx_[k][c];
-      const double v = is_u_[i] ? u_[k][c] : x_[k][c];
-      g -= lam_l_[i] - lam_u_[i];
-      const int si = sidx_[i];
-      const double sl = si >= 0 ? s_l_[si] : 0.0, su = si >= 0 ? s_u_[si] : 0.0;
-      rpl_[i] = ml_[i] > 0 ? v + sl - lb_[i] - t_l_[i] : 0.0;
-      rpu_[i] = mu_[i] > 0 ? ub_[i] - v + su - t_u_[i] : 0.0;
-      ineq = std::max({ineq, std::abs(rpl_[i]), std::abs(rpu_[i])});
-      const double cl = lam_l_[i] * t_l_[i], cu = lam_u_[i] * t_u_[i];
+      const int c = compi[i];
+      const bool isu = isU[i] != 0;
+      const double v = (isu ? uk : xk)[c];
+      (isu ? ruk : rxk)[c] -= laml[i] - lamu[i];
+      const int si = sidx[i];
+      const double sl = si >= 0 ? slp[si] : 0.0, su = si >= 0 ? sup[si] : 0.0;
+      const double r1 = ml[i] > 0 ? v + sl - lb[i] - tl[i] : 0.0;
+      const double r2 = mu[i] > 0 ? ub[i] - v + su - tu[i] : 0.0;
+      rpl[i] = r1;
+      rpu[i] = r2;
+      ineq = std::max({ineq, std::abs(r1), std::abs(r2)});
+      const double cl = laml[i] * tl[i], cu = lamu[i] * tu[i];
       comp = std::max({comp, cl, cu});
       musum += cl + cu;
       if (si >= 0) {
-        rsl_[si] = Zl_[si] * sl + zl_[si] - lam_l_[i] - lam_sl_[si];
-        rsu_[si] = Zu_[si] * su + zu_[si] - lam_u_[i] - lam_su_[si];
-        stat = std::max({stat, std::abs(rsl_[si]), std::abs(rsu_[si])});
-        const double c1 = lam_sl_[si] * sl, c2 = lam_su_[si] * su;
+        const double g1 = Zl[si] * sl + zl[si] - laml[i] - lamsl[si];
+        const double g2 = Zu[si] * su + zu[si] - lamu[i] - lamsu[si];
+        rsl[si] = g1;
+        rsu[si] = g2;
+        stat = std::max({stat, std::abs(g1), std::abs(g2)});
+        const double c1 = lamsl[si] * sl, c2 = lamsu[si] * su;
         comp = std::max({comp, c1, c2});
         musum += c1 + c2;
       }

@@ -9,6 +9,7 @@
 #include <Eigen/QR>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <string>
 #include <utility>
@@ -57,6 +58,38 @@ void checkGemm(unsigned seed) {
   c = c0;  // in place: c0 = c
   gemmAdd<M, K, N>(a.data(), b.data(), c.data(), c.data());
   EXPECT_LT(relErr(c, (c0 + a * b).eval(), scale + 1.0), 1e-14) << M << "×" << K << "×" << N;
+}
+
+/// The step length by the plain rule, one component after the other (boundaryStep's definition).
+double boundaryStepOneByOne(const Eigen::VectorXd& v, const Eigen::VectorXd& dv, int n,
+                            double amax) {
+  for (int i = 0; i < n; ++i)
+    if (dv[i] < 0.0 && v[i] + amax * dv[i] < 0.0) amax = -v[i] / dv[i];
+  return amax;
+}
+
+TEST(Kernels, BoundaryStepEqualsTheOneByOneRule) {
+  // Groups of four tested at once must give exactly the sequential answer: lengths that are no
+  // multiple of four, no blocking component, one, several in one group (in either order) and
+  // components that block only at the initial amax, with open sides (v = dv = 0) between.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int blocked = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int n = 1 + static_cast<int>(u01(rng) * 23);
+    Eigen::VectorXd v(n), dv(n);
+    const double pblock = u01(rng) < 0.2 ? 0.0 : u01(rng);
+    for (int i = 0; i < n; ++i) {
+      v[i] = std::pow(10.0, -8.0 + 10.0 * u01(rng));
+      dv[i] = (u01(rng) - 0.5) * v[i] * (u01(rng) < pblock ? 1e3 : 1.0);
+      if (u01(rng) < 0.1) v[i] = dv[i] = 0.0;
+    }
+    const double amax = u01(rng) < 0.5 ? 1.0 : 1e3;
+    const double ref = boundaryStepOneByOne(v, dv, n, amax);
+    EXPECT_EQ(boundaryStep(v, dv, n, amax), ref) << "trial " << trial << ", n = " << n;
+    blocked += ref < amax;
+  }
+  EXPECT_GT(blocked, 500);  // the blocking path was taken, often
 }
 
 TEST(Kernels, GemmEqualsEigenProduct) {
