@@ -90,8 +90,8 @@ class Core final : public CoreBase {
                     const OcpQpSettings& set) override;
 
  private:
-  /// Where load() puts the next bound row: this slice's row and soft row, and the row's
-  /// position among the full problem's rows / soft rows of its stage.
+  /// Where load() puts the next bound row: this slice's next hard row and next soft row, and
+  /// the row's position among the full problem's rows / soft rows of its stage.
   struct RowCursor {
     int row = 0, srow = 0, pos = 0, spos = 0;
     bool infeasible = false;  // an empty hard box was met
@@ -114,6 +114,13 @@ class Core final : public CoreBase {
   /// What follows a factorisation attempt.
   enum class AfterFactor { Step, Retry, Stop };
 
+  /// f(i) for every row of stage k: its hard rows, then its soft rows (the order of
+  /// OcpQpDims::nbAt).
+  template <class F>
+  void forStageRows(int k, const F& f) const {
+    for (int i = off_[k]; i < off_[k + 1]; ++i) f(i);
+    for (int i = nhard_ + soff_[k]; i < nhard_ + soff_[k + 1]; ++i) f(i);
+  }
   // load (ipm_load.cpp)
   void gatherSlice(const OcpQp& qp, bool matrices);
   bool stageHasNaN(const OcpQp& qp, int k, bool matrices) const;
@@ -221,9 +228,12 @@ class Core final : public CoreBase {
   // Where the slice's xs×xs, xs×us, us×xs and us×us blocks sit in the full matrices' storage.
   std::vector<int> atXX_, atXU_, atUX_, atUU_;
 
-  // Bound rows of this slice: stage k owns rows off_[k]..off_[k+1]-1, ordered as
-  // OcpQpDims::nbAt; rows_cap_ / soft_cap_ (all rows of the full problem) bound their number.
-  int nrows_ = 0, nsoft_ = 0, npairs_ = 0;
+  // Bound rows of this slice: the hard rows of every stage first, then the soft rows, so that
+  // the per-row loops run over two uniform ranges without a branch per row. Stage k owns hard
+  // rows off_[k]..off_[k+1]-1 (its hard u rows, then its hard x rows) and soft rows
+  // soff_[k]..soff_[k+1]-1 (soft u, then soft x), the soft row si being row nhard_ + si; their
+  // number is bounded by the full problem's (hcap_ hard rows, and the soft ones).
+  int nrows_ = 0, nsoft_ = 0, nhard_ = 0, npairs_ = 0, hcap_ = 0;
   std::vector<int> off_, soff_;
   std::vector<int> comp_;   // component index within u (is_u_) or x, in the slice
   std::vector<char> is_u_;
@@ -248,6 +258,10 @@ class Core final : public CoreBase {
   Eigen::VectorXd itl_, itu_;              // [nrows] ml/t_l, mu/t_u (0 where the side is open)
   Eigen::VectorXd isl_, isu_, icl_, icu_;  // [nsoft] 1/s_l, 1/s_u, 1/cl, 1/cu
   Eigen::VectorXd hrow_, grow_;  // per row: d(lam_l − lam_u) = hrow·dv + grow in the reduction
+  // Per row, set by load(): where its component sits in the stage vectors of the iterate (u_ or
+  // x_), the residual (ru_, rx_), the reduced gradient (gu_, gx_), the step (du_, dx_) and the
+  // Hessian's diagonal (dR_, dQ_), so that the row loops run flat over all stages.
+  std::vector<double*> at_v_, at_r_, at_g_, at_d_, at_h_;
   std::vector<VX> dQ_, gx_, p_;
   std::vector<VU> dR_, gu_, kff_;
   std::vector<MXX> P_;

@@ -111,7 +111,7 @@ std::optional<SolveStatus> Core<NX, NU>::stopStatus(const OcpQp& qp, const OcpQp
     return infeasibilityCertificate(qp) ? SolveStatus::Infeasible : SolveStatus::MaxIterations;
   if (it > 0 && now(set) - start > set.time_limit)
     return SolveStatus::TimeLimit;
-  if (it > 0 && nrows_ > nsoft_ && infeasibilityCertificate(qp)) return SolveStatus::Infeasible;
+  if (it > 0 && nhard_ > 0 && infeasibilityCertificate(qp)) return SolveStatus::Infeasible;
   return std::nullopt;
 }
 
@@ -255,13 +255,13 @@ void Core<NX, NU>::writeSolution(OcpQpSolution& sol) const {
     for (int i = 0; i < nx_; ++i) sol.pi[k][xs_[i]] = pi_[k][i];
   }
   for (int k = 0; k <= N_; ++k) {
-    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+    forStageRows(k, [&](int i) {
       const int j = src_[i];
       sol.lam_lb[k][j] = lam_l_[i];
       sol.lam_ub[k][j] = lam_u_[i];
       sol.t_lb[k][j] = ml_[i] > 0 ? t_l_[i] : kInf;
       sol.t_ub[k][j] = mu_[i] > 0 ? t_u_[i] : kInf;
-    }
+    });
     for (int i = soff_[k]; i < soff_[k + 1]; ++i) {
       const int j = ssrc_[i];
       sol.sl[k][j] = s_l_[i];

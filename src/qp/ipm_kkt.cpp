@@ -14,9 +14,12 @@ bool Core<NX, NU>::factorize(const OcpQp& qp, double reg) {
 
 template <int NX, int NU>
 void Core<NX, NU>::reduceRows(double reg) {
-  // The row arrays as restrict pointers, here and in the other per-row loops: the stores to one
-  // would otherwise make the compiler reload every other array's address and keep each row's
-  // loads behind the previous row's stores.
+  // Every row's arithmetic in flat loops over the hard and the soft rows, two consecutive rows
+  // at a time in the lanes of a SIMD register (forLanePairs), then its diagonal into the stage
+  // Hessians (in the rows' order, hard before soft, as in each stage).
+  // The row arrays as restrict pointers, here and in the other per-row loops: a store to one
+  // would otherwise make the compiler reload every other array's address.
+  const int nr = nrows_, nh = nhard_, ns = nsoft_;
   const double* SLUNG_RESTRICT ml = ml_.data();
   const double* SLUNG_RESTRICT mu = mu_.data();
   const double* SLUNG_RESTRICT tl = t_l_.data();
@@ -40,43 +43,45 @@ void Core<NX, NU>::reduceRows(double reg) {
   double* SLUNG_RESTRICT icl = icl_.data();
   double* SLUNG_RESTRICT icu = icu_.data();
   double* SLUNG_RESTRICT hrow = hrow_.data();
-  const int* comp = comp_.data();
-  const char* isU = is_u_.data();
-  const int* sidx = sidx_.data();
+  forLanePairs(nr, [&](auto z, int i) {
+    using T = decltype(z);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    // Reciprocals once per factorisation: step() (twice per iteration) only multiplies.
+    const T itl = ld(ml + i) / ld(tl + i), itu = ld(mu + i) / ld(tu + i);
+    storeLanes(itlp + i, itl);
+    storeLanes(itup + i, itu);
+    const T wl = ld(laml + i) * itl, wu = ld(lamu + i) * itu;
+    storeLanes(Wl + i, wl);
+    storeLanes(Wu + i, wu);
+    storeLanes(hrow + i, wl + wu);
+  });
+  forLanePairs(ns, [&](auto z, int si) {
+    using T = decltype(z);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    // Eliminate the slacks: [W, ±W; ±W, Z + W + lam_s/s] → W − W²/c = W·(Z + lam_s/s)/c,
+    // c = Z + W + lam_s/s; the product form avoids cancellation when W ≫ Z (active row).
+    const int i = nh + si;
+    const T one(1.0);
+    const T il = one / ld(sl + si), iu = one / ld(su + si);
+    storeLanes(isl + si, il);
+    storeLanes(isu + si, iu);
+    const T wl = ld(Wl + i), wu = ld(Wu + i);
+    const T el = ld(Zl + si) + ld(lamsl + si) * il;
+    const T eu = ld(Zu + si) + ld(lamsu + si) * iu;
+    const T c1 = el + wl, c2 = eu + wu;
+    storeLanes(cl + si, c1);
+    storeLanes(cu + si, c2);
+    const T ic1 = one / c1, ic2 = one / c2;
+    storeLanes(icl + si, ic1);
+    storeLanes(icu + si, ic2);
+    storeLanes(hrow + i, wl * el * ic1 + wu * eu * ic2);
+  });
   for (int k = 0; k <= N_; ++k) {
-    double* dq = dQ_[k].data();
-    double* dr = k < N_ ? dR_[k].data() : nullptr;
     dQ_[k].setZero();
     if (k < N_) dR_[k].setConstant(reg);
-    for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      // Reciprocals once per factorisation: step() (twice per iteration) only multiplies.
-      const double itl = ml[i] / tl[i], itu = mu[i] / tu[i];
-      itlp[i] = itl;
-      itup[i] = itu;
-      const double wl = laml[i] * itl, wu = lamu[i] * itu;
-      Wl[i] = wl;
-      Wu[i] = wu;
-      double h = wl + wu;
-      const int si = sidx[i];
-      if (si >= 0) {
-        // Eliminate the slacks: [W, ±W; ±W, Z + W + lam_s/s] → W − W²/c = W·(Z + lam_s/s)/c,
-        // c = Z + W + lam_s/s; the product form avoids cancellation when W ≫ Z (active row).
-        const double il = 1.0 / sl[si], iu = 1.0 / su[si];
-        isl[si] = il;
-        isu[si] = iu;
-        const double el = Zl[si] + lamsl[si] * il, eu = Zu[si] + lamsu[si] * iu;
-        const double c1 = el + wl, c2 = eu + wu;
-        cl[si] = c1;
-        cu[si] = c2;
-        const double ic1 = 1.0 / c1, ic2 = 1.0 / c2;
-        icl[si] = ic1;
-        icu[si] = ic2;
-        h = wl * el * ic1 + wu * eu * ic2;
-      }
-      hrow[i] = h;
-      (isU[i] ? dr : dq)[comp[i]] += h;
-    }
   }
+  double* const* at = at_h_.data();
+  for (int i = 0; i < nr; ++i) *at[i] += hrow[i];
 }
 
 template <int NX, int NU>
@@ -202,7 +207,9 @@ void Core<NX, NU>::step(const OcpQp& qp) {
 
 template <int NX, int NU>
 void Core<NX, NU>::reducedGradients() {
-  // g = r_d + Cᵀ T⁻¹(r_c + Λ r_p), with the slacks eliminated.
+  // g = r_d + Cᵀ T⁻¹(r_c + Λ r_p), with the slacks eliminated: flat loops over the rows, two
+  // at a time (forLanePairs), then each row's g into its stage's gradient.
+  const int nh = nhard_, ns = nsoft_;
   const double* SLUNG_RESTRICT rcl = rcl_.data();
   const double* SLUNG_RESTRICT rcu = rcu_.data();
   const double* SLUNG_RESTRICT laml = lam_l_.data();
@@ -226,31 +233,34 @@ void Core<NX, NU>::reducedGradients() {
   double* SLUNG_RESTRICT gsl = gsl_.data();
   double* SLUNG_RESTRICT gsu = gsu_.data();
   double* SLUNG_RESTRICT grow = grow_.data();
-  const int* comp = comp_.data();
-  const char* isU = is_u_.data();
-  const int* sidx = sidx_.data();
+  forLanePairs(nh, [&](auto z, int i) {
+    using T = decltype(z);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    const T rl = (ld(rcl + i) + ld(laml + i) * ld(rpl + i)) * ld(itl + i);
+    const T rr = (ld(rcu + i) + ld(lamu + i) * ld(rpu + i)) * ld(itu + i);
+    storeLanes(grow + i, rl - rr);
+  });
+  forLanePairs(ns, [&](auto z, int si) {
+    using T = decltype(z);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    const int i = nh + si;
+    const T rl = (ld(rcl + i) + ld(laml + i) * ld(rpl + i)) * ld(itl + i);
+    const T rr = (ld(rcu + i) + ld(lamu + i) * ld(rpu + i)) * ld(itu + i);
+    const T al = ld(rsl + si) + ld(rcsl + si) * ld(isl + si);
+    const T au = ld(rsu + si) + ld(rcsu + si) * ld(isu + si);
+    storeLanes(gsl + si, al + rl);
+    storeLanes(gsu + si, au + rr);
+    // rl − W·(al + rl)/c = (rl·(c − W) − W·al)/c, again without cancellation.
+    const T wl = ld(Wl + i), wu = ld(Wu + i);
+    storeLanes(grow + i, ((ld(cl + si) - wl) * rl - wl * al) * ld(icl + si) -
+                             ((ld(cu + si) - wu) * rr - wu * au) * ld(icu + si));
+  });
   for (int k = 0; k <= N_; ++k) {
     if (k < N_) gu_[k] = ru_[k];
     if (k > 0) gx_[k] = rx_[k];
-    double* gu = k < N_ ? gu_[k].data() : nullptr;
-    double* gx = gx_[k].data();
-    for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      const double rl = (rcl[i] + laml[i] * rpl[i]) * itl[i];
-      const double rr = (rcu[i] + lamu[i] * rpu[i]) * itu[i];
-      double g = rl - rr;
-      const int si = sidx[i];
-      if (si >= 0) {
-        const double al = rsl[si] + rcsl[si] * isl[si], au = rsu[si] + rcsu[si] * isu[si];
-        gsl[si] = al + rl;
-        gsu[si] = au + rr;
-        // rl − W·(al + rl)/c = (rl·(c − W) − W·al)/c, again without cancellation.
-        g = ((cl[si] - Wl[i]) * rl - Wl[i] * al) * icl[si] -
-            ((cu[si] - Wu[i]) * rr - Wu[i] * au) * icu[si];
-      }
-      grow[i] = g;
-      (isU[i] ? gu : gx)[comp[i]] += g;
-    }
   }
+  double* const* at = at_g_.data();
+  for (int i = 0; i < nrows_; ++i) *at[i] += grow[i];
 }
 
 template <int NX, int NU>
@@ -341,7 +351,10 @@ void Core<NX, NU>::riccatiSolveBlocked(const OcpQp& qp) {
 
 template <int NX, int NU>
 void Core<NX, NU>::boundRowsStep() {
-  // The eliminated slacks and multipliers of every bound row, from du_, dx_.
+  // The eliminated slacks and multipliers of every bound row, from du_, dx_: flat loops over the
+  // hard and the soft rows, two rows at a time (forLanePairs).
+  const int nh = nhard_, ns = nsoft_;
+  double* const* at = at_d_.data();
   const double* SLUNG_RESTRICT ml = ml_.data();
   const double* SLUNG_RESTRICT mu = mu_.data();
   const double* SLUNG_RESTRICT rpl = rpl_.data();
@@ -372,47 +385,49 @@ void Core<NX, NU>::boundRowsStep() {
   double* SLUNG_RESTRICT dsu = ds_u_.data();
   double* SLUNG_RESTRICT dlamsl = dlam_sl_.data();
   double* SLUNG_RESTRICT dlamsu = dlam_su_.data();
-  const int* comp = comp_.data();
-  const char* isU = is_u_.data();
-  const int* sidx = sidx_.data();
-  for (int k = 0; k <= N_; ++k) {
-    const double* du = k < N_ ? du_[k].data() : nullptr;
-    const double* dx = dx_[k].data();
-    for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      const double dv = (isU[i] ? du : dx)[comp[i]];
-      const int si = sidx[i];
-      double ds1 = 0.0, ds2 = 0.0;
-      if (si >= 0) {
-        ds1 = dsl[si] = -(gsl[si] + Wl[i] * dv) * icl[si];
-        ds2 = dsu[si] = -(gsu[si] - Wu[i] * dv) * icu[si];
-      }
-      const double dt1 = ml[i] * (dv + ds1 + rpl[i]);
-      const double dt2 = mu[i] * (-dv + ds2 + rpu[i]);
-      dtl[i] = dt1;
-      dtu[i] = dt2;
-      // The multiplier of the tighter side (larger W = lam/t) from the reduced stationarity the
-      // Riccati step satisfied, dlam_l − dlam_u = −(h·dv + g), the other from its complementarity
-      // (the same step in exact arithmetic): dividing by a tiny t would amplify round-off into
-      // the stationarity residual and stall the last iterations. Both candidates are computed
-      // and one is selected: which side is tighter changes from row to row and iteration to
-      // iteration, a branch no predictor learns.
-      const double net = -(hrow[i] * dv + grow[i]);
-      const double from_l = -(rcl[i] + laml[i] * dt1) * itl[i];
-      const double from_u = -(rcu[i] + lamu[i] * dt2) * itu[i];
-      const bool upper = Wu[i] >= Wl[i];
-      const double dl = upper ? from_l : ml[i] * (from_u + net);
-      const double dup = upper ? mu[i] * (from_l - net) : from_u;
-      dlaml[i] = dl;
-      dlamu[i] = dup;
-      if (si >= 0) {
-        // The slack multipliers from the linearised slack stationarity Z·s + z − lam − lam_s
-        // rather than from lam_s·s (same step in exact arithmetic): on a degenerate soft row
-        // (t, s → 0 together) dividing by s amplifies round-off into that residual.
-        dlamsl[si] = rsl[si] + Zl[si] * ds1 - dl;
-        dlamsu[si] = rsu[si] + Zu[si] * ds2 - dup;
-      }
-    }
-  }
+  // The multiplier of the tighter side (larger W = lam/t) from the reduced stationarity the
+  // Riccati step satisfied, dlam_l − dlam_u = −(h·dv + g), the other from its complementarity
+  // (the same step in exact arithmetic): dividing by a tiny t would amplify round-off into the
+  // stationarity residual and stall the last iterations. Both candidates are computed and one
+  // is selected, without a branch: which side is tighter changes from row to row.
+  const auto multipliers = [&](auto dv, auto dt1, auto dt2, int i) {
+    using T = decltype(dv);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    storeLanes(dtl + i, dt1);
+    storeLanes(dtu + i, dt2);
+    const T net = -(ld(hrow + i) * dv + ld(grow + i));
+    const T from_l = -(ld(rcl + i) + ld(laml + i) * dt1) * ld(itl + i);
+    const T from_u = -(ld(rcu + i) + ld(lamu + i) * dt2) * ld(itu + i);
+    const T l_from_u = ld(ml + i) * (from_u + net);
+    const T u_from_l = ld(mu + i) * (from_l - net);
+    const T wl = ld(Wl + i), wu = ld(Wu + i);
+    storeLanes(dlaml + i, selectGe(wu, wl, from_l, l_from_u));
+    storeLanes(dlamu + i, selectGe(wu, wl, u_from_l, from_u));
+  };
+  forLanePairs(nh, [&](auto z, int i) {
+    using T = decltype(z);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    const T dv = gatherLanes<T>(at + i);
+    multipliers(dv, ld(ml + i) * (dv + ld(rpl + i)),
+                ld(mu + i) * (-dv + ld(rpu + i)), i);
+  });
+  forLanePairs(ns, [&](auto z, int si) {
+    using T = decltype(z);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    const int i = nh + si;
+    const T dv = gatherLanes<T>(at + i);
+    const T ds1 = -(ld(gsl + si) + ld(Wl + i) * dv) * ld(icl + si);
+    const T ds2 = -(ld(gsu + si) - ld(Wu + i) * dv) * ld(icu + si);
+    storeLanes(dsl + si, ds1);
+    storeLanes(dsu + si, ds2);
+    multipliers(dv, ld(ml + i) * (dv + ds1 + ld(rpl + i)),
+                ld(mu + i) * (-dv + ds2 + ld(rpu + i)), i);
+    // The slack multipliers from the linearised slack stationarity Z·s + z − lam − lam_s
+    // rather than from lam_s·s (same step in exact arithmetic): on a degenerate soft row
+    // (t, s → 0 together) dividing by s amplifies round-off into that residual.
+    storeLanes(dlamsl + si, ld(rsl + si) + ld(Zl + si) * ds1 - ld(dlaml + i));
+    storeLanes(dlamsu + si, ld(rsu + si) + ld(Zu + si) * ds2 - ld(dlamu + i));
+  });
 }
 
 #define SLUNG_INSTANTIATE(NX, NU)                                   \

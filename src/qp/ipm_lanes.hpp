@@ -86,7 +86,61 @@ inline Lane2 allLanesTrue() { return {1.0, 1.0}; }
 inline Lane2& operator+=(Lane2& a, Lane2 b) { return a = a + b; }
 inline Lane2& operator-=(Lane2& a, Lane2 b) { return a = a - b; }
 
+/// T (double or Lane2) from p[0] (and p[1]).
+template <class T>
+T loadLanes(const double* p);
+
+#ifdef SLUNG_QP_LANE_PACKET
+template <>
+inline Lane2 loadLanes<Lane2>(const double* p) {
+  return Lane2(Eigen::internal::ploadu<Eigen::internal::Packet2d>(p));
+}
+inline void storeLanes(double* p, Lane2 a) { Eigen::internal::pstoreu(p, a.v); }
+/// a where c ≥ d, else b, lane by lane (b where either is NaN).
+inline Lane2 selectGe(Lane2 c, Lane2 d, Lane2 a, Lane2 b) {
+  namespace ei = Eigen::internal;
+  const ei::Packet2d m = ei::pcmp_le(d.v, c.v);
+  return Lane2(ei::por(ei::pand(m, a.v), ei::pandnot(b.v, m)));
+}
+#else
+template <>
+inline Lane2 loadLanes<Lane2>(const double* p) {
+  return {p[0], p[1]};
+}
+inline void storeLanes(double* p, Lane2 a) {
+  p[0] = a.v[0];
+  p[1] = a.v[1];
+}
+inline Lane2 selectGe(Lane2 c, Lane2 d, Lane2 a, Lane2 b) {
+  return {c.v[0] >= d.v[0] ? a.v[0] : b.v[0], c.v[1] >= d.v[1] ? a.v[1] : b.v[1]};
+}
+#endif
+
 // The scalar counterparts: the same names for T = double.
+template <>
+inline double loadLanes<double>(const double* p) {
+  return *p;
+}
+inline void storeLanes(double* p, double a) { *p = a; }
+inline double selectGe(double c, double d, double a, double b) { return c >= d ? a : b; }
+
+/// T from *p[0] (and *p[1]).
+template <class T>
+inline T gatherLanes(double* const* p) {
+  if constexpr (std::is_same_v<T, double>) return *p[0];
+  else return Lane2(*p[0], *p[1]);
+}
+
+/// f(T{}, i) for i = 0 … n−1: two consecutive elements at a time with T = Lane2 (i, i + 1 in
+/// its lanes), the last one of an odd n with T = double. For loops over independent elements
+/// (the bound rows), f loads and stores through loadLanes<T> / storeLanes at i; each element runs
+/// the same operations whichever it takes.
+template <class F>
+EIGEN_ALWAYS_INLINE void forLanePairs(int n, const F& f) {
+  int i = 0;
+  for (; i + 2 <= n; i += 2) f(Lane2{}, i);
+  if (i < n) f(0.0, i);
+}
 inline double laneSqrt(double a) { return std::sqrt(a); }
 /// ok = 0 < d (false for NaN). The one-lane factorisation stops at its first failure; two lanes
 /// go on (each lane's failure is its own) and are told apart at the end.

@@ -34,8 +34,35 @@ Load Core<NX, NU>::load(const OcpQp& qp, bool matrices) {
   }
   off_[N_ + 1] = c.row;
   soff_[N_ + 1] = c.srow;
-  nrows_ = c.row;
+  nhard_ = c.row;
   nsoft_ = c.srow;
+  nrows_ = nhard_ + nsoft_;
+  // The soft rows were put after the most hard rows there can be; close the gap (a slice holds
+  // only its own rows).
+  if (nhard_ < hcap_) {
+    for (int si = 0; si < nsoft_; ++si) {
+      const int from = hcap_ + si, to = nhard_ + si;
+      comp_[to] = comp_[from];
+      is_u_[to] = is_u_[from];
+      sidx_[to] = sidx_[from];
+      src_[to] = src_[from];
+      lb_[to] = lb_[from];
+      ub_[to] = ub_[from];
+      ml_[to] = ml_[from];
+      mu_[to] = mu_[from];
+    }
+  }
+  for (int k = 0; k <= N_; ++k) {
+    forStageRows(k, [&](int i) {
+      const int j = comp_[i];
+      const bool u = is_u_[i] != 0;
+      at_v_[i] = u ? &u_[k][j] : &x_[k][j];
+      at_r_[i] = u ? &ru_[k][j] : &rx_[k][j];
+      at_g_[i] = u ? &gu_[k][j] : &gx_[k][j];
+      at_d_[i] = u ? &du_[k][j] : &dx_[k][j];
+      at_h_[i] = u ? &dR_[k][j] : &dQ_[k][j];
+    });
+  }
   return c.infeasible ? Load::Infeasible : Load::Ok;
 }
 
@@ -100,7 +127,7 @@ bool Core<NX, NU>::addRows(const Eigen::VectorXi& idx, const Eigen::VectorXd& lo
       if (soft) ++c.spos;
       continue;
     }
-    const int row = c.row;
+    const int row = soft ? hcap_ + c.srow : c.row;
     comp_[row] = comp;
     is_u_[row] = isU ? 1 : 0;
     src_[row] = c.pos;
@@ -125,7 +152,7 @@ bool Core<NX, NU>::addRows(const Eigen::VectorXi& idx, const Eigen::VectorXd& lo
       if (lo[j] > up[j]) c.infeasible = true;  // an empty box: no point can satisfy it
     }
     if (std::isnan(lo[j]) || std::isnan(up[j])) return false;
-    ++c.row;
+    if (!soft) ++c.row;
   }
   return true;
 }

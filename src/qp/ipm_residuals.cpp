@@ -82,9 +82,6 @@ void Core<NX, NU>::residuals(const OcpQp& qp) {
   double* SLUNG_RESTRICT rpu = rpu_.data();
   double* SLUNG_RESTRICT rsl = rsl_.data();
   double* SLUNG_RESTRICT rsu = rsu_.data();
-  const int* compi = comp_.data();
-  const char* isU = is_u_.data();
-  const int* sidx = sidx_.data();
   for (int k = 0; k <= N_; ++k) {
     if constexpr (kLaneStage<NX, NU>) {
       const bool dyn = k < N_;
@@ -134,36 +131,47 @@ void Core<NX, NU>::residuals(const OcpQp& qp) {
         }
       }
     }
-    double* ruk = k < N_ ? ru_[k].data() : nullptr;
-    double* rxk = rx_[k].data();
-    const double* uk = k < N_ ? u_[k].data() : nullptr;
-    const double* xk = x_[k].data();
-    for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      const int c = compi[i];
-      const bool isu = isU[i] != 0;
-      const double v = (isu ? uk : xk)[c];
-      (isu ? ruk : rxk)[c] -= laml[i] - lamu[i];
-      const int si = sidx[i];
-      const double sl = si >= 0 ? slp[si] : 0.0, su = si >= 0 ? sup[si] : 0.0;
-      const double r1 = ml[i] > 0 ? v + sl - lb[i] - tl[i] : 0.0;
-      const double r2 = mu[i] > 0 ? ub[i] - v + su - tu[i] : 0.0;
-      rpl[i] = r1;
-      rpu[i] = r2;
-      ineq = std::max({ineq, std::abs(r1), std::abs(r2)});
-      const double cl = laml[i] * tl[i], cu = lamu[i] * tu[i];
-      comp = std::max({comp, cl, cu});
-      musum += cl + cu;
-      if (si >= 0) {
-        const double g1 = Zl[si] * sl + zl[si] - laml[i] - lamsl[si];
-        const double g2 = Zu[si] * su + zu[si] - lamu[i] - lamsu[si];
-        rsl[si] = g1;
-        rsu[si] = g2;
-        stat = std::max({stat, std::abs(g1), std::abs(g2)});
-        const double c1 = lamsl[si] * sl, c2 = lamsu[si] * su;
-        comp = std::max({comp, c1, c2});
-        musum += c1 + c2;
-      }
-    }
+  }
+  // The bound rows, flat over all stages: their multipliers out of the stationarity residuals
+  // (each component's rows in the order of its stage's), the primal and slack residuals and
+  // the complementarity.
+  double* const* atv = at_v_.data();
+  double* const* atr = at_r_.data();
+  for (int i = 0; i < nhard_; ++i) {
+    const double v = *atv[i];
+    *atr[i] -= laml[i] - lamu[i];
+    const double r1 = ml[i] > 0 ? v - lb[i] - tl[i] : 0.0;
+    const double r2 = mu[i] > 0 ? ub[i] - v - tu[i] : 0.0;
+    rpl[i] = r1;
+    rpu[i] = r2;
+    ineq = std::max({ineq, std::abs(r1), std::abs(r2)});
+    const double cl = laml[i] * tl[i], cu = lamu[i] * tu[i];
+    comp = std::max({comp, cl, cu});
+    musum += cl + cu;
+  }
+  for (int si = 0; si < nsoft_; ++si) {
+    const int i = nhard_ + si;
+    const double v = *atv[i];
+    *atr[i] -= laml[i] - lamu[i];
+    const double sl = slp[si], su = sup[si];
+    const double r1 = ml[i] > 0 ? v + sl - lb[i] - tl[i] : 0.0;
+    const double r2 = mu[i] > 0 ? ub[i] - v + su - tu[i] : 0.0;
+    rpl[i] = r1;
+    rpu[i] = r2;
+    ineq = std::max({ineq, std::abs(r1), std::abs(r2)});
+    const double cl = laml[i] * tl[i], cu = lamu[i] * tu[i];
+    comp = std::max({comp, cl, cu});
+    musum += cl + cu;
+    const double g1 = Zl[si] * sl + zl[si] - laml[i] - lamsl[si];
+    const double g2 = Zu[si] * su + zu[si] - lamu[i] - lamsu[si];
+    rsl[si] = g1;
+    rsu[si] = g2;
+    stat = std::max({stat, std::abs(g1), std::abs(g2)});
+    const double c1 = lamsl[si] * sl, c2 = lamsu[si] * su;
+    comp = std::max({comp, c1, c2});
+    musum += c1 + c2;
+  }
+  for (int k = 0; k <= N_; ++k) {
     if (k < N_) stat = std::max(stat, ru_[k].cwiseAbs().maxCoeff());
     if (k > 0) stat = std::max(stat, rx_[k].cwiseAbs().maxCoeff());
   }
@@ -196,13 +204,13 @@ bool Core<NX, NU>::infeasibilityCertificate(const OcpQp& qp) {
       w_ = -pi_[k - 1];
       if (k < N_) w_.noalias() += A(qp, k).transpose() * pi_[k];
     }
-    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+    forStageRows(k, [&](int i) {
       const double net = lam_l_[i] - lam_u_[i];
       (is_u_[i] ? rb_[comp_[i]] : w_[comp_[i]]) -= net;
       if (ml_[i] > 0) val += lam_l_[i] * lb_[i];
       if (mu_[i] > 0) val -= lam_u_[i] * ub_[i];
       if (sidx_[i] >= 0) res = std::max({res, lam_l_[i], lam_u_[i]});  // soft rows cannot certify
-    }
+    });
     if (k < N_) res = std::max(res, rb_.cwiseAbs().maxCoeff());
     if (k > 0) res = std::max(res, w_.cwiseAbs().maxCoeff());
   }

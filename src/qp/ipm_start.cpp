@@ -12,8 +12,8 @@ void Core<NX, NU>::initCold(const OcpQp& qp, const OcpQpSettings& set) {
   // equality residual starts at 0), slacks t ≥ thr and lam = mu0 / t (HPIPM-like).
   for (int k = 0; k < N_; ++k) u_[k].setZero();
   for (int k = 0; k < N_; ++k) {
-    for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      if (!is_u_[i] || sidx_[i] >= 0) continue;
+    for (int i = off_[k]; i < off_[k + 1]; ++i) {  // the hard rows
+      if (!is_u_[i]) continue;
       double& v = u_[k][comp_[i]];
       if (ml_[i] > 0 && mu_[i] > 0) {
         if (!(v > lb_[i] && v < ub_[i])) v = 0.5 * (lb_[i] + ub_[i]);
@@ -30,7 +30,7 @@ void Core<NX, NU>::initCold(const OcpQp& qp, const OcpQpSettings& set) {
   for (int k = 0; k < N_; ++k) pi_[k].setZero();
   const double thr = 1.0;
   for (int k = 0; k <= N_; ++k) {
-    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+    forStageRows(k, [&](int i) {
       const double v = is_u_[i] ? u_[k][comp_[i]] : x_[k][comp_[i]];
       const int si = sidx_[i];
       double sl = 0.0, su = 0.0;
@@ -44,7 +44,7 @@ void Core<NX, NU>::initCold(const OcpQp& qp, const OcpQpSettings& set) {
       t_u_[i] = mu_[i] > 0 ? std::max(ub_[i] + su - v, thr) : 1.0;
       lam_l_[i] = ml_[i] * set.mu0 / t_l_[i];
       lam_u_[i] = mu_[i] * set.mu0 / t_u_[i];
-    }
+    });
   }
 }
 
@@ -62,13 +62,13 @@ void Core<NX, NU>::initWarm(const OcpQp& qp, const OcpQpSolution& sol, const Ocp
   // row that must leave its bound would block the step.
   const double m = set.warm_start_min;
   for (int k = 0; k <= N_; ++k) {
-    for (int i = off_[k]; i < off_[k + 1]; ++i) {
+    forStageRows(k, [&](int i) {
       const int j = src_[i];
       t_l_[i] = ml_[i] > 0 ? std::max(sol.t_lb[k][j], m) : 1.0;
       t_u_[i] = mu_[i] > 0 ? std::max(sol.t_ub[k][j], m) : 1.0;
       lam_l_[i] = ml_[i] * std::max(sol.lam_lb[k][j], m);
       lam_u_[i] = mu_[i] * std::max(sol.lam_ub[k][j], m);
-    }
+    });
     for (int i = soff_[k]; i < soff_[k + 1]; ++i) {
       const int j = ssrc_[i];
       s_l_[i] = std::max(sol.sl[k][j], m);

@@ -53,6 +53,7 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
     cap += dims.nbAt(k);
     scap += dims.nsAt(k);
   }
+  hcap_ = cap - scap;
   off_.assign(n1 + 1, 0);
   soff_.assign(n1 + 1, 0);
   const auto nr = static_cast<std::size_t>(cap), ns = static_cast<std::size_t>(scap);
@@ -106,6 +107,7 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
   sizeAll(dx_, n1, nx_);
   sizeAll(dpi_, n, nx_);
   sizeAll(du_, n, nu_);
+  for (auto* v : {&at_v_, &at_r_, &at_g_, &at_d_, &at_h_}) v->assign(nr, nullptr);
 }
 
 #define SLUNG_INSTANTIATE(NX, NU) \

@@ -3,6 +3,7 @@
 // narrower than the others, an odd inner dimension), with ill-conditioned symmetric operands.
 #include "ipm_core.hpp"
 #include "ipm_kernels.hpp"
+#include "ipm_lanes.hpp"
 #include "random_problem.hpp"
 
 #include <Eigen/Core>
@@ -13,6 +14,7 @@
 #include <random>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace slung::qp::detail {
 namespace {
@@ -90,6 +92,49 @@ TEST(Kernels, BoundaryStepEqualsTheOneByOneRule) {
     blocked += ref < amax;
   }
   EXPECT_GT(blocked, 500);  // the blocking path was taken, often
+}
+
+TEST(Kernels, RowPairsInLanesEqualTheRowsOneByOne) {
+  // The bound rows' loops take two rows at a time in SIMD lanes (forLanePairs) and an odd last
+  // one alone: every element must come out as the double code gives it, the tighter-side
+  // selection included (ties, NaN, ±0, ∞), for even and odd lengths.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double specials[] = {0.0, -0.0, kInf, -kInf, std::nan(""), 1e-300, 1e300};
+  for (int n = 0; n <= 9; ++n) {
+    std::vector<double> a(n), b(n), c(n), d(n), out(n, 7.0), ref(n, 7.0);
+    std::vector<double*> at(n);
+    for (int i = 0; i < n; ++i) {
+      const auto pick = [&] { return u01(rng) < 0.3 ? specials[static_cast<int>(u01(rng) * 7)]
+                                                    : (u01(rng) - 0.5) * 10.0; };
+      a[i] = pick();
+      b[i] = pick();
+      c[i] = u01(rng) < 0.2 ? d[i] = pick() : pick();  // some ties c == d
+      if (u01(rng) >= 0.2) d[i] = pick();
+      at[i] = &b[n - 1 - i];
+    }
+    const auto f = [&](auto z, int i) {
+      using T = decltype(z);
+      const T x = loadLanes<T>(a.data() + i), y = gatherLanes<T>(at.data() + i);
+      const T one(1.0);
+      const T p = -(x * y + one) / (x - y);
+      storeLanes(out.data() + i, selectGe(loadLanes<T>(c.data() + i), loadLanes<T>(d.data() + i),
+                                          p, x + y));
+    };
+    forLanePairs(n, f);
+    for (int i = 0; i < n; ++i) {
+      const double x = a[i], y = *at[i];
+      ref[i] = c[i] >= d[i] ? -(x * y + 1.0) / (x - y) : x + y;
+    }
+    for (int i = 0; i < n; ++i) {
+      if (std::isnan(ref[i])) {
+        EXPECT_TRUE(std::isnan(out[i])) << "n = " << n << ", i = " << i;
+        continue;
+      }
+      EXPECT_EQ(out[i], ref[i]) << "n = " << n << ", i = " << i;
+      EXPECT_EQ(std::signbit(out[i]), std::signbit(ref[i])) << "n = " << n << ", i = " << i;
+    }
+  }
 }
 
 TEST(Kernels, GemmEqualsEigenProduct) {
