@@ -14,35 +14,74 @@ bool Core<NX, NU>::factorize(const OcpQp& qp, double reg) {
 
 template <int NX, int NU>
 void Core<NX, NU>::reduceRows(double reg) {
+  // Every row's arithmetic in flat loops over the hard and the soft rows, two consecutive rows
+  // at a time in the lanes of a SIMD register (forLanePairs), then its diagonal into the stage
+  // Hessians (in the rows' order, hard before soft, as in each stage).
+  // The row arrays as restrict pointers, here and in the other per-row loops: a store to one
+  // would otherwise make the compiler reload every other array's address.
+  const int nr = nrows_, nh = nhard_, ns = nsoft_;
+  const double* SLUNG_RESTRICT ml = ml_.data();
+  const double* SLUNG_RESTRICT mu = mu_.data();
+  const double* SLUNG_RESTRICT tl = t_l_.data();
+  const double* SLUNG_RESTRICT tu = t_u_.data();
+  const double* SLUNG_RESTRICT laml = lam_l_.data();
+  const double* SLUNG_RESTRICT lamu = lam_u_.data();
+  const double* SLUNG_RESTRICT sl = s_l_.data();
+  const double* SLUNG_RESTRICT su = s_u_.data();
+  const double* SLUNG_RESTRICT lamsl = lam_sl_.data();
+  const double* SLUNG_RESTRICT lamsu = lam_su_.data();
+  const double* SLUNG_RESTRICT Zl = Zl_.data();
+  const double* SLUNG_RESTRICT Zu = Zu_.data();
+  double* SLUNG_RESTRICT itlp = itl_.data();
+  double* SLUNG_RESTRICT itup = itu_.data();
+  double* SLUNG_RESTRICT Wl = Wl_.data();
+  double* SLUNG_RESTRICT Wu = Wu_.data();
+  double* SLUNG_RESTRICT isl = isl_.data();
+  double* SLUNG_RESTRICT isu = isu_.data();
+  double* SLUNG_RESTRICT cl = cl_.data();
+  double* SLUNG_RESTRICT cu = cu_.data();
+  double* SLUNG_RESTRICT icl = icl_.data();
+  double* SLUNG_RESTRICT icu = icu_.data();
+  double* SLUNG_RESTRICT hrow = hrow_.data();
+  forLanePairs(nr, [&](auto z, int i) {
+    using T = decltype(z);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    // Reciprocals once per factorisation: step() (twice per iteration) only multiplies.
+    const T itl = ld(ml + i) / ld(tl + i), itu = ld(mu + i) / ld(tu + i);
+    storeLanes(itlp + i, itl);
+    storeLanes(itup + i, itu);
+    const T wl = ld(laml + i) * itl, wu = ld(lamu + i) * itu;
+    storeLanes(Wl + i, wl);
+    storeLanes(Wu + i, wu);
+    storeLanes(hrow + i, wl + wu);
+  });
+  forLanePairs(ns, [&](auto z, int si) {
+    using T = decltype(z);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    // Eliminate the slacks: [W, ±W; ±W, Z + W + lam_s/s] → W − W²/c = W·(Z + lam_s/s)/c,
+    // c = Z + W + lam_s/s; the product form avoids cancellation when W ≫ Z (active row).
+    const int i = nh + si;
+    const T one(1.0);
+    const T il = one / ld(sl + si), iu = one / ld(su + si);
+    storeLanes(isl + si, il);
+    storeLanes(isu + si, iu);
+    const T wl = ld(Wl + i), wu = ld(Wu + i);
+    const T el = ld(Zl + si) + ld(lamsl + si) * il;
+    const T eu = ld(Zu + si) + ld(lamsu + si) * iu;
+    const T c1 = el + wl, c2 = eu + wu;
+    storeLanes(cl + si, c1);
+    storeLanes(cu + si, c2);
+    const T ic1 = one / c1, ic2 = one / c2;
+    storeLanes(icl + si, ic1);
+    storeLanes(icu + si, ic2);
+    storeLanes(hrow + i, wl * el * ic1 + wu * eu * ic2);
+  });
   for (int k = 0; k <= N_; ++k) {
     dQ_[k].setZero();
     if (k < N_) dR_[k].setConstant(reg);
-    for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      // Reciprocals once per factorisation: step() (twice per iteration) only multiplies.
-      const double itl = ml_[i] / t_l_[i], itu = mu_[i] / t_u_[i];
-      itl_[i] = itl;
-      itu_[i] = itu;
-      const double wl = lam_l_[i] * itl, wu = lam_u_[i] * itu;
-      Wl_[i] = wl;
-      Wu_[i] = wu;
-      double h = wl + wu;
-      const int si = sidx_[i];
-      if (si >= 0) {
-        // Eliminate the slacks: [W, ±W; ±W, Z + W + lam_s/s] → W − W²/c = W·(Z + lam_s/s)/c,
-        // c = Z + W + lam_s/s; the product form avoids cancellation when W ≫ Z (active row).
-        isl_[si] = 1.0 / s_l_[si];
-        isu_[si] = 1.0 / s_u_[si];
-        const double el = Zl_[si] + lam_sl_[si] * isl_[si], eu = Zu_[si] + lam_su_[si] * isu_[si];
-        cl_[si] = el + wl;
-        cu_[si] = eu + wu;
-        icl_[si] = 1.0 / cl_[si];
-        icu_[si] = 1.0 / cu_[si];
-        h = wl * el * icl_[si] + wu * eu * icu_[si];
-      }
-      hrow_[i] = h;
-      (is_u_[i] ? dR_[k][comp_[i]] : dQ_[k][comp_[i]]) += h;
-    }
   }
+  double* const* at = at_h_.data();
+  for (int i = 0; i < nr; ++i) *at[i] += hrow[i];
 }
 
 template <int NX, int NU>
@@ -168,27 +207,60 @@ void Core<NX, NU>::step(const OcpQp& qp) {
 
 template <int NX, int NU>
 void Core<NX, NU>::reducedGradients() {
-  // g = r_d + Cᵀ T⁻¹(r_c + Λ r_p), with the slacks eliminated.
+  // g = r_d + Cᵀ T⁻¹(r_c + Λ r_p), with the slacks eliminated: flat loops over the rows, two
+  // at a time (forLanePairs), then each row's g into its stage's gradient.
+  const int nh = nhard_, ns = nsoft_;
+  const double* SLUNG_RESTRICT rcl = rcl_.data();
+  const double* SLUNG_RESTRICT rcu = rcu_.data();
+  const double* SLUNG_RESTRICT laml = lam_l_.data();
+  const double* SLUNG_RESTRICT lamu = lam_u_.data();
+  const double* SLUNG_RESTRICT rpl = rpl_.data();
+  const double* SLUNG_RESTRICT rpu = rpu_.data();
+  const double* SLUNG_RESTRICT itl = itl_.data();
+  const double* SLUNG_RESTRICT itu = itu_.data();
+  const double* SLUNG_RESTRICT rsl = rsl_.data();
+  const double* SLUNG_RESTRICT rsu = rsu_.data();
+  const double* SLUNG_RESTRICT rcsl = rcsl_.data();
+  const double* SLUNG_RESTRICT rcsu = rcsu_.data();
+  const double* SLUNG_RESTRICT isl = isl_.data();
+  const double* SLUNG_RESTRICT isu = isu_.data();
+  const double* SLUNG_RESTRICT cl = cl_.data();
+  const double* SLUNG_RESTRICT cu = cu_.data();
+  const double* SLUNG_RESTRICT icl = icl_.data();
+  const double* SLUNG_RESTRICT icu = icu_.data();
+  const double* SLUNG_RESTRICT Wl = Wl_.data();
+  const double* SLUNG_RESTRICT Wu = Wu_.data();
+  double* SLUNG_RESTRICT gsl = gsl_.data();
+  double* SLUNG_RESTRICT gsu = gsu_.data();
+  double* SLUNG_RESTRICT grow = grow_.data();
+  forLanePairs(nh, [&](auto z, int i) {
+    using T = decltype(z);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    const T rl = (ld(rcl + i) + ld(laml + i) * ld(rpl + i)) * ld(itl + i);
+    const T rr = (ld(rcu + i) + ld(lamu + i) * ld(rpu + i)) * ld(itu + i);
+    storeLanes(grow + i, rl - rr);
+  });
+  forLanePairs(ns, [&](auto z, int si) {
+    using T = decltype(z);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    const int i = nh + si;
+    const T rl = (ld(rcl + i) + ld(laml + i) * ld(rpl + i)) * ld(itl + i);
+    const T rr = (ld(rcu + i) + ld(lamu + i) * ld(rpu + i)) * ld(itu + i);
+    const T al = ld(rsl + si) + ld(rcsl + si) * ld(isl + si);
+    const T au = ld(rsu + si) + ld(rcsu + si) * ld(isu + si);
+    storeLanes(gsl + si, al + rl);
+    storeLanes(gsu + si, au + rr);
+    // rl − W·(al + rl)/c = (rl·(c − W) − W·al)/c, again without cancellation.
+    const T wl = ld(Wl + i), wu = ld(Wu + i);
+    storeLanes(grow + i, ((ld(cl + si) - wl) * rl - wl * al) * ld(icl + si) -
+                             ((ld(cu + si) - wu) * rr - wu * au) * ld(icu + si));
+  });
   for (int k = 0; k <= N_; ++k) {
     if (k < N_) gu_[k] = ru_[k];
     if (k > 0) gx_[k] = rx_[k];
-    for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      const double rl = (rcl_[i] + lam_l_[i] * rpl_[i]) * itl_[i];
-      const double rr = (rcu_[i] + lam_u_[i] * rpu_[i]) * itu_[i];
-      double g = rl - rr;
-      const int si = sidx_[i];
-      if (si >= 0) {
-        const double al = rsl_[si] + rcsl_[si] * isl_[si], au = rsu_[si] + rcsu_[si] * isu_[si];
-        gsl_[si] = al + rl;
-        gsu_[si] = au + rr;
-        // rl − W·(al + rl)/c = (rl·(c − W) − W·al)/c, again without cancellation.
-        g = ((cl_[si] - Wl_[i]) * rl - Wl_[i] * al) * icl_[si] -
-            ((cu_[si] - Wu_[i]) * rr - Wu_[i] * au) * icu_[si];
-      }
-      grow_[i] = g;
-      (is_u_[i] ? gu_[k][comp_[i]] : gx_[k][comp_[i]]) += g;
-    }
   }
+  double* const* at = at_g_.data();
+  for (int i = 0; i < nrows_; ++i) *at[i] += grow[i];
 }
 
 template <int NX, int NU>
@@ -279,39 +351,83 @@ void Core<NX, NU>::riccatiSolveBlocked(const OcpQp& qp) {
 
 template <int NX, int NU>
 void Core<NX, NU>::boundRowsStep() {
-  // The eliminated slacks and multipliers of every bound row, from du_, dx_.
-  for (int k = 0; k <= N_; ++k) {
-    for (int i = off_[k]; i < off_[k + 1]; ++i) {
-      const double dv = is_u_[i] ? du_[k][comp_[i]] : dx_[k][comp_[i]];
-      const int si = sidx_[i];
-      double dsl = 0.0, dsu = 0.0;
-      if (si >= 0) {
-        dsl = ds_l_[si] = -(gsl_[si] + Wl_[i] * dv) * icl_[si];
-        dsu = ds_u_[si] = -(gsu_[si] - Wu_[i] * dv) * icu_[si];
-      }
-      dt_l_[i] = ml_[i] * (dv + dsl + rpl_[i]);
-      dt_u_[i] = mu_[i] * (-dv + dsu + rpu_[i]);
-      // The multiplier of the tighter side (larger W = lam/t) from the reduced stationarity the
-      // Riccati step satisfied, dlam_l − dlam_u = −(h·dv + g), the other from its complementarity
-      // (the same step in exact arithmetic): dividing by a tiny t would amplify round-off into
-      // the stationarity residual and stall the last iterations.
-      const double net = -(hrow_[i] * dv + grow_[i]);
-      if (Wu_[i] >= Wl_[i]) {
-        dlam_l_[i] = -(rcl_[i] + lam_l_[i] * dt_l_[i]) * itl_[i];
-        dlam_u_[i] = mu_[i] * (dlam_l_[i] - net);
-      } else {
-        dlam_u_[i] = -(rcu_[i] + lam_u_[i] * dt_u_[i]) * itu_[i];
-        dlam_l_[i] = ml_[i] * (dlam_u_[i] + net);
-      }
-      if (si >= 0) {
-        // The slack multipliers from the linearised slack stationarity Z·s + z − lam − lam_s
-        // rather than from lam_s·s (same step in exact arithmetic): on a degenerate soft row
-        // (t, s → 0 together) dividing by s amplifies round-off into that residual.
-        dlam_sl_[si] = rsl_[si] + Zl_[si] * dsl - dlam_l_[i];
-        dlam_su_[si] = rsu_[si] + Zu_[si] * dsu - dlam_u_[i];
-      }
-    }
-  }
+  // The eliminated slacks and multipliers of every bound row, from du_, dx_: flat loops over the
+  // hard and the soft rows, two rows at a time (forLanePairs).
+  const int nh = nhard_, ns = nsoft_;
+  double* const* at = at_d_.data();
+  const double* SLUNG_RESTRICT ml = ml_.data();
+  const double* SLUNG_RESTRICT mu = mu_.data();
+  const double* SLUNG_RESTRICT rpl = rpl_.data();
+  const double* SLUNG_RESTRICT rpu = rpu_.data();
+  const double* SLUNG_RESTRICT rcl = rcl_.data();
+  const double* SLUNG_RESTRICT rcu = rcu_.data();
+  const double* SLUNG_RESTRICT laml = lam_l_.data();
+  const double* SLUNG_RESTRICT lamu = lam_u_.data();
+  const double* SLUNG_RESTRICT itl = itl_.data();
+  const double* SLUNG_RESTRICT itu = itu_.data();
+  const double* SLUNG_RESTRICT Wl = Wl_.data();
+  const double* SLUNG_RESTRICT Wu = Wu_.data();
+  const double* SLUNG_RESTRICT hrow = hrow_.data();
+  const double* SLUNG_RESTRICT grow = grow_.data();
+  const double* SLUNG_RESTRICT gsl = gsl_.data();
+  const double* SLUNG_RESTRICT gsu = gsu_.data();
+  const double* SLUNG_RESTRICT icl = icl_.data();
+  const double* SLUNG_RESTRICT icu = icu_.data();
+  const double* SLUNG_RESTRICT rsl = rsl_.data();
+  const double* SLUNG_RESTRICT rsu = rsu_.data();
+  const double* SLUNG_RESTRICT Zl = Zl_.data();
+  const double* SLUNG_RESTRICT Zu = Zu_.data();
+  double* SLUNG_RESTRICT dtl = dt_l_.data();
+  double* SLUNG_RESTRICT dtu = dt_u_.data();
+  double* SLUNG_RESTRICT dlaml = dlam_l_.data();
+  double* SLUNG_RESTRICT dlamu = dlam_u_.data();
+  double* SLUNG_RESTRICT dsl = ds_l_.data();
+  double* SLUNG_RESTRICT dsu = ds_u_.data();
+  double* SLUNG_RESTRICT dlamsl = dlam_sl_.data();
+  double* SLUNG_RESTRICT dlamsu = dlam_su_.data();
+  // The multiplier of the tighter side (larger W = lam/t) from the reduced stationarity the
+  // Riccati step satisfied, dlam_l − dlam_u = −(h·dv + g), the other from its complementarity
+  // (the same step in exact arithmetic): dividing by a tiny t would amplify round-off into the
+  // stationarity residual and stall the last iterations. Both candidates are computed and one
+  // is selected, without a branch: which side is tighter changes from row to row.
+  const auto multipliers = [&](auto dv, auto dt1, auto dt2, int i) {
+    using T = decltype(dv);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    storeLanes(dtl + i, dt1);
+    storeLanes(dtu + i, dt2);
+    const T net = -(ld(hrow + i) * dv + ld(grow + i));
+    const T from_l = -(ld(rcl + i) + ld(laml + i) * dt1) * ld(itl + i);
+    const T from_u = -(ld(rcu + i) + ld(lamu + i) * dt2) * ld(itu + i);
+    const T l_from_u = ld(ml + i) * (from_u + net);
+    const T u_from_l = ld(mu + i) * (from_l - net);
+    const T wl = ld(Wl + i), wu = ld(Wu + i);
+    storeLanes(dlaml + i, selectGe(wu, wl, from_l, l_from_u));
+    storeLanes(dlamu + i, selectGe(wu, wl, u_from_l, from_u));
+  };
+  forLanePairs(nh, [&](auto z, int i) {
+    using T = decltype(z);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    const T dv = gatherLanes<T>(at + i);
+    multipliers(dv, ld(ml + i) * (dv + ld(rpl + i)),
+                ld(mu + i) * (-dv + ld(rpu + i)), i);
+  });
+  forLanePairs(ns, [&](auto z, int si) {
+    using T = decltype(z);
+    const auto ld = [](const double* p) { return loadLanes<T>(p); };
+    const int i = nh + si;
+    const T dv = gatherLanes<T>(at + i);
+    const T ds1 = -(ld(gsl + si) + ld(Wl + i) * dv) * ld(icl + si);
+    const T ds2 = -(ld(gsu + si) - ld(Wu + i) * dv) * ld(icu + si);
+    storeLanes(dsl + si, ds1);
+    storeLanes(dsu + si, ds2);
+    multipliers(dv, ld(ml + i) * (dv + ds1 + ld(rpl + i)),
+                ld(mu + i) * (-dv + ds2 + ld(rpu + i)), i);
+    // The slack multipliers from the linearised slack stationarity Z·s + z − lam − lam_s
+    // rather than from lam_s·s (same step in exact arithmetic): on a degenerate soft row
+    // (t, s → 0 together) dividing by s amplifies round-off into that residual.
+    storeLanes(dlamsl + si, ld(rsl + si) + ld(Zl + si) * ds1 - ld(dlaml + i));
+    storeLanes(dlamsu + si, ld(rsu + si) + ld(Zu + si) * ds2 - ld(dlamu + i));
+  });
 }
 
 #define SLUNG_INSTANTIATE(NX, NU)                                   \
