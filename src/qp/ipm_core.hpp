@@ -134,6 +134,10 @@ class Core final : public CoreBase {
   // residuals (ipm_residuals.cpp)
   /// Residuals of the current iterate; fills the norms and mu.
   void residuals(const OcpQp& qp);
+  /// residuals()'s parts: the stages' ru_, rdyn_, rx_ from the data and the iterate, then the
+  /// bound rows (their multipliers out of ru_, rx_, their own residuals), the norms and mu.
+  void stageResiduals(const OcpQp& qp);
+  void rowResiduals();
   bool infeasibilityCertificate(const OcpQp& qp);
   double objectiveValue(const OcpQp& qp) const;
   // KKT factorisation and Newton step (ipm_kkt.cpp)
@@ -156,7 +160,8 @@ class Core final : public CoreBase {
   void begin(const OcpQp& qp, const OcpQpSolution& sol, bool warm, const OcpQpSettings& set,
              Run& run);
   /// The residuals and the stop test at the top of an iteration; true: stopped (run.status).
-  bool stopped(const OcpQp& qp, const OcpQpSettings& set, Run& run);
+  /// staged: the stages' residuals are computed already (CorePair), only the rows' remain.
+  bool stopped(const OcpQp& qp, const OcpQpSettings& set, Run& run, bool staged = false);
   /// After factorizeRegularised: Step on success; Retry after stepping back to τ_min (the
   /// iteration starts over); Stop with StepFailure.
   AfterFactor afterFactor(bool ok, Run& run);

@@ -38,8 +38,9 @@ void Core<NX, NU>::iterateFrom(const OcpQp& qp, const OcpQpSettings& set, Run& r
 }
 
 template <int NX, int NU>
-bool Core<NX, NU>::stopped(const OcpQp& qp, const OcpQpSettings& set, Run& run) {
-  residuals(qp);
+bool Core<NX, NU>::stopped(const OcpQp& qp, const OcpQpSettings& set, Run& run, bool staged) {
+  if (staged) rowResiduals();
+  else residuals(qp);
   if (const auto stop = stopStatus(qp, set, run.it, run.start)) {
     run.status = *stop;
     return true;
@@ -287,7 +288,7 @@ SLUNG_QP_CORE_SIZES(SLUNG_INSTANTIATE)
 #define SLUNG_INSTANTIATE(NX, NU)                                                            \
   template void Core<NX, NU>::begin(const OcpQp&, const OcpQpSolution&, bool,               \
                                     const OcpQpSettings&, Run&);                             \
-  template bool Core<NX, NU>::stopped(const OcpQp&, const OcpQpSettings&, Run&);            \
+  template bool Core<NX, NU>::stopped(const OcpQp&, const OcpQpSettings&, Run&, bool);      \
   template Core<NX, NU>::AfterFactor Core<NX, NU>::afterFactor(bool, Run&);                 \
   template bool Core<NX, NU>::endIteration(const OcpQpSettings&, const StepLength&, Run&);  \
   template void Core<NX, NU>::iterateFrom(const OcpQp&, const OcpQpSettings&, Run&, bool);  \

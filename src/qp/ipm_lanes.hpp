@@ -257,6 +257,48 @@ inline typename LaneMask<T>::type riccatiFactorLanes(D& d, int N) {
   return ok;
 }
 
+/// One stage's residuals before the bound rows' multipliers are subtracted: ru = r + R u + S x
+/// + Bᵀπ and rdyn = A x + B u + b − x' (stage k < N: A … r, u, xn, pi, ru, rdyn non-null), and
+/// rx = Q x + q − π_{k−1} (+ Sᵀu + Aᵀπ where k < N) (k > 0: pip non-null). The compile-time
+/// sizes unroll every product.
+template <class T, int NX, int NU>
+inline void stageResidualsLanes(const T* A, const T* B, const T* Q, const T* S, const T* R,
+                                const T* b, const T* q, const T* r, const T* x, const T* u,
+                                const T* xn, const T* pi, const T* pip, T* ru, T* rdyn, T* rx) {
+  if (A != nullptr) {
+    for (int i = 0; i < NU; ++i) {
+      T v = r[i];
+      for (int j = 0; j < NU; ++j) v += R[i + j * NU] * u[j];
+      for (int j = 0; j < NX; ++j) v += S[i + j * NU] * x[j];
+      T w = B[i * NX] * pi[0];
+      for (int j = 1; j < NX; ++j) w += B[j + i * NX] * pi[j];
+      ru[i] = v + w;
+    }
+    T v[NX];
+    for (int i = 0; i < NX; ++i) v[i] = A[i] * x[0];
+    for (int j = 1; j < NX; ++j)
+      for (int i = 0; i < NX; ++i) v[i] += A[i + j * NX] * x[j];
+    for (int j = 0; j < NU; ++j)
+      for (int i = 0; i < NX; ++i) v[i] += B[i + j * NX] * u[j];
+    for (int i = 0; i < NX; ++i) rdyn[i] = v[i] + (b[i] - xn[i]);
+  }
+  if (pip != nullptr) {
+    T v[NX];
+    for (int i = 0; i < NX; ++i) v[i] = Q[i] * x[0];
+    for (int j = 1; j < NX; ++j)
+      for (int i = 0; i < NX; ++i) v[i] += Q[i + j * NX] * x[j];
+    if (A != nullptr) {
+      for (int i = 0; i < NX; ++i) {
+        T w = A[i * NX] * pi[0];
+        for (int j = 1; j < NX; ++j) w += A[j + i * NX] * pi[j];
+        for (int j = 0; j < NU; ++j) w += S[j + i * NU] * u[j];
+        v[i] += w;
+      }
+    }
+    for (int i = 0; i < NX; ++i) rx[i] = v[i] + (q[i] - pip[i]);
+  }
+}
+
 /// The Newton step's recursions on a factorisation by riccatiFactorLanes: d additionally
 /// provides gx(k), gu(k), rdyn(k) and the outputs p(k), kff(k), du(k), dx(k), dpi(k).
 template <class T, int NX, int NU, class D>

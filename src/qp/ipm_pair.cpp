@@ -62,6 +62,52 @@ CorePair<NX, NU>::CorePair(CoreT& a, CoreT& b) : c_{&a, &b}, N_(a.N_) {
   du_.assign(n * NU, zero);
   dx_.assign(n1 * NX, zero);
   dpi_.assign(n * NX, zero);
+  b_.assign(n * NX, zero);
+  q_.assign(n1 * NX, zero);
+  r_.assign(n * NU, zero);
+  x_.assign(n1 * NX, zero);
+  u_.assign(n * NU, zero);
+  pi_.assign(n * NX, zero);
+  ru_.assign(n * NU, zero);
+  rx_.assign(n1 * NX, zero);
+}
+
+template <int NX, int NU>
+void CorePair<NX, NU>::loadVectors() {
+  const CoreT& a = *c_[0];
+  const CoreT& b = *c_[1];
+  interleave(a.gb_.data(), b.gb_.data(), N_ * NX, b_.data());
+  interleave(a.gq_.data(), b.gq_.data(), (N_ + 1) * NX, q_.data());
+  interleave(a.gr_.data(), b.gr_.data(), N_ * NU, r_.data());
+}
+
+template <int NX, int NU>
+void CorePair<NX, NU>::stageResiduals() {
+  CoreT& a = *c_[0];
+  CoreT& b = *c_[1];
+  for (int k = 0; k <= N_; ++k) interleave(a.x_[k].data(), b.x_[k].data(), NX, &x_[k * NX]);
+  for (int k = 0; k < N_; ++k) {
+    interleave(a.u_[k].data(), b.u_[k].data(), NU, &u_[k * NU]);
+    interleave(a.pi_[k].data(), b.pi_[k].data(), NX, &pi_[k * NX]);
+  }
+  for (int k = 0; k <= N_; ++k) {
+    const bool dyn = k < N_;
+    stageResidualsLanes<Lane2, NX, NU>(
+        dyn ? &A_[k * NX * NX] : nullptr, dyn ? &B_[k * NX * NU] : nullptr, &Q_[k * NX * NX],
+        dyn ? &S_[k * NU * NX] : nullptr, dyn ? &R_[k * NU * NU] : nullptr,
+        dyn ? &b_[k * NX] : nullptr, &q_[k * NX], dyn ? &r_[k * NU] : nullptr, &x_[k * NX],
+        dyn ? &u_[k * NU] : nullptr, dyn ? &x_[(k + 1) * NX] : nullptr,
+        dyn ? &pi_[k * NX] : nullptr, k > 0 ? &pi_[(k - 1) * NX] : nullptr,
+        dyn ? &ru_[k * NU] : nullptr, dyn ? &rdyn_[k * NX] : nullptr, &rx_[k * NX]);
+  }
+  // rdyn_ is the solve's right-hand side too: split here, interleaved again by solve().
+  const bool both[2] = {true, true};
+  for (int k = 0; k < N_; ++k) {
+    split(&ru_[k * NU], NU, both, a.ru_[k].data(), b.ru_[k].data());
+    split(&rdyn_[k * NX], NX, both, a.rdyn_[k].data(), b.rdyn_[k].data());
+  }
+  // Stage 0 has no rx (x_0 is given): the cores' own are left as they are.
+  for (int k = 1; k <= N_; ++k) split(&rx_[k * NX], NX, both, a.rx_[k].data(), b.rx_[k].data());
 }
 
 template <int NX, int NU>
@@ -144,13 +190,15 @@ void CorePair<NX, NU>::iterate(const OcpQp& qp, OcpQpSolution& sol, bool warm,
   typename CoreT::Run run[2];
   bool active[2] = {true, true};
   for (int l = 0; l < 2; ++l) c_[l]->begin(qp, sol, warm, set, run[l]);
+  loadVectors();
   // Both in lockstep while neither has stopped: every phase of one iteration as
   // Core::iterateFrom runs it, per core, around the recursions of both at once.
   // tested[l]: lane l has passed this iteration's stop test (its residuals are current).
   bool tested[2] = {false, false};
   while (true) {
+    stageResiduals();
     for (int l = 0; l < 2; ++l) {
-      active[l] = !c_[l]->stopped(qp, set, run[l]);
+      active[l] = !c_[l]->stopped(qp, set, run[l], true);
       tested[l] = active[l];
       if (!active[l]) break;
     }

@@ -5,7 +5,8 @@
 // core's own code. Only the Riccati factorisation and the Newton step's recursions, where the
 // time goes, run once for both, in the two lanes of SIMD registers (ipm_lanes.hpp) on the
 // cores' data interleaved element by element. A core that has stopped is frozen; the other
-// goes on alone on its own (identical) recursions.
+// goes on alone on its own (identical) recursions. The stage products of the residuals run in
+// the lanes as well; the bound rows' part stays each core's.
 #include "ipm_core.hpp"
 #include "ipm_lanes.hpp"
 
@@ -46,6 +47,11 @@ class CorePair final : public PairBase {
   /// The Newton step's recursions for both cores' right-hand sides (gx_, gu_, rdyn_); the
   /// step du_, dx_, dpi_ is written back to the cores with write[l].
   void solve(const bool write[2]);
+  /// Both cores' vectors b, q, r into the lane buffers (once per solve: load() gathered them).
+  void loadVectors();
+  /// Both cores' stage residuals (Core::stageResiduals) from their iterates, in lanes, written
+  /// to each core's ru_, rdyn_, rx_.
+  void stageResiduals();
 
   CoreT* c_[2];
   int N_;
@@ -53,6 +59,7 @@ class CorePair final : public PairBase {
   std::vector<Lane2> A_, B_, Q_, S_, R_;
   std::vector<Lane2> dQ_, dR_, P_, L_, K_, Acl_;
   std::vector<Lane2> gx_, gu_, rdyn_, p_, kff_, du_, dx_, dpi_;
+  std::vector<Lane2> b_, q_, r_, x_, u_, pi_, ru_, rx_;
 };
 
 }  // namespace slung::qp::detail

@@ -2,65 +2,73 @@
 // the objective.
 #include "ipm_core.hpp"
 #include "ipm_kernels.hpp"
+#include "ipm_lanes.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace slung::qp::detail {
 
-namespace {
-
-/// One stage's residuals of the small cores (kLaneStage) with their products written out over
-/// the column-major blocks: the compile-time sizes unroll them completely, where Eigen's
-/// products of 5-element operands would mix packets and scalars per product. ru, rdyn (stage
-/// k < N, A … r non-null) and rx (k > 0, pip non-null; the terms of u_k and pi_k only where
-/// k < N) before the bound rows' multipliers are subtracted.
 template <int NX, int NU>
-void smallStageResiduals(const double* A, const double* B, const double* Q, const double* S,
-                         const double* R, const double* b, const double* q, const double* r,
-                         const double* x, const double* u, const double* xn, const double* pi,
-                         const double* pip, double* ru, double* rdyn, double* rx) {
-  if (A != nullptr) {
-    // ru = r + R u + S x + Bᵀπ
-    for (int i = 0; i < NU; ++i) {
-      double v = r[i];
-      for (int j = 0; j < NU; ++j) v += R[i + j * NU] * u[j];
-      for (int j = 0; j < NX; ++j) v += S[i + j * NU] * x[j];
-      double w = B[i * NX] * pi[0];
-      for (int j = 1; j < NX; ++j) w += B[j + i * NX] * pi[j];
-      ru[i] = v + w;
-    }
-    // rdyn = A x + B u + b − x'
-    double v[NX];
-    for (int i = 0; i < NX; ++i) v[i] = A[i] * x[0];
-    for (int j = 1; j < NX; ++j)
-      for (int i = 0; i < NX; ++i) v[i] += A[i + j * NX] * x[j];
-    for (int j = 0; j < NU; ++j)
-      for (int i = 0; i < NX; ++i) v[i] += B[i + j * NX] * u[j];
-    for (int i = 0; i < NX; ++i) rdyn[i] = v[i] + (b[i] - xn[i]);
-  }
-  if (pip != nullptr) {
-    // rx = Q x + q − π_{k−1} [+ Sᵀu + Aᵀπ]
-    double v[NX];
-    for (int i = 0; i < NX; ++i) v[i] = Q[i] * x[0];
-    for (int j = 1; j < NX; ++j)
-      for (int i = 0; i < NX; ++i) v[i] += Q[i + j * NX] * x[j];
-    if (A != nullptr) {
-      for (int i = 0; i < NX; ++i) {
-        double w = A[i * NX] * pi[0];
-        for (int j = 1; j < NX; ++j) w += A[j + i * NX] * pi[j];
-        for (int j = 0; j < NU; ++j) w += S[j + i * NU] * u[j];
-        v[i] += w;
+void Core<NX, NU>::residuals(const OcpQp& qp) {
+  stageResiduals(qp);
+  rowResiduals();
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::stageResiduals(const OcpQp& qp) {
+  for (int k = 0; k <= N_; ++k) {
+    if constexpr (kLaneStage<NX, NU>) {
+      const bool dyn = k < N_;
+      stageResidualsLanes<double, NX, NU>(
+          dyn ? A(qp, k).data() : nullptr, dyn ? B(qp, k).data() : nullptr, Q(qp, k).data(),
+          dyn ? S(qp, k).data() : nullptr, dyn ? R(qp, k).data() : nullptr,
+          dyn ? bv(qp, k).data() : nullptr, qv(qp, k).data(), dyn ? rv(qp, k).data() : nullptr,
+          x_[k].data(), dyn ? u_[k].data() : nullptr, dyn ? x_[k + 1].data() : nullptr,
+          dyn ? pi_[k].data() : nullptr, k > 0 ? pi_[k - 1].data() : nullptr,
+          dyn ? ru_[k].data() : nullptr, dyn ? rdyn_[k].data() : nullptr, rx_[k].data());
+    } else {
+      if (k < N_) {
+        // The dynamic core keeps one expression per residual: one pass, products
+        // accumulated in place by Eigen.
+        if constexpr (kBlockedStage<NX, NU>) {
+          ru_[k] = rv(qp, k);
+          ru_[k].noalias() += mul(R(qp, k), u_[k]);
+          ru_[k].noalias() += mul(S(qp, k), x_[k]);
+          gemvT<NX, NU, true>(B(qp, k).data(), pi_[k].data(), ru_[k].data(), ru_[k].data());
+        } else {
+          ru_[k].noalias() =
+              R(qp, k) * u_[k] + S(qp, k) * x_[k] + rv(qp, k) + B(qp, k).transpose() * pi_[k];
+        }
+        if constexpr (kBlockedStage<NX, NU>) {
+          gemv<NX, NX, true>(A(qp, k).data(), x_[k].data(), bv(qp, k).data(), rdyn_[k].data());
+          rdyn_[k] -= x_[k + 1];
+          gemv<NX, NU, true>(B(qp, k).data(), u_[k].data(), rdyn_[k].data(), rdyn_[k].data());
+        } else {
+          rdyn_[k].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + bv(qp, k) - x_[k + 1];
+        }
+      }
+      if (k > 0) {
+        if constexpr (kBlockedStage<NX, NU>) {
+          gemv<NX, NX, true>(Q(qp, k).data(), x_[k].data(), qv(qp, k).data(), rx_[k].data());
+          rx_[k] -= pi_[k - 1];
+        } else {
+          rx_[k].noalias() = Q(qp, k) * x_[k] + qv(qp, k) - pi_[k - 1];
+        }
+        if (k < N_) {
+          rx_[k].noalias() += mul(S(qp, k).transpose(), u_[k]);
+          if constexpr (kBlockedStage<NX, NU>)
+            gemvT<NX, NX, true>(A(qp, k).data(), pi_[k].data(), rx_[k].data(), rx_[k].data());
+          else
+            rx_[k].noalias() += mul(A(qp, k).transpose(), pi_[k]);
+        }
       }
     }
-    for (int i = 0; i < NX; ++i) rx[i] = v[i] + (q[i] - pip[i]);
   }
 }
 
-}  // namespace
-
 template <int NX, int NU>
-void Core<NX, NU>::residuals(const OcpQp& qp) {
+void Core<NX, NU>::rowResiduals() {
   double stat = 0.0, eq = 0.0, ineq = 0.0, comp = 0.0, musum = 0.0;
   const double* SLUNG_RESTRICT ml = ml_.data();
   const double* SLUNG_RESTRICT mu = mu_.data();
@@ -82,56 +90,6 @@ void Core<NX, NU>::residuals(const OcpQp& qp) {
   double* SLUNG_RESTRICT rpu = rpu_.data();
   double* SLUNG_RESTRICT rsl = rsl_.data();
   double* SLUNG_RESTRICT rsu = rsu_.data();
-  for (int k = 0; k <= N_; ++k) {
-    if constexpr (kLaneStage<NX, NU>) {
-      const bool dyn = k < N_;
-      smallStageResiduals<NX, NU>(
-          dyn ? A(qp, k).data() : nullptr, dyn ? B(qp, k).data() : nullptr, Q(qp, k).data(),
-          dyn ? S(qp, k).data() : nullptr, dyn ? R(qp, k).data() : nullptr,
-          dyn ? bv(qp, k).data() : nullptr, qv(qp, k).data(), dyn ? rv(qp, k).data() : nullptr,
-          x_[k].data(), dyn ? u_[k].data() : nullptr, dyn ? x_[k + 1].data() : nullptr,
-          dyn ? pi_[k].data() : nullptr, k > 0 ? pi_[k - 1].data() : nullptr,
-          dyn ? ru_[k].data() : nullptr, dyn ? rdyn_[k].data() : nullptr, rx_[k].data());
-      if (dyn) eq = std::max(eq, rdyn_[k].cwiseAbs().maxCoeff());
-    } else {
-      if (k < N_) {
-        // The dynamic core keeps one expression per residual: one pass, products
-        // accumulated in place by Eigen.
-        if constexpr (kBlockedStage<NX, NU>) {
-          ru_[k] = rv(qp, k);
-          ru_[k].noalias() += mul(R(qp, k), u_[k]);
-          ru_[k].noalias() += mul(S(qp, k), x_[k]);
-          gemvT<NX, NU, true>(B(qp, k).data(), pi_[k].data(), ru_[k].data(), ru_[k].data());
-        } else {
-          ru_[k].noalias() =
-              R(qp, k) * u_[k] + S(qp, k) * x_[k] + rv(qp, k) + B(qp, k).transpose() * pi_[k];
-        }
-        if constexpr (kBlockedStage<NX, NU>) {
-          gemv<NX, NX, true>(A(qp, k).data(), x_[k].data(), bv(qp, k).data(), rdyn_[k].data());
-          rdyn_[k] -= x_[k + 1];
-          gemv<NX, NU, true>(B(qp, k).data(), u_[k].data(), rdyn_[k].data(), rdyn_[k].data());
-        } else {
-          rdyn_[k].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + bv(qp, k) - x_[k + 1];
-        }
-        eq = std::max(eq, rdyn_[k].cwiseAbs().maxCoeff());
-      }
-      if (k > 0) {
-        if constexpr (kBlockedStage<NX, NU>) {
-          gemv<NX, NX, true>(Q(qp, k).data(), x_[k].data(), qv(qp, k).data(), rx_[k].data());
-          rx_[k] -= pi_[k - 1];
-        } else {
-          rx_[k].noalias() = Q(qp, k) * x_[k] + qv(qp, k) - pi_[k - 1];
-        }
-        if (k < N_) {
-          rx_[k].noalias() += mul(S(qp, k).transpose(), u_[k]);
-          if constexpr (kBlockedStage<NX, NU>)
-            gemvT<NX, NX, true>(A(qp, k).data(), pi_[k].data(), rx_[k].data(), rx_[k].data());
-          else
-            rx_[k].noalias() += mul(A(qp, k).transpose(), pi_[k]);
-        }
-      }
-    }
-  }
   // The bound rows, flat over all stages: their multipliers out of the stationarity residuals
   // (each component's rows in the order of its stage's), the primal and slack residuals and
   // the complementarity.
@@ -172,7 +130,10 @@ void Core<NX, NU>::residuals(const OcpQp& qp) {
     musum += c1 + c2;
   }
   for (int k = 0; k <= N_; ++k) {
-    if (k < N_) stat = std::max(stat, ru_[k].cwiseAbs().maxCoeff());
+    if (k < N_) {
+      eq = std::max(eq, rdyn_[k].cwiseAbs().maxCoeff());
+      stat = std::max(stat, ru_[k].cwiseAbs().maxCoeff());
+    }
     if (k > 0) stat = std::max(stat, rx_[k].cwiseAbs().maxCoeff());
   }
   res_stat_ = stat;
@@ -235,6 +196,7 @@ double Core<NX, NU>::objectiveValue(const OcpQp& qp) const {
 
 #define SLUNG_INSTANTIATE(NX, NU)                                              \
   template void Core<NX, NU>::residuals(const OcpQp&);                         \
+  template void Core<NX, NU>::rowResiduals();                                  \
   template bool Core<NX, NU>::infeasibilityCertificate(const OcpQp&);          \
   template double Core<NX, NU>::objectiveValue(const OcpQp&) const;
 SLUNG_QP_CORE_SIZES(SLUNG_INSTANTIATE)
