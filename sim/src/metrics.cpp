@@ -111,7 +111,16 @@ Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& referenc
   const bool has_move = move.norm() > 1e-9;
   const Eigen::Vector3d u = has_move ? Eigen::Vector3d(move.normalized()) : Eigen::Vector3d::Zero();
   std::optional<double> settled_since;
+  double thrust_change = 0.0, thrust_time = 0.0;
+  const LogRow* previous = nullptr;
   for (const auto& r : log) {
+    if (std::isfinite(r.cmd_thrust)) {
+      if (previous && r.t > previous->t) {
+        thrust_change += std::abs(r.cmd_thrust - previous->cmd_thrust);
+        thrust_time += r.t - previous->t;
+      }
+      previous = &r;
+    }
     const Eigen::Vector3d p(r.x, r.y, r.z), target(r.target_x, r.target_y, r.target_z);
     const Eigen::Vector3d hang(r.payload_x, r.payload_y, r.payload_z + cable_length);
     err.push_back((p - target).norm());
@@ -145,6 +154,7 @@ Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& referenc
     const Stats ee = stats(est_err);
     m.est_err_mean = ee.mean; m.est_err_std = ee.std; m.est_err_max = ee.max;
   }
+  m.thrust_rate_mean = thrust_time > 0.0 ? thrust_change / thrust_time : 0.0;
   m.est_converge_time = estimatorConvergeTime(log, context);
   mpcMetrics(log, m);
   m.sim_time = log.back().t;
@@ -176,6 +186,7 @@ std::string metricsJson(const Metrics& m) {
   j["mpc_solve_us_median"] = opt(m.mpc_solve_us_median);
   j["mpc_solve_us_max"] = opt(m.mpc_solve_us_max);
   j["tg_solve_ms_max"] = opt(m.tg_solve_ms_max);
+  j["thrust_rate_mean"] = m.thrust_rate_mean;
   j["nan_commands"] = m.nan_commands;
   j["min_altitude"] = m.min_altitude;
   j["sim_time"] = m.sim_time;

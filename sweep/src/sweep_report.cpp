@@ -57,7 +57,8 @@ const std::vector<std::string>& metricColumns() {
   static const std::vector<std::string> cols = {
       "pos_err_mean", "pos_err_std", "pos_err_max", "swing_mean", "swing_std", "swing_max", "settle_time",
       "overshoot_uav", "overshoot_payload", "est_err_mean", "est_err_std", "est_err_max", "est_converge_time",
-      "tg_err_mean", "pos_err_ref_mean", "pos_err_ref_std", "nan_commands", "min_altitude", "sim_time"};
+      "tg_err_mean", "pos_err_ref_mean", "pos_err_ref_std", "thrust_rate_mean", "nan_commands", "min_altitude",
+      "sim_time"};
   return cols;
 }
 
@@ -65,7 +66,8 @@ std::vector<std::string> metricValues(const sim::Metrics& m) {
   return {num(m.pos_err_mean), num(m.pos_err_std), num(m.pos_err_max), num(m.swing_mean), num(m.swing_std),
           num(m.swing_max), opt(m.settle_time), num(m.overshoot_uav), num(m.overshoot_payload),
           opt(m.est_err_mean), opt(m.est_err_std), opt(m.est_err_max), opt(m.est_converge_time),
-          opt(m.tg_err_mean), opt(m.pos_err_ref_mean), opt(m.pos_err_ref_std), std::to_string(m.nan_commands),
+          opt(m.tg_err_mean), opt(m.pos_err_ref_mean), opt(m.pos_err_ref_std), num(m.thrust_rate_mean),
+          std::to_string(m.nan_commands),
           num(m.min_altitude), num(m.sim_time)};
 }
 

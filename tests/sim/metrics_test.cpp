@@ -137,5 +137,25 @@ TEST(MpcMetrics, WrittenToMetricsJsonAndTable) {
       << table.str();
 }
 
+// The thrust's chatter: mean |ΔF|/Δt over consecutive finite commands; a NaN tick is skipped,
+// not counted as a change.
+TEST(ThrustRate, MeanAbsoluteChangePerSecondOverFiniteCommands) {
+  std::vector<LogRow> rows;
+  for (int k = 0; k <= 100; ++k) {
+    LogRow r;
+    r.t = 0.01 * k;
+    r.z = 2.0;
+    r.cmd_roll = r.cmd_pitch = r.cmd_yaw = 0.0;
+    r.cmd_thrust = 24.0 + (k % 2 ? 0.5 : -0.5);  // ±0.5 N every tick: 1 N per 10 ms
+    if (k == 50) r.cmd_thrust = std::numeric_limits<double>::quiet_NaN();
+    rows.push_back(r);
+  }
+  const Metrics m = computeMetrics(rows, kHover, context(std::nullopt), 1.0);
+  // 98 steps of 1 N over 0.98 s plus the 0.02 s across the NaN, where the command is the same.
+  EXPECT_NEAR(m.thrust_rate_mean, 98.0 / 1.0, 1e-9);
+  EXPECT_EQ(m.nan_commands, 1);
+  EXPECT_NE(metricsJson(m).find("\"thrust_rate_mean\": 98."), std::string::npos) << metricsJson(m);
+}
+
 }  // namespace
 }  // namespace slung::sim

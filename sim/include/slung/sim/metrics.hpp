@@ -45,6 +45,10 @@ struct Metrics {
   std::optional<double> mpc_solve_us_median, mpc_solve_us_max;
   /// Largest wall time of one generator plan() (LogRow::plan_solve_time_ms > 0) [ms]; empty if none.
   std::optional<double> tg_solve_ms_max;
+  /// Mean |ΔF|/Δt of the commanded collective thrust between consecutive finite ticks [N/s]:
+  /// the thrust's chatter, which the rotors, the battery and the payload's bounce feel and the
+  /// position figures do not show (a filter's fix noise flown by a stiff vertical loop).
+  double thrust_rate_mean = 0;
   int nan_commands = 0;      ///< ticks with a non-finite command
   double min_altitude = 0;   ///< lowest true UAV height [m]
   double sim_time = 0;       ///< [s] simulated
