@@ -243,7 +243,9 @@ class SwingEstimator {
 
   AugState z_ = AugState::Zero();
   Covariance P_ = Covariance::Zero();
-  model::Input u_ = model::Input::Zero();
+  model::Input u_ = model::Input::Zero();  // held input; F is the collective thrust [N]
+  /// u_ with F replaced by its vertical component at the estimated tilt: the hover model's F.
+  model::Input heldInput() const noexcept;
   double t_ = 0.0;
   double t_position_ = 0.0;
   double t_attitude_ = 0.0;
