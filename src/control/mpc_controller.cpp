@@ -274,6 +274,13 @@ bool MpcController::shiftWarmStart(double t, double frame_yaw) noexcept {
   return true;
 }
 
+namespace {
+/// Tilt the command keeps at the rotors' limit [rad] (as far as the plan asked for it): a
+/// horizontal reserve, as a flight controller's thrust margin for xy, so that swing damping and
+/// position hold go on while the vehicle climbs at full thrust.
+constexpr double kTiltKept = 0.3;
+}  // namespace
+
 Command MpcController::clampCommand(const model::Input& u, double frame_yaw) const noexcept {
   const MpcLimits& l = tuning_.limits;
   Command c;
@@ -282,8 +289,23 @@ Command MpcController::clampCommand(const model::Input& u, double frame_yaw) con
   };
   c.pitch = clampf(u(iu::THETA_D), -l.tilt_max, l.tilt_max, 0.0);
   c.roll = clampf(u(iu::PHI_D), -l.tilt_max, l.tilt_max, 0.0);
-  c.thrust = clampf(u(iu::F), l.thrust_min_ratio * vehicle_.hoverThrust(), thrustMax(),
-                    vehicle_.hoverThrust());
+  // The hover model's F lifts straight up; the rotors lift by F_c·cos θ·cos φ. The collective
+  // F_c = F/(cos θ·cos φ) gives the vertical thrust the plan holds. Where the rotors cannot give
+  // it, altitude comes first: the tilt shrinks (its direction kept) until F_max·cos(tilt) = F,
+  // as a flight controller's thrust priority does; the horizontal plan then waits for the lift.
+  const double lift = clampf(u(iu::F), l.thrust_min_ratio * vehicle_.hoverThrust(), thrustMax(),
+                             vehicle_.hoverThrust());
+  const double f_max = vehicle_.maxThrust();
+  double n_z = std::cos(c.pitch) * std::cos(c.roll);
+  if (lift > f_max * n_z) {
+    const double tilt = std::acos(n_z);
+    const double allowed = std::max(std::acos(std::min(lift / f_max, 1.0)), std::min(tilt, kTiltKept));
+    const double scale = tilt > 0.0 ? allowed / tilt : 0.0;
+    c.pitch *= scale;
+    c.roll *= scale;
+    n_z = std::cos(c.pitch) * std::cos(c.roll);
+  }
+  c.thrust = std::min(lift / n_z, f_max);
   c.yaw = std::isfinite(frame_yaw) ? frame_yaw : 0.0;
   return c;
 }

@@ -125,6 +125,12 @@ MpcSettings unconstrained(MpcSettings s) {
   return s;
 }
 
+/// The model input a command flies: its tilts, and the vertical component of its collective
+/// thrust (the hover model's F).
+model::Input modelInputOf(const Command& c) {
+  return {c.pitch, c.roll, c.thrust * std::cos(c.pitch) * std::cos(c.roll)};
+}
+
 model::State smallOffset() {
   model::State e = model::State::Zero();
   e << 0.3, -0.2, 0.1, 0.05, -0.04, 0.1, 0.2, -0.1, 0.02, 0.03, 0.01, -0.02;
@@ -147,7 +153,7 @@ TEST(MpcFormulation, UniformGridFirstInputIsLqrFeedback) {
   in.x += e;
   const MpcOutput out = mpc.update(in);
   ASSERT_EQ(out.status, Status::Ok);
-  const model::Input u(out.command.pitch, out.command.roll, out.command.thrust);
+  const model::Input u = modelInputOf(out.command);
   const model::Input expected = model::hoverInput(v) + mpc.lqr().K * e;
   EXPECT_LT((u - expected).cwiseAbs().maxCoeff(), 1e-5) << u.transpose() << " vs " << expected.transpose();
   // And the solver's first-stage Riccati gain is the LQR gain.
@@ -173,8 +179,72 @@ TEST(MpcFormulation, ShortFirstStageIsOneStepLqrOnThatGrid) {
   const MatrixUU S = R0 + m0.B.transpose() * P * m0.B;
   const MatrixUX K = -S.lu().solve(m0.B.transpose() * P * m0.A);
   const model::Input expected = model::hoverInput(v) + K * e;
-  const model::Input u(out.command.pitch, out.command.roll, out.command.thrust);
+  const model::Input u = modelInputOf(out.command);
   EXPECT_LT((u - expected).cwiseAbs().maxCoeff(), 1e-5) << u.transpose() << " vs " << expected.transpose();
+}
+
+TEST(MpcCommand, TheCollectiveThrustLiftsWhatThePlanHolds) {
+  // 3 m to the side: the MPC tilts, and the collective thrust is the plan's vertical thrust F
+  // over cos θ·cos φ, so the rotors lift F whatever the tilt.
+  const model::VehicleParams v;
+  MpcController mpc(v, fastSettings());
+  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(3, -2, 0));
+  MpcInput in;
+  in.reference = &ref;
+  const MpcOutput out = mpc.update(in);
+  ASSERT_EQ(out.status, Status::Ok);
+  const model::Input& u0 = mpc.solution().u[0];
+  const double tilt = std::acos(std::cos(out.command.pitch) * std::cos(out.command.roll));
+  ASSERT_GT(tilt, 0.2);  // a real lean, or the test tests nothing
+  EXPECT_LT(out.command.thrust, v.maxThrust());
+  EXPECT_NEAR(out.command.pitch, u0(0), 1e-12);
+  EXPECT_NEAR(out.command.roll, u0(1), 1e-12);
+  EXPECT_NEAR(modelInputOf(out.command)(2), u0(2), 1e-9);
+  EXPECT_GT(out.command.thrust, u0(2) * 1.02);
+}
+
+TEST(MpcCommand, AtTheRotorsLimitTheTiltGivesWayToLift) {
+  // 1 kg on the 2 kg vehicle (29.4 N to hover, 38 N from the rotors), 4 m below and 6 m beside
+  // the reference: the plan asks for more lift than the rotors give at its tilt. The command
+  // leans in the plan's direction by less, down to a 0.3 rad reserve for the horizontal, lifts
+  // what the rotors give at that lean, and never asks them for more than they have.
+  model::VehicleParams v;
+  v.payload_mass = 1.0;
+  MpcController mpc(v, fastSettings());
+  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(6, 3, 4));
+  MpcInput in;
+  in.reference = &ref;
+  const MpcOutput out = mpc.update(in);
+  ASSERT_EQ(out.status, Status::Ok);
+  const model::Input& u0 = mpc.solution().u[0];
+  const double f_max = v.maxThrust();
+  const double planned_tilt = std::acos(std::cos(u0(0)) * std::cos(u0(1)));
+  ASSERT_GT(planned_tilt, 0.4);
+  ASSERT_GT(u0(2), f_max * std::cos(planned_tilt));  // the plan's tilt and lift are out of reach
+  EXPECT_LE(out.command.thrust, f_max);
+  const double tilt = std::acos(std::cos(out.command.pitch) * std::cos(out.command.roll));
+  EXPECT_LT(tilt, planned_tilt - 0.05);
+  EXPECT_NEAR(tilt, std::max(std::acos(std::min(u0(2) / f_max, 1.0)), 0.3), 0.01);
+  const double lift = modelInputOf(out.command)(2);
+  EXPECT_NEAR(lift, std::min(u0(2), f_max * std::cos(tilt)), 1e-9);
+  EXPECT_NEAR(out.command.pitch * u0(1), out.command.roll * u0(0), 1e-12);  // same direction
+  EXPECT_GE(out.command.pitch * u0(0), 0.0);
+}
+
+TEST(MpcCommand, BelowTheRotorsLimitTheTiltIsThePlans) {
+  // The same offset on the 0.5 kg vehicle: lift to spare, so nothing gives way.
+  const model::VehicleParams v;
+  MpcController mpc(v, fastSettings());
+  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(6, 3, 0));
+  MpcInput in;
+  in.reference = &ref;
+  const MpcOutput out = mpc.update(in);
+  ASSERT_EQ(out.status, Status::Ok);
+  const model::Input& u0 = mpc.solution().u[0];
+  ASSERT_GT(std::hypot(u0(0), u0(1)), 0.3);
+  EXPECT_DOUBLE_EQ(out.command.pitch, u0(0));
+  EXPECT_DOUBLE_EQ(out.command.roll, u0(1));
+  EXPECT_LT(out.command.thrust, v.maxThrust());
 }
 
 TEST(MpcLimits, ThrustNeverAboveTheRotorsCapacity) {

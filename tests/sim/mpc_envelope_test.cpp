@@ -61,6 +61,28 @@ payload_mass: 0.49
 plant: {cable_length_scale: 0.92, payload_mass_scale: 0.545}
 )";
 
+// Case 239 (another seed): a payload 1.48x heavier than told on a cable 1.29x longer, a figure-8
+// faster than the limits in 6.7 m/s of wind: the rotors' 38 N carry the 31 N it weighs with
+// little to spare.
+const char* kHeavyAtTheThrustLimit = R"(
+name: heavy_at_the_thrust_limit
+vehicle: ../config/f450.yaml
+controller: mpc
+duration: 20
+seed: 475948
+initial: {at_rest: true}
+reference: {type: figure8, centre: [0, 0, 5], amplitude: [10, 5], laps: 2, ramp: 3, start: 2, period: 14.9005}
+disturbances:
+  wind: {speed: 6.67758, direction: -1.30375, gust_std: [0.376, 0.376, 0.188], gust_time_constant: 2}
+sensors:
+  position: {rate: 100, noise_std: 0.001, latency: 0}
+  attitude: {rate: 100, noise_std: 0.005, offset: [-0.0067, -0.0499, 0]}
+estimator: {position_std: [0.001, 0.001, 0.001], position_latency: 0}
+cable_length: 2.40758
+payload_mass: 0.791147
+plant: {cable_length_scale: 1.28587, payload_mass_scale: 1.47888}
+)";
+
 /// force_std > 0 replaces the force's random walk [N/√s].
 Result fly(const std::string& text, bool offset_states = true, double force_std = -1.0) {
   ScenarioFile f = parseScenario(text, "envelope_case", std::string(SLUNG_SOURCE_DIR) + "/scenarios");
@@ -113,6 +135,23 @@ TEST(MpcEnvelope, AHoverWithALighterPayloadOnAnAttitudeOffsetHasNoSteadyError) {
   const double steady = sum / n;
   std::printf("hover, payload -45 %%, 3 deg offset: mean |p - target| over the last 10 s %.3f m\n", steady);
   EXPECT_LT(steady, 0.05);  // docs/sweep.md steady_error
+}
+
+TEST(MpcEnvelope, AHeavyPayloadAtTheThrustLimitHoldsItsAltitude) {
+  // The rotors lift by the thrust's vertical component: with the plan's tilt kept at the thrust
+  // limit this vehicle sank 0.9 m in 14 s (and into the ground later, on 2 of 6 seeds). The
+  // command gives lift the priority (docs/mpc.md, "Command thrust").
+  const Result r = fly(kHeavyAtTheThrustLimit);
+  ASSERT_FALSE(r.log.empty());
+  double z_min = 1e9, thrust_max = 0.0;
+  for (const auto& row : r.log) {
+    z_min = std::min(z_min, row.z);
+    thrust_max = std::max(thrust_max, row.cmd_thrust);
+  }
+  std::printf("heavy payload at the thrust limit: lowest %.2f m of 5 m, peak command %.1f N\n", z_min, thrust_max);
+  EXPECT_GT(z_min, 4.6);
+  EXPECT_LE(thrust_max, 38.0);
+  EXPECT_NEAR(thrust_max, 38.0, 1e-9);  // it is at the limit, or the test tests nothing
 }
 
 }  // namespace

@@ -124,6 +124,9 @@ class MpcController {
   /// onto the grid of a solve at time t in frame frame_yaw; false when it does not reach it
   /// (t before the last solve or past its horizon: solve cold).
   bool shiftWarmStart(double t, double frame_yaw) noexcept;
+  /// The flight controller's command for the model input u (θ_d, φ_d in the frame, F the vertical
+  /// thrust of the hover model [N]): tilts clamped to tilt_max, the collective thrust
+  /// tilt-compensated, and the tilt shrunk where the rotors cannot give F at it.
   Command clampCommand(const model::Input& u, double frame_yaw) const noexcept;
   MpcOutput fallback(const MpcInput& in, bool state_ok, MpcOutput out) noexcept;
 
