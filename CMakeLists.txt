@@ -58,6 +58,13 @@ foreach(module IN LISTS SLUNG_CORE_MODULES)
   list(APPEND SLUNG_CORE_TARGETS ${target})
 endforeach()
 
+# The coupled 12×3 core's stage kernels also for AVX2 with FMA, taken at run time where the CPU
+# has them (src/qp/ipm_kernels_avx2.hpp): the portable build stays runnable on any x86-64.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/qp/ipm_kernels_avx2.cpp
+    TARGET_DIRECTORY slung_qp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+endif()
+
 add_library(slung_core INTERFACE)
 add_library(slung::core ALIAS slung_core)
 set_target_properties(slung_core PROPERTIES EXPORT_NAME core)

@@ -1,7 +1,8 @@
 # The core library's layering, checked on its sources (the test layering.core_includes):
 #  - a module's files (src/<module>/, include/slung/<module>/) include slung headers only of the
 #    module itself and of the modules it links (SLUNG_DEPS_<module> in the top CMakeLists.txt);
-#  - outside slung, only Eigen and the standard library (<name> without a directory or suffix);
+#  - outside slung, only Eigen, the standard library (<name> without a directory or suffix) and
+#    the compiler's x86 intrinsics (<immintrin.h>);
 #  - a quoted include that is not slung's is a file beside the one including it.
 # cmake -DSOURCE_DIR=... -DMODULES=common,model,... -DDEPS_model=common ... -P check_core_includes.cmake
 set(problems "")
@@ -25,7 +26,8 @@ foreach(module IN LISTS MODULES)
         endif()
       elseif(line MATCHES "#[ \t]*include[ \t]*<([^>]+)>")
         set(header ${CMAKE_MATCH_1})
-        if(NOT header MATCHES "^Eigen/[A-Za-z]+$" AND NOT header MATCHES "^[a-z_]+$")
+        if(NOT header MATCHES "^Eigen/[A-Za-z]+$" AND NOT header MATCHES "^[a-z_]+$"
+           AND NOT header STREQUAL "immintrin.h")
           list(APPEND problems "${shown}: ${line} (the core uses Eigen and the standard library only)")
         endif()
       elseif(line MATCHES "#[ \t]*include[ \t]*\"([^\"]+)\"")

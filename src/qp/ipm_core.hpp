@@ -14,6 +14,7 @@
 // (KKT residuals, infeasibility certificate, objective), ipm_kkt.cpp (factorisation and Newton
 // step), ipm_iterate.cpp (the predictor-corrector iteration and the output); ipm_sizes.cpp
 // checks the sizes of the data and the solution.
+#include "ipm_kernels_avx2.hpp"
 #include "slung/qp/ocp_qp_solver.hpp"
 
 #include <Eigen/Core>
@@ -226,6 +227,7 @@ class Core final : public CoreBase {
   OcpQpDims dims_;  // of the full problem
   int N_, nx_, nu_;  // nx_, nu_: of this slice
   bool full_;        // the slice is the whole problem
+  Isa isa_;          // the blocked stage kernels' instruction set (kernelIsa() at construction)
   std::vector<int> xs_, us_;      // slice → full index
   std::vector<int> xloc_, uloc_;  // full → slice index, −1 outside the slice
   // Gathered slice data, stage k at k·(block size) (only for a proper slice).

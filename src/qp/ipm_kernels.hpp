@@ -4,6 +4,11 @@
 // its solves are written out. n is the runtime size; for fixed-size types the compile-time size
 // is used instead. The factor keeps 1/L(i,i) on its diagonal: the solves multiply instead of
 // dividing (a division's latency would sit on the backward recursion's critical path).
+// The register-blocked stage kernels are ipm_kernels_simd.hpp's, on the build's packets or, chosen
+// at run time (Isa), on AVX2 (ipm_kernels_avx2.hpp).
+#include "ipm_kernels_avx2.hpp"
+#include "ipm_kernels_simd.hpp"
+
 #include <Eigen/Core>
 
 #include <cmath>
@@ -51,10 +56,6 @@ struct Packing {
   static constexpr int size = Eigen::internal::unpacket_traits<Packet>::size;
   /// The kernels apply: M fixed, a whole number of packets per column.
   static constexpr bool fits = M != Eigen::Dynamic && size > 1 && M % size == 0;
-  static constexpr int per_col = fits ? M / size : 1;
-  /// Result columns per register block: about 12 accumulators, which leaves the operand and
-  /// broadcast registers of SSE2's and AVX2's 16.
-  static constexpr int cols = per_col >= 12 ? 1 : 12 / per_col;
 };
 
 /// The stages take the register-blocked kernels below for NX fixed, a whole number of packets
@@ -63,160 +64,101 @@ template <int NX, int NU>
 inline constexpr bool kBlockedStage = NX != Eigen::Dynamic && NU != Eigen::Dynamic &&
                                       NX >= 8 && Packing<NX>::fits;
 
-/// One register block of a column-major product: columns j0 … j0+JB−1 of
-/// c = [c0] + a1·b1 − a2·b2, packet rows P0 … of M (a lower-triangle caller skips the packets
-/// above the block's diagonal). a1: M×K1 and a2: M×K2 contiguous column-major; b1(r, j), b2(r, j)
-/// return the right operands' elements. The JB·(M/size) accumulators stay in registers over the
-/// inner dimension: each packet of a is loaded once per block, each element of b broadcast once.
-template <int M, int K1, int K2, int JB, int P0, bool Init, class B1, class B2>
-EIGEN_ALWAYS_INLINE void productBlock(const double* a1, const B1& b1, const double* a2,
-                                      const B2& b2, const double* c0, double* c, int j0) {
-  namespace ei = Eigen::internal;
-  using Pk = typename Packing<M>::Packet;
-  constexpr int S = Packing<M>::size, PC = M / S;
-  Pk acc[PC][JB];
-  for (int jj = 0; jj < JB; ++jj)
-    for (int p = P0; p < PC; ++p)
-      acc[p][jj] = Init ? ei::ploadu<Pk>(c0 + (j0 + jj) * M + p * S) : ei::pset1<Pk>(0.0);
-  for (int r = 0; r < K2; ++r)
-    for (int jj = 0; jj < JB; ++jj) {
-      const Pk bb = ei::pset1<Pk>(b2(r, j0 + jj));
-      for (int p = P0; p < PC; ++p)
-        acc[p][jj] = ei::psub(acc[p][jj], ei::pmul(ei::ploadu<Pk>(a2 + r * M + p * S), bb));
-    }
-  for (int r = 0; r < K1; ++r)
-    for (int jj = 0; jj < JB; ++jj) {
-      const Pk bb = ei::pset1<Pk>(b1(r, j0 + jj));
-      for (int p = P0; p < PC; ++p)
-        acc[p][jj] = ei::pmadd(ei::ploadu<Pk>(a1 + r * M + p * S), bb, acc[p][jj]);
-    }
-  for (int jj = 0; jj < JB; ++jj)
-    for (int p = P0; p < PC; ++p) ei::pstoreu(c + (j0 + jj) * M + p * S, acc[p][jj]);
-}
-
-/// The blocks of columns J0 … N−1 (unrolled at compile time, so every index is a constant
-/// and the accumulators are registers).
-template <int M, int K1, int K2, int N, bool Lower, bool Init, int J0 = 0, class B1, class B2>
-EIGEN_ALWAYS_INLINE void productCols(const double* a1, const B1& b1, const double* a2,
-                                     const B2& b2, const double* c0, double* c) {
-  if constexpr (J0 < N) {
-    constexpr int JB = J0 + Packing<M>::cols <= N ? Packing<M>::cols : N - J0;
-    constexpr int P0 = Lower ? J0 / Packing<M>::size : 0;
-    productBlock<M, K1, K2, JB, P0, Init>(a1, b1, a2, b2, c0, c, J0);
-    productCols<M, K1, K2, N, Lower, Init, J0 + JB>(a1, b1, a2, b2, c0, c);
-  }
-}
-
-/// y = [y0 +] mᵀ·x for a fixed-size contiguous column-major K×M m (Packing<K>::fits): output i
-/// is column i's dot product with x, accumulated along the column in two chains; `size` of them
-/// are reduced together by one packet transpose (the last M % size one by one) instead of a
-/// horizontal sum each.
-template <int K, int M, bool Init>
-inline void gemvT(const double* m, const double* x, const double* y0, double* y) {
-  namespace ei = Eigen::internal;
-  using Pk = typename Packing<K>::Packet;
-  constexpr int S = Packing<K>::size, PK = K / S, MS = M - M % S;
-  Pk xs[PK];
-  for (int p = 0; p < PK; ++p) xs[p] = ei::ploadu<Pk>(x + p * S);
-  const auto dot = [&](int i) {
-    Pk even = ei::pmul(ei::ploadu<Pk>(m + i * K), xs[0]);
-    Pk odd = ei::pset1<Pk>(0.0);
-    for (int p = 1; p < PK; ++p) {
-      const Pk t = ei::ploadu<Pk>(m + i * K + p * S);
-      if (p % 2 == 0) even = ei::pmadd(t, xs[p], even);
-      else odd = ei::pmadd(t, xs[p], odd);
-    }
-    return ei::padd(even, odd);
-  };
-  for (int i = 0; i < MS; i += S) {
-    ei::PacketBlock<Pk, S> t;
-    for (int c = 0; c < S; ++c) t.packet[c] = dot(i + c);
-    ei::ptranspose(t);
-    Pk v = t.packet[0];
-    for (int c = 1; c < S; ++c) v = ei::padd(v, t.packet[c]);
-    if constexpr (Init) v = ei::padd(ei::ploadu<Pk>(y0 + i), v);
-    ei::pstoreu(y + i, v);
-  }
-  for (int i = MS; i < M; ++i) {
-    const double v = ei::predux(dot(i));
-    y[i] = Init ? y0[i] + v : v;
-  }
-}
-
-/// at = aᵀ for a fixed-size contiguous column-major M×M a (Packing<M>::fits), by packet-square
-/// blocks transposed in registers rather than element by element.
+/// The build's own packets (Packing<M>) as simd::'s vector policy: the portable kernels.
 template <int M>
-inline void transposeSquare(const double* a, double* at) {
-  namespace ei = Eigen::internal;
+struct EigenOps {
   using Pk = typename Packing<M>::Packet;
-  constexpr int S = Packing<M>::size;
-  for (int bj = 0; bj < M; bj += S)
-    for (int bi = 0; bi < M; bi += S) {
-      ei::PacketBlock<Pk, S> blk;
-      for (int c = 0; c < S; ++c) blk.packet[c] = ei::ploadu<Pk>(a + (bj + c) * M + bi);
-      ei::ptranspose(blk);
-      for (int c = 0; c < S; ++c) ei::pstoreu(at + (bi + c) * M + bj, blk.packet[c]);
-    }
-}
-
-/// Column-major view of a contiguous K×N operand as b(r, j).
-struct ColMajor {
-  const double* p;
-  int ld;
-  double operator()(int r, int j) const { return p[r + j * ld]; }
+  static constexpr int size = Packing<M>::size;
+  static SLUNG_QP_ALWAYS_INLINE Pk load(const double* p) { return Eigen::internal::ploadu<Pk>(p); }
+  static SLUNG_QP_ALWAYS_INLINE void store(double* p, Pk v) { Eigen::internal::pstoreu(p, v); }
+  static SLUNG_QP_ALWAYS_INLINE Pk set1(double s) { return Eigen::internal::pset1<Pk>(s); }
+  static SLUNG_QP_ALWAYS_INLINE Pk zero() { return Eigen::internal::pset1<Pk>(0.0); }
+  static SLUNG_QP_ALWAYS_INLINE Pk add(Pk a, Pk b) { return Eigen::internal::padd(a, b); }
+  static SLUNG_QP_ALWAYS_INLINE Pk mul(Pk a, Pk b) { return Eigen::internal::pmul(a, b); }
+  /// a·b + c
+  static SLUNG_QP_ALWAYS_INLINE Pk madd(Pk a, Pk b, Pk c) { return Eigen::internal::pmadd(a, b, c); }
+  /// c − a·b
+  static SLUNG_QP_ALWAYS_INLINE Pk nmadd(Pk a, Pk b, Pk c) {
+    return Eigen::internal::psub(c, Eigen::internal::pmul(a, b));
+  }
+  static SLUNG_QP_ALWAYS_INLINE double redux(Pk v) { return Eigen::internal::predux(v); }
+  /// The size×size block in t[0 … size−1] (one packet a column) transposed in place.
+  static SLUNG_QP_ALWAYS_INLINE void transpose(Pk* t) {
+    Eigen::internal::PacketBlock<Pk, size> b;
+    for (int c = 0; c < size; ++c) b.packet[c] = t[c];
+    Eigen::internal::ptranspose(b);
+    for (int c = 0; c < size; ++c) t[c] = b.packet[c];
+  }
 };
-/// The transpose of a contiguous column-major N×K operand as b(r, j) = m(j, r).
-struct Transposed {
-  const double* p;
-  int ld;
-  double operator()(int r, int j) const { return p[j + r * ld]; }
-};
 
-/// c = a·b; a: M×K, b: K×N, c: M×N, all fixed-size contiguous column-major (Packing<M>::fits).
+using simd::ColMajor;
+using simd::Transposed;
+
+/// The portable kernels: simd::'s on the build's packets (Packing<M>::fits).
 template <int M, int K, int N>
 inline void gemm(const double* a, const double* b, double* c) {
-  productCols<M, K, 0, N, false, false>(a, ColMajor{b, K}, nullptr, ColMajor{nullptr, 0}, nullptr, c);
+  simd::gemm<EigenOps<M>, M, K, N>(a, b, c);
 }
-/// c = c0 + a·b (c0 may be c).
 template <int M, int K, int N>
 inline void gemmAdd(const double* a, const double* b, const double* c0, double* c) {
-  productCols<M, K, 0, N, false, true>(a, ColMajor{b, K}, nullptr, ColMajor{nullptr, 0}, c0, c);
+  simd::gemmAdd<EigenOps<M>, M, K, N>(a, b, c0, c);
 }
-/// The lower triangle (and the packets above it up to the block's diagonal) of the symmetric
-/// c = c0 + a·b − g·gᵀ; a: M×K, b: K×M, g: M×KG. The strict upper triangle is left to the caller.
 template <int M, int K, int KG>
 inline void symmLowerUpdate(const double* a, const double* b, const double* g, const double* c0,
                             double* c) {
-  productCols<M, K, KG, M, true, true>(a, ColMajor{b, K}, g, Transposed{g, M}, c0, c);
+  simd::symmLowerUpdate<EigenOps<M>, M, K, KG>(a, b, g, c0, c);
 }
-/// y = [y0 +] m·x for a fixed-size contiguous column-major M×K m (Packing<M>::fits). Each x(r)
-/// is broadcast once; the even and the odd r accumulate apart and y0 is added last, which
-/// halves the dependent additions from x and y0 to y: the Riccati recursions run through
-/// these products.
+template <int K, int M, bool Init>
+inline void gemvT(const double* m, const double* x, const double* y0, double* y) {
+  simd::gemvT<EigenOps<K>, K, M, Init>(m, x, y0, y);
+}
+template <int M>
+inline void transposeSquare(const double* a, double* at) {
+  simd::transposeSquare<EigenOps<M>, M>(a, at);
+}
 template <int M, int K, bool Init>
 inline void gemv(const double* m, const double* x, const double* y0, double* y) {
-  namespace ei = Eigen::internal;
-  using Pk = typename Packing<M>::Packet;
-  constexpr int S = Packing<M>::size, PC = M / S;
-  Pk even[PC], odd[PC];  // constant indices only, so that they stay registers
-  for (int p = 0; p < PC; ++p) even[p] = odd[p] = ei::pset1<Pk>(0.0);
-  for (int r = 0; r + 1 < K; r += 2) {
-    const Pk x0 = ei::pset1<Pk>(x[r]), x1 = ei::pset1<Pk>(x[r + 1]);
-    for (int p = 0; p < PC; ++p) {
-      even[p] = ei::pmadd(ei::ploadu<Pk>(m + r * M + p * S), x0, even[p]);
-      odd[p] = ei::pmadd(ei::ploadu<Pk>(m + (r + 1) * M + p * S), x1, odd[p]);
-    }
-  }
-  if constexpr (K % 2 != 0) {
-    const Pk xl = ei::pset1<Pk>(x[K - 1]);
-    for (int p = 0; p < PC; ++p)
-      even[p] = ei::pmadd(ei::ploadu<Pk>(m + (K - 1) * M + p * S), xl, even[p]);
-  }
-  for (int p = 0; p < PC; ++p) {
-    Pk v = ei::padd(even[p], odd[p]);
-    if constexpr (Init) v = ei::padd(ei::ploadu<Pk>(y0 + p * S), v);
-    ei::pstoreu(y + p * S, v);
-  }
+  simd::gemv<EigenOps<M>, M, K, Init>(m, x, y0, y);
+}
+
+/// The same kernels with the instruction set chosen at run time (ipm_kernels_avx2.hpp): the
+/// AVX2 kernels where isa says so and they are compiled for these sizes, else the portable ones.
+template <int M, int K, int N>
+inline void gemm(Isa isa, const double* a, const double* b, double* c) {
+  if constexpr (avx2::kCompiled<M>)
+    if (isa == Isa::Avx2Fma) return avx2::gemm<M, K, N>(a, b, c);
+  gemm<M, K, N>(a, b, c);
+}
+template <int M, int K, int N>
+inline void gemmAdd(Isa isa, const double* a, const double* b, const double* c0, double* c) {
+  if constexpr (avx2::kCompiled<M>)
+    if (isa == Isa::Avx2Fma) return avx2::gemmAdd<M, K, N>(a, b, c0, c);
+  gemmAdd<M, K, N>(a, b, c0, c);
+}
+template <int M, int K, int KG>
+inline void symmLowerUpdate(Isa isa, const double* a, const double* b, const double* g,
+                            const double* c0, double* c) {
+  if constexpr (avx2::kCompiled<M>)
+    if (isa == Isa::Avx2Fma) return avx2::symmLowerUpdate<M, K, KG>(a, b, g, c0, c);
+  symmLowerUpdate<M, K, KG>(a, b, g, c0, c);
+}
+template <int K, int M, bool Init>
+inline void gemvT(Isa isa, const double* m, const double* x, const double* y0, double* y) {
+  if constexpr (avx2::kCompiled<K>)
+    if (isa == Isa::Avx2Fma) return avx2::gemvT<K, M, Init>(m, x, y0, y);
+  gemvT<K, M, Init>(m, x, y0, y);
+}
+template <int M>
+inline void transposeSquare(Isa isa, const double* a, double* at) {
+  if constexpr (avx2::kCompiled<M>)
+    if (isa == Isa::Avx2Fma) return avx2::transposeSquare<M>(a, at);
+  transposeSquare<M>(a, at);
+}
+template <int M, int K, bool Init>
+inline void gemv(Isa isa, const double* m, const double* x, const double* y0, double* y) {
+  if constexpr (avx2::kCompiled<M>)
+    if (isa == Isa::Avx2Fma) return avx2::gemv<M, K, Init>(m, x, y0, y);
+  gemv<M, K, Init>(m, x, y0, y);
 }
 
 /// Largest α ∈ (0, amax] with v + α·dv ≥ 0 on the first n elements (amax when no component

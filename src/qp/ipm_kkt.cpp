@@ -111,13 +111,17 @@ bool Core<NX, NU>::riccatiFactor(const OcpQp& qp) {
   for (int k = N_ - 1; k >= 0; --k) {
     const auto Ak = A(qp, k);
     const auto Bk = B(qp, k);
-    if constexpr (kBlockedStage<NX, NU>) gemm<NX, NX, NU>(P_[k + 1].data(), Bk.data(), PB_.data());
-    else PB_.noalias() = mul(P_[k + 1], Bk);
+    if constexpr (kBlockedStage<NX, NU>) {
+      gemm<NX, NX, NU>(isa_, P_[k + 1].data(), Bk.data(), PB_.data());
+    } else {
+      PB_.noalias() = mul(P_[k + 1], Bk);
+    }
     Rb_ = R(qp, k);
     Rb_.diagonal() += dR_[k];
     if constexpr (kBlockedStage<NX, NU>) {
       for (int j = 0; j < NU; ++j)
-        gemvT<NX, NU, true>(Bk.data(), PB_.col(j).data(), Rb_.col(j).data(), Rb_.col(j).data());
+        gemvT<NX, NU, true>(isa_, Bk.data(), PB_.col(j).data(), Rb_.col(j).data(),
+                            Rb_.col(j).data());
     } else {
       Rb_.noalias() += mul(Bk.transpose(), PB_);
     }
@@ -169,11 +173,11 @@ void Core<NX, NU>::factorStageBlocked(const OcpQp& qp, int k) {
     // the factorisation saves the NX²·NU product.
     const auto Ak = A(qp, k);
     const auto& Lk = L_[k];
-    gemm<NX, NX, NX>(P_[k + 1].data(), Ak.data(), PA_.data());
+    gemm<NX, NX, NX>(isa_, P_[k + 1].data(), Ak.data(), PA_.data());
     MXX& At = At_[k];
-    transposeSquare<NX>(Ak.data(), At.data());
+    transposeSquare<NX>(isa_, Ak.data(), At.data());
     MXU LsT = S(qp, k).transpose();
-    gemmAdd<NX, NX, NU>(At.data(), PB_.data(), LsT.data(), LsT.data());
+    gemmAdd<NX, NX, NU>(isa_, At.data(), PB_.data(), LsT.data(), LsT.data());
     // Lsᵀ = S̄ᵀL⁻ᵀ and Kᵀ = −LsᵀL⁻¹ (Ls = L⁻¹S̄, K = −L⁻ᵀLs), column by column.
     for (int j = 0; j < NU; ++j) {
       for (int p = 0; p < j; ++p) LsT.col(j) -= Lk(j, p) * LsT.col(p);
@@ -189,7 +193,8 @@ void Core<NX, NU>::factorStageBlocked(const OcpQp& qp, int k) {
     if (k > 0) {
       // P = Q̄ + Aᵀ(PA) − LsᵀLs: the lower triangle by the kernel, mirrored.
       MXX& Pk = P_[k];
-      symmLowerUpdate<NX, NX, NU>(At.data(), PA_.data(), LsT.data(), Q(qp, k).data(), Pk.data());
+      symmLowerUpdate<NX, NX, NU>(isa_, At.data(), PA_.data(), LsT.data(), Q(qp, k).data(),
+                                  Pk.data());
       for (int j = 0; j < NX; ++j) {
         Pk(j, j) += dQ_[k][j];
         for (int i = j + 1; i < NX; ++i) Pk(j, i) = Pk(i, j);
@@ -328,23 +333,25 @@ void Core<NX, NU>::riccatiSolveBlocked(const OcpQp& qp) {
     // (p_{k+1} is added after it).
     p_[N_] = gx_[N_];
     for (int k = N_ - 1; k >= 0; --k) {
-      gemv<NX, NX, false>(P_[k + 1].data(), rdyn_[k].data(), nullptr, w_.data());
+      gemv<NX, NX, false>(isa_, P_[k + 1].data(), rdyn_[k].data(), nullptr, w_.data());
       w_ += p_[k + 1];
-      gemvT<NX, NU, true>(B(qp, k).data(), w_.data(), gu_[k].data(), rb_.data());
+      gemvT<NX, NU, true>(isa_, B(qp, k).data(), w_.data(), gu_[k].data(), rb_.data());
       kff_[k] = -rb_;
       lowerSolve(L_[k], kff_[k], nu_);
       upperSolve(L_[k], kff_[k], nu_);
       if (k > 0) {
-        gemv<NX, NX, true>(At_[k].data(), w_.data(), gx_[k].data(), p_[k].data());
-        gemv<NX, NU, true>(KT_[k].data(), rb_.data(), p_[k].data(), p_[k].data());
+        gemv<NX, NX, true>(isa_, At_[k].data(), w_.data(), gx_[k].data(), p_[k].data());
+        gemv<NX, NU, true>(isa_, KT_[k].data(), rb_.data(), p_[k].data(), p_[k].data());
       }
     }
     dx_[0].setZero();
     for (int k = 0; k < N_; ++k) {
-      gemvT<NX, NU, true>(KT_[k].data(), dx_[k].data(), kff_[k].data(), du_[k].data());
-      gemv<NX, NX, true>(A(qp, k).data(), dx_[k].data(), rdyn_[k].data(), dx_[k + 1].data());
-      gemv<NX, NU, true>(B(qp, k).data(), du_[k].data(), dx_[k + 1].data(), dx_[k + 1].data());
-      gemv<NX, NX, true>(P_[k + 1].data(), dx_[k + 1].data(), p_[k + 1].data(), dpi_[k].data());
+      gemvT<NX, NU, true>(isa_, KT_[k].data(), dx_[k].data(), kff_[k].data(), du_[k].data());
+      gemv<NX, NX, true>(isa_, A(qp, k).data(), dx_[k].data(), rdyn_[k].data(), dx_[k + 1].data());
+      gemv<NX, NU, true>(isa_, B(qp, k).data(), du_[k].data(), dx_[k + 1].data(),
+                         dx_[k + 1].data());
+      gemv<NX, NX, true>(isa_, P_[k + 1].data(), dx_[k + 1].data(), p_[k + 1].data(),
+                         dpi_[k].data());
     }
   }
 }

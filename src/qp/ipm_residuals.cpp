@@ -35,22 +35,23 @@ void Core<NX, NU>::stageResiduals(const OcpQp& qp) {
           ru_[k] = rv(qp, k);
           ru_[k].noalias() += mul(R(qp, k), u_[k]);
           ru_[k].noalias() += mul(S(qp, k), x_[k]);
-          gemvT<NX, NU, true>(B(qp, k).data(), pi_[k].data(), ru_[k].data(), ru_[k].data());
+          gemvT<NX, NU, true>(isa_, B(qp, k).data(), pi_[k].data(), ru_[k].data(), ru_[k].data());
         } else {
           ru_[k].noalias() =
               R(qp, k) * u_[k] + S(qp, k) * x_[k] + rv(qp, k) + B(qp, k).transpose() * pi_[k];
         }
         if constexpr (kBlockedStage<NX, NU>) {
-          gemv<NX, NX, true>(A(qp, k).data(), x_[k].data(), bv(qp, k).data(), rdyn_[k].data());
+          gemv<NX, NX, true>(isa_, A(qp, k).data(), x_[k].data(), bv(qp, k).data(),
+                             rdyn_[k].data());
           rdyn_[k] -= x_[k + 1];
-          gemv<NX, NU, true>(B(qp, k).data(), u_[k].data(), rdyn_[k].data(), rdyn_[k].data());
+          gemv<NX, NU, true>(isa_, B(qp, k).data(), u_[k].data(), rdyn_[k].data(), rdyn_[k].data());
         } else {
           rdyn_[k].noalias() = A(qp, k) * x_[k] + B(qp, k) * u_[k] + bv(qp, k) - x_[k + 1];
         }
       }
       if (k > 0) {
         if constexpr (kBlockedStage<NX, NU>) {
-          gemv<NX, NX, true>(Q(qp, k).data(), x_[k].data(), qv(qp, k).data(), rx_[k].data());
+          gemv<NX, NX, true>(isa_, Q(qp, k).data(), x_[k].data(), qv(qp, k).data(), rx_[k].data());
           rx_[k] -= pi_[k - 1];
         } else {
           rx_[k].noalias() = Q(qp, k) * x_[k] + qv(qp, k) - pi_[k - 1];
@@ -58,7 +59,7 @@ void Core<NX, NU>::stageResiduals(const OcpQp& qp) {
         if (k < N_) {
           rx_[k].noalias() += mul(S(qp, k).transpose(), u_[k]);
           if constexpr (kBlockedStage<NX, NU>)
-            gemvT<NX, NX, true>(A(qp, k).data(), pi_[k].data(), rx_[k].data(), rx_[k].data());
+            gemvT<NX, NX, true>(isa_, A(qp, k).data(), pi_[k].data(), rx_[k].data(), rx_[k].data());
           else
             rx_[k].noalias() += mul(A(qp, k).transpose(), pi_[k]);
         }

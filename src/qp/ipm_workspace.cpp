@@ -13,6 +13,7 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
       nx_(xs.empty() ? dims.nx : static_cast<int>(xs.size())),
       nu_(us.empty() ? dims.nu : static_cast<int>(us.size())),
       full_(xs.empty() && us.empty()),
+      isa_(kernelIsa()),
       xs_(std::move(xs)),
       us_(std::move(us)) {
   const auto n1 = static_cast<std::size_t>(N_ + 1);
