@@ -61,6 +61,9 @@ endforeach()
 # The coupled 12×3 core's stage kernels also for AVX2 with FMA, taken at run time where the CPU
 # has them (src/qp/ipm_kernels_avx2.hpp): the portable build stays runnable on any x86-64.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # The solver's hot functions at 64-byte boundaries, so that its timings do not move with
+  # where unrelated code places them (docs/qp.md).
+  target_compile_options(slung_qp PRIVATE -falign-functions=64)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/qp/ipm_kernels_avx2.cpp
     TARGET_DIRECTORY slung_qp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 endif()
