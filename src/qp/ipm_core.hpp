@@ -275,7 +275,8 @@ class Core final : public CoreBase {
   std::vector<MUX> K_;     // the gain per stage (blocked path: K_[0] only, the output's K0)
   std::vector<MXX> Acl_;  // A + BK per stage (general path only)
   std::vector<MXU> KT_;   // Kᵀ per stage (blocked path only)
-  std::vector<MXX> At_;   // Aᵀ per stage, copied by the factorisation (blocked path only)
+  std::vector<MXX> At_;   // Aᵀ per stage, copied when the matrices are loaded (blocked path only)
+  std::vector<MXU> St_;   // Sᵀ per stage, likewise
   std::vector<MUU> L_;  // Cholesky factor (lower) of the reduced input Hessian, 1/L(i,i) on the diagonal
   MXX PA_;
   MXU PB_;

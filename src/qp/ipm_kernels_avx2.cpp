@@ -69,7 +69,7 @@ void gemv(const double* m, const double* x, const double* y0, double* y) {
   simd::gemv<Ops, M, K, Init>(m, x, y0, y);
 }
 
-// The 12×3 core's sizes (ipm_kkt.cpp, ipm_residuals.cpp) and those of the tests
+// The 12×3 core's sizes (ipm_kkt.cpp, ipm_residuals.cpp, ipm_load.cpp) and those of the tests
 // (tests/qp/kernels_test.cpp: a last column block narrower than the others, odd inner sizes).
 #define SLUNG_QP_GEMM(M, K, N)                                               \
   template void gemm<M, K, N>(const double*, const double*, double*); \

@@ -166,18 +166,16 @@ template <int NX, int NU>
 void Core<NX, NU>::factorStageBlocked(const OcpQp& qp, int k) {
   if constexpr (kBlockedStage<NX, NU>) {
     // The same recursion as the general path, with every product column-major × column-major
-    // (the register-blocked kernels' form): Aᵀ is copied once per stage (and kept for the
-    // solve's Aᵀw) so that S̄ᵀ = Sᵀ + Aᵀ(PB) and Aᵀ(PA) need no dot products, and Ls, K are kept
-    // transposed (NX-long columns). No
+    // (the register-blocked kernels' form): with Aᵀ and Sᵀ (copied by load()) S̄ᵀ = Sᵀ + Aᵀ(PB)
+    // and Aᵀ(PA) need no dot products, and Ls, K are kept transposed (NX-long columns). No
     // A + BK: riccatiSolve's blocked path uses A, B and Kᵀ, as many products per stage, and
     // the factorisation saves the NX²·NU product.
     const auto Ak = A(qp, k);
     const auto& Lk = L_[k];
     gemm<NX, NX, NX>(isa_, P_[k + 1].data(), Ak.data(), PA_.data());
-    MXX& At = At_[k];
-    transposeSquare<NX>(isa_, Ak.data(), At.data());
-    MXU LsT = S(qp, k).transpose();
-    gemmAdd<NX, NX, NU>(isa_, At.data(), PB_.data(), LsT.data(), LsT.data());
+    const MXX& At = At_[k];
+    MXU LsT;
+    gemmAdd<NX, NX, NU>(isa_, At.data(), PB_.data(), St_[k].data(), LsT.data());
     // Lsᵀ = S̄ᵀL⁻ᵀ and Kᵀ = −LsᵀL⁻¹ (Ls = L⁻¹S̄, K = −L⁻ᵀLs), column by column.
     for (int j = 0; j < NU; ++j) {
       for (int p = 0; p < j; ++p) LsT.col(j) -= Lk(j, p) * LsT.col(p);

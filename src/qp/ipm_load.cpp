@@ -1,6 +1,7 @@
 // Loading the data into an IPM core: the slice gathered into owned buffers, the NaN checks and
 // the bound rows of the slice with their soft-bound weights.
 #include "ipm_core.hpp"
+#include "ipm_kernels.hpp"
 
 #include <cmath>
 
@@ -62,6 +63,16 @@ Load Core<NX, NU>::load(const OcpQp& qp, bool matrices) {
       at_d_[i] = u ? &du_[k][j] : &dx_[k][j];
       at_h_[i] = u ? &dR_[k][j] : &dQ_[k][j];
     });
+  }
+  if constexpr (kBlockedStage<NX, NU>) {
+    // Aᵀ and Sᵀ for the blocked kernels, once per change of the matrices rather than once per
+    // factorisation: the products S + Aᵀ(PB), Aᵀw, S·x and Sᵀu then run down columns.
+    if (matrices) {
+      for (int k = 0; k < N_; ++k) {
+        transposeSquare<NX>(isa_, A(qp, k).data(), At_[k].data());
+        St_[k] = S(qp, k).transpose();
+      }
+    }
   }
   return c.infeasible ? Load::Infeasible : Load::Ok;
 }

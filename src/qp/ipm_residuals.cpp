@@ -34,7 +34,7 @@ void Core<NX, NU>::stageResiduals(const OcpQp& qp) {
         if constexpr (kBlockedStage<NX, NU>) {
           ru_[k] = rv(qp, k);
           ru_[k].noalias() += mul(R(qp, k), u_[k]);
-          ru_[k].noalias() += mul(S(qp, k), x_[k]);
+          gemvT<NX, NU, true>(isa_, St_[k].data(), x_[k].data(), ru_[k].data(), ru_[k].data());
           gemvT<NX, NU, true>(isa_, B(qp, k).data(), pi_[k].data(), ru_[k].data(), ru_[k].data());
         } else {
           ru_[k].noalias() =
@@ -57,11 +57,14 @@ void Core<NX, NU>::stageResiduals(const OcpQp& qp) {
           rx_[k].noalias() = Q(qp, k) * x_[k] + qv(qp, k) - pi_[k - 1];
         }
         if (k < N_) {
-          rx_[k].noalias() += mul(S(qp, k).transpose(), u_[k]);
-          if constexpr (kBlockedStage<NX, NU>)
-            gemvT<NX, NX, true>(isa_, A(qp, k).data(), pi_[k].data(), rx_[k].data(), rx_[k].data());
-          else
+          if constexpr (kBlockedStage<NX, NU>) {
+            // Sᵀu and Aᵀπ down the columns of the copies load() keeps.
+            gemv<NX, NU, true>(isa_, St_[k].data(), u_[k].data(), rx_[k].data(), rx_[k].data());
+            gemv<NX, NX, true>(isa_, At_[k].data(), pi_[k].data(), rx_[k].data(), rx_[k].data());
+          } else {
+            rx_[k].noalias() += mul(S(qp, k).transpose(), u_[k]);
             rx_[k].noalias() += mul(A(qp, k).transpose(), pi_[k]);
+          }
         }
       }
     }
@@ -184,7 +187,20 @@ bool Core<NX, NU>::infeasibilityCertificate(const OcpQp& qp) {
 template <int NX, int NU>
 double Core<NX, NU>::objectiveValue(const OcpQp& qp) const {
   double f = full_ ? qp.constant : 0.0;  // a slice's objective is a part of the sum
-  for (int k = 0; k <= N_; ++k) {
+  if constexpr (kBlockedStage<NX, NU>) {
+    // Q·x and S·x on the blocked kernels (Eigen would take its general matrix-vector product).
+    VX Qx;
+    VU Sx;
+    for (int k = 0; k <= N_; ++k) {
+      gemv<NX, NX, false>(isa_, Q(qp, k).data(), x_[k].data(), nullptr, Qx.data());
+      f += 0.5 * x_[k].dot(Qx) + qv(qp, k).dot(x_[k]);
+      if (k < N_) {
+        gemvT<NX, NU, false>(isa_, St_[k].data(), x_[k].data(), nullptr, Sx.data());
+        f += 0.5 * u_[k].dot(R(qp, k) * u_[k]) + u_[k].dot(Sx) + rv(qp, k).dot(u_[k]);
+      }
+    }
+  }
+  for (int k = 0; k <= N_ && !kBlockedStage<NX, NU>; ++k) {
     f += 0.5 * x_[k].dot(Q(qp, k) * x_[k]) + qv(qp, k).dot(x_[k]);
     if (k < N_)
       f += 0.5 * u_[k].dot(R(qp, k) * u_[k]) + u_[k].dot(S(qp, k) * x_[k]) + rv(qp, k).dot(u_[k]);

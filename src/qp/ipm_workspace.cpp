@@ -95,6 +95,7 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
   if constexpr (kBlockedStage<NX, NU>) {
     sizeAll(KT_, n, nx_, nu_);
     sizeAll(At_, n, nx_, nx_);
+    sizeAll(St_, n, nx_, nu_);
   } else {
     sizeAll(Acl_, n, nx_, nx_);
   }

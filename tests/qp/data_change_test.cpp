@@ -118,6 +118,36 @@ TEST(DataChange, BadMatricesAreReadAgainByTheNextSolve) {
   }
 }
 
+TEST(DataChange, NewMatricesAreReadWhenNotVouchedFor) {
+  // A solve with DataChange::Any after a change of A, B and S solves the new problem, not the
+  // one loaded before (the coupled 12×3 core keeps copies of Aᵀ and Sᵀ from its last load). On
+  // the split path the change keeps every entry within its chain (an entry linking two chains
+  // sends a solve of a prepared solver to the coupled path, where a fresh one would split anew).
+  const OcpQp qp = io::loadQpProblem(kProblem);
+  for (const bool decompose : {true, false}) {
+    SCOPED_TRACE(decompose ? "split" : "coupled");
+    OcpQp changed = qp;
+    for (int k = 0; k < qp.dims.N; ++k) {
+      OcpQpStage& s = changed.stage[k];
+      s.A.diagonal() *= 1.0 + 1e-3 * (k % 7);
+      s.B *= 0.9;
+      if (!decompose) s.S(2, 8) += 0.01;
+    }
+    OcpQpSettings set;
+    set.decompose = decompose;
+    OcpQpSolver solver(qp.dims, set), fresh(qp.dims, set);
+    OcpQpSolution sol(qp.dims), ref(qp.dims);
+    ASSERT_EQ(solver.solve(qp, sol).status, SolveStatus::Solved);
+    const SolveInfo a = solver.solve(changed, sol, DataChange::Any);
+    const SolveInfo b = fresh.solve(changed, ref);
+    ASSERT_EQ(a.status, SolveStatus::Solved) << toString(a.status);
+    EXPECT_EQ(a.components, b.components);
+    EXPECT_EQ(a.iterations, b.iterations);
+    EXPECT_EQ(a.objective, b.objective);
+    expectIdentical(sol, ref, qp.dims.N);
+  }
+}
+
 TEST(DataChange, TheSplitIsKeptOnlyWhereItWasFound) {
   const OcpQp qp = io::loadQpProblem(kProblem);
   OcpQpSettings set;
