@@ -13,6 +13,7 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
       nx_(xs.empty() ? dims.nx : static_cast<int>(xs.size())),
       nu_(us.empty() ? dims.nu : static_cast<int>(us.size())),
       full_(xs.empty() && us.empty()),
+      isa_(kernelIsa()),
       xs_(std::move(xs)),
       us_(std::move(us)) {
   const auto n1 = static_cast<std::size_t>(N_ + 1);
@@ -94,6 +95,7 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
   if constexpr (kBlockedStage<NX, NU>) {
     sizeAll(KT_, n, nx_, nu_);
     sizeAll(At_, n, nx_, nx_);
+    sizeAll(St_, n, nx_, nu_);
   } else {
     sizeAll(Acl_, n, nx_, nx_);
   }
