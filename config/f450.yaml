@@ -53,6 +53,7 @@ mpc:
     speed_max: 5.0          # soft |vx|, |vy| in the heading frame [m/s]
     thrust_min_ratio: 0.3   # hard F >= ratio * M_t * g [-]
     thrust_max_ratio: 1.5   # hard F <= ratio * M_t * g [-]
+    tilt_reserve: 0.3       # tilt kept when the thrust limit cannot lift at the plan's tilt [rad], [0, 1.2]
     soft_quadratic: 1000    # l2 penalty on a soft-limit slack
     soft_linear: 1000       # l1 (exact) penalty on a soft-limit slack
   use_disturbance: true     # filter's force estimate in the prediction (offset-free)

@@ -36,13 +36,14 @@ control::MpcSettings readMpcSettings(const YamlMap& m, const control::MpcSetting
     w->read("terminal_scale", s.tuning.weights.terminal_scale);
   }
   if (const auto l = m.optionalMap("limits")) {
-    l->allowOnly({"tilt_max", "speed_max", "thrust_min_ratio", "thrust_max_ratio", "soft_quadratic",
-                  "soft_linear"});
+    l->allowOnly({"tilt_max", "speed_max", "thrust_min_ratio", "thrust_max_ratio", "tilt_reserve",
+                  "soft_quadratic", "soft_linear"});
     control::MpcLimits& lim = s.tuning.limits;
     l->read("tilt_max", lim.tilt_max);
     l->read("speed_max", lim.speed_max);
     l->read("thrust_min_ratio", lim.thrust_min_ratio);
     l->read("thrust_max_ratio", lim.thrust_max_ratio);
+    l->read("tilt_reserve", lim.tilt_reserve);
     l->read("soft_quadratic", lim.soft_quadratic);
     l->read("soft_linear", lim.soft_linear);
   }

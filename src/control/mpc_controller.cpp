@@ -1,5 +1,6 @@
 #include "slung/control/mpc_controller.hpp"
 
+#include "slung/model/attitude.hpp"
 #include "slung/model/helpers.hpp"
 #include "slung/model/linearization.hpp"
 #include "slung/model/validation.hpp"
@@ -274,40 +275,40 @@ bool MpcController::shiftWarmStart(double t, double frame_yaw) noexcept {
   return true;
 }
 
-namespace {
-/// Tilt the command keeps at the rotors' limit [rad] (as far as the plan asked for it): a
-/// horizontal reserve, as a flight controller's thrust margin for xy, so that swing damping and
-/// position hold go on while the vehicle climbs at full thrust.
-constexpr double kTiltKept = 0.3;
-}  // namespace
-
-Command MpcController::clampCommand(const model::Input& u, double frame_yaw) const noexcept {
-  const MpcLimits& l = tuning_.limits;
+Command commandForInput(const model::Input& u, const MpcLimits& l, double hover_thrust, double thrust_max,
+                        double frame_yaw) noexcept {
   Command c;
   const auto clampf = [](double v, double lo, double hi, double fallback) {
     return std::isfinite(v) ? std::clamp(v, lo, hi) : fallback;
   };
   c.pitch = clampf(u(iu::THETA_D), -l.tilt_max, l.tilt_max, 0.0);
   c.roll = clampf(u(iu::PHI_D), -l.tilt_max, l.tilt_max, 0.0);
-  // The hover model's F lifts straight up; the rotors lift by F_c·cos θ·cos φ. The collective
-  // F_c = F/(cos θ·cos φ) gives the vertical thrust the plan holds. Where the rotors cannot give
-  // it, altitude comes first: the tilt shrinks (its direction kept) until F_max·cos(tilt) = F,
-  // as a flight controller's thrust priority does; the horizontal plan then waits for the lift.
-  const double lift = clampf(u(iu::F), l.thrust_min_ratio * vehicle_.hoverThrust(), thrustMax(),
-                             vehicle_.hoverThrust());
-  const double f_max = vehicle_.maxThrust();
-  double n_z = std::cos(c.pitch) * std::cos(c.roll);
-  if (lift > f_max * n_z) {
-    const double tilt = std::acos(n_z);
-    const double allowed = std::max(std::acos(std::min(lift / f_max, 1.0)), std::min(tilt, kTiltKept));
-    const double scale = tilt > 0.0 ? allowed / tilt : 0.0;
-    c.pitch *= scale;
-    c.roll *= scale;
-    n_z = std::cos(c.pitch) * std::cos(c.roll);
-  }
-  c.thrust = std::min(lift / n_z, f_max);
   c.yaw = std::isfinite(frame_yaw) ? frame_yaw : 0.0;
+  const double lift = clampf(u(iu::F), l.thrust_min_ratio * hover_thrust, thrust_max, hover_thrust);
+  // The hover model's F lifts straight up; the rotors lift by F_c·cos θ·cos φ (the z of body z).
+  // The collective F_c = F/(cos θ·cos φ) gives the plan its vertical thrust. Where the limit
+  // cannot, lift comes first: the thrust axis turns towards vertical in its own azimuth until
+  // F_max·cos(tilt) = F, but keeps min(tilt, tilt_reserve), as a flight controller's xy thrust
+  // margin keeps the horizontal (and the swing damping) going while it climbs at full thrust.
+  const double n_z = std::cos(c.pitch) * std::cos(c.roll);
+  if (lift <= thrust_max * n_z) {
+    c.thrust = lift / n_z;
+    return c;
+  }
+  const double tilt = std::acos(n_z);
+  const double allowed = std::max(std::acos(std::min(lift / thrust_max, 1.0)), std::min(tilt, l.tilt_reserve));
+  const Eigen::Vector3d b = model::thrustDirection(c.roll, c.pitch, 0.0);
+  const double h = std::hypot(b.x(), b.y());  // sin(tilt) > 0 here: lift ≤ thrust_max at tilt 0
+  const Eigen::Vector3d b_new(b.x() / h * std::sin(allowed), b.y() / h * std::sin(allowed), std::cos(allowed));
+  const Eigen::Vector3d rpy = model::attitudeFromThrustVector(b_new, 0.0);
+  c.roll = rpy.x();
+  c.pitch = rpy.y();
+  c.thrust = std::min(lift / std::cos(allowed), thrust_max);
   return c;
+}
+
+Command MpcController::clampCommand(const model::Input& u, double frame_yaw) const noexcept {
+  return commandForInput(u, tuning_.limits, vehicle_.hoverThrust(), thrustMax(), frame_yaw);
 }
 
 void MpcController::reset() noexcept {

@@ -17,6 +17,8 @@ FieldErrors validate(const MpcTuning& t) {
   c.check("limits.thrust_min_ratio", l.thrust_min_ratio,
           l.thrust_min_ratio >= 0.0 && l.thrust_min_ratio < 1.0, "in [0, 1)");
   c.check("limits.thrust_max_ratio", l.thrust_max_ratio, l.thrust_max_ratio > 1.0, "> 1");
+  c.check("limits.tilt_reserve", l.tilt_reserve, l.tilt_reserve >= 0.0 && l.tilt_reserve <= 1.2, "in [0, 1.2]",
+          "rad");
   c.positive("limits.soft_quadratic", l.soft_quadratic);
   c.nonNegative("limits.soft_linear", l.soft_linear);
   return c.take();

@@ -241,15 +241,15 @@ void SwingEstimator::thrustTiltCorrection(double dt, const AugState& z_before) n
   // held, which at rest is W: without this term the two disagreed by (W − M_t·g)·θ at a tilt
   // held against an attitude offset or wind, and the filter settled that by drifting its
   // position (a 3° offset and a payload 45 % lighter than told: 6 cm steady error; 2 cm with
-  // it). Near hover only (the hover tuning's blend, flightBlend): in flight f̂_z also holds the
-  // banked thrust's lost lift, and this term then took out of f̂ the tilt error of the hover
-  // model that the MPC, on the same model, compensates through f̂ (the figure-8 tracked its plan
-  // 15–19 % worse with it in flight).
+  // it). Near hover only (the hover tuning's blend, flightBlend): in flight the collective's
+  // excess over M_t·g is mostly the bank's (F_v/cos), and this term then takes out of f̂ the
+  // hover model's tilt error that the MPC, on the same model, compensates through f̂ (measured:
+  // the figure-8 tracks its plan 15–19 % worse with it in flight).
   if (!settings_.estimate_force) return;
   // The thrust that tilts is the collective F = F_v + F·(1 − cos θ̂·cos φ̂), where the hover model
   // lifts with F_v (heldInput) against M_t·g − f̂_z: F/(M_t·g) − 1, as the accelerometer's
   // prediction has it, with f̂_z's slow estimate in place of F's tick-to-tick chatter.
-  const double lost_lift = u_(iu::F) - heldInput()(iu::F);
+  const double lost_lift = u_(iu::F) - heldInput(z_before)(iu::F);
   const double ratio =
       std::clamp((lost_lift - z_before(iz::FZ)) / params_.hoverThrust(), -0.5, 0.5) * (1.0 - flightBlend());
   if (ratio == 0.0) return;
@@ -327,7 +327,7 @@ EstimatorStatus SwingEstimator::advance(double t) noexcept {
   setOffsetColumns();
   tmp_.col(0) = z_;  // z⁺ = Φ z + Γ u + c_d, via a temporary to avoid aliasing
   z_.noalias() = step_.A.lazyProduct(tmp_.col(0));
-  z_.noalias() += step_.B * heldInput();
+  z_.noalias() += step_.B * heldInput(tmp_.col(0));  // the tilt at the step's start, as Φ's
   z_ += step_.c;
   thrustTiltCorrection(dt, tmp_.col(0));
   cablePullCorrection(dt, tmp_.col(0));
@@ -493,7 +493,7 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   Eigen::Vector3d y = R * f_body;
   y.z() -= params_.gravity;
   setOffsetColumns();  // the heading may have changed since the last time update
-  Eigen::Vector3d predicted = Hf_ * z_ + Df_ * heldInput() + cf_;
+  Eigen::Vector3d predicted = Hf_ * z_ + Df_ * heldInput(z_) + cf_;
   // The hover model tilts the hover thrust; the thrust actually held tilts by the same angle
   // (the time update has the same term, thrustTiltCorrection).
   const double thrust_ratio = u_(iu::F) / params_.hoverThrust() - 1.0;
@@ -522,13 +522,13 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   return count(s);
 }
 
-model::Input SwingEstimator::heldInput() const noexcept {
+model::Input SwingEstimator::heldInput(const AugState& z) const noexcept {
   // The hover model's F lifts straight up; the rotors' collective thrust lifts by its vertical
   // component F·cos θ·cos φ at the tilt held (the controller's command is tilt-compensated, so
   // that is the vertical thrust it planned). Without it the force estimate carried the banked
   // thrust's lost lift, which moves at the manoeuvre's pace and not the force's.
   model::Input u = u_;
-  u(iu::F) *= std::cos(z_(ix::THETA)) * std::cos(z_(ix::PHI));
+  u(iu::F) *= std::cos(z(ix::THETA)) * std::cos(z(ix::PHI));
   return u;
 }
 

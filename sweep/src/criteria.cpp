@@ -307,7 +307,9 @@ Verdicts evaluateRun(const sim::Scenario& s, const sim::Result& result, const Li
     for (const auto& r : log) {
       if (std::isfinite(r.cmd_thrust)) peak = std::max(peak, r.cmd_thrust);
     }
-    judge(x, peak, L.thrust_capacity);
+    // The capacity comes back from the rotors' k_f·ω_max², which may round a last bit below the
+    // vehicle file's figure that the controller holds exactly.
+    judge(x, peak, L.thrust_capacity * (1.0 + 1e-12));
     if (x.outcome == Outcome::Fail) x.note = fmt("commands %.1f N, the rotors give %.1f N", peak, L.thrust_capacity);
   }
   {  // NeverMovesAway

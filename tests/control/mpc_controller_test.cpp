@@ -2,6 +2,7 @@
 // nonlinear model (step, payload impulse, heading, disturbance), fallbacks, runtime tuning and
 // the allocation-free tick.
 #include "slung/control/mpc_controller.hpp"
+#include "slung/model/attitude.hpp"
 
 #include "alloc_counter.hpp"
 #include "mpc_test_support.hpp"
@@ -203,11 +204,71 @@ TEST(MpcCommand, TheCollectiveThrustLiftsWhatThePlanHolds) {
   EXPECT_GT(out.command.thrust, u0(2) * 1.02);
 }
 
-TEST(MpcCommand, AtTheRotorsLimitTheTiltGivesWayToLift) {
+TEST(MpcCommand, AtTheLimitTheThrustAxisTurnsTowardsVerticalInItsOwnAzimuth) {
+  // Over tilts up to the largest tilt_max, lifts from the lower bound to the limit and both
+  // reserves: the command lifts F where the limit allows it at the plan's tilt; elsewhere it
+  // tilts by exactly max(acos(F/F_max), min(tilt, reserve)) in the plan's azimuth and lifts what
+  // the limit gives there.
+  const double hover = 24.525, f_max = 36.0;
+  int limited = 0, reserve_kept = 0, free = 0;
+  for (const double tilt_max : {0.5, 1.2}) {
+    for (const double reserve : {0.0, 0.3}) {
+      MpcLimits l;
+      l.tilt_max = tilt_max;
+      l.tilt_reserve = reserve;
+      for (double th = -1.2; th <= 1.2 + 1e-9; th += 0.2) {
+        for (double ph = -1.2; ph <= 1.2 + 1e-9; ph += 0.3) {
+          if (std::abs(th) > tilt_max || std::abs(ph) > tilt_max) continue;
+          for (const double F : {0.3 * hover, hover, 30.0, 34.0, f_max}) {
+            const Command c = commandForInput(model::Input(th, ph, F), l, hover, f_max, 0.7);
+            const double tilt = std::acos(std::cos(th) * std::cos(ph));
+            const double n_z = std::cos(c.pitch) * std::cos(c.roll);
+            const double lift = c.thrust * n_z;
+            ASSERT_TRUE(std::isfinite(c.thrust) && std::isfinite(c.pitch) && std::isfinite(c.roll));
+            EXPECT_LE(c.thrust, f_max * (1.0 + 1e-12));
+            EXPECT_DOUBLE_EQ(c.yaw, 0.7);
+            if (F <= f_max * std::cos(tilt)) {
+              ++free;
+              EXPECT_DOUBLE_EQ(c.pitch, th);
+              EXPECT_DOUBLE_EQ(c.roll, ph);
+              EXPECT_NEAR(lift, F, 1e-9);
+              continue;
+            }
+            const double allowed = std::max(std::acos(std::min(F / f_max, 1.0)), std::min(tilt, reserve));
+            allowed > std::acos(std::min(F / f_max, 1.0)) ? ++reserve_kept : ++limited;
+            EXPECT_NEAR(std::acos(n_z), allowed, 1e-9) << th << " " << ph << " " << F;
+            EXPECT_NEAR(lift, std::min(F, f_max * std::cos(allowed)), 1e-9);
+            const Eigen::Vector3d b0 = model::thrustDirection(ph, th, 0.0), b1 = model::thrustDirection(c.roll, c.pitch, 0.0);
+            EXPECT_NEAR(b0.x() * b1.y() - b0.y() * b1.x(), 0.0, 1e-12);  // the same azimuth ...
+            EXPECT_GE(b0.x() * b1.x() + b0.y() * b1.y(), 0.0);           // ... not the opposite one
+          }
+        }
+      }
+    }
+  }
+  // Every branch was taken, or the grid tests less than it says.
+  EXPECT_GT(free, 50);
+  EXPECT_GT(limited, 50);
+  EXPECT_GT(reserve_kept, 20);
+}
+
+TEST(MpcCommand, NonFiniteInputsGiveALevelHoverOrTheirOwnFiniteParts) {
+  const double hover = 24.525, f_max = 36.0, nan = std::numeric_limits<double>::quiet_NaN();
+  const MpcLimits l;
+  for (const model::Input& u : {model::Input(nan, 0.2, 30.0), model::Input(0.2, nan, 30.0),
+                                model::Input(0.2, 0.1, nan), model::Input(INFINITY, -INFINITY, INFINITY)}) {
+    const Command c = commandForInput(u, l, hover, f_max, nan);
+    EXPECT_TRUE(std::isfinite(c.pitch) && std::isfinite(c.roll) && std::isfinite(c.thrust) && std::isfinite(c.yaw));
+    EXPECT_LE(c.thrust, f_max);
+    EXPECT_GT(c.thrust, 0.0);
+  }
+  const Command c = commandForInput(model::Input(0.2, 0.1, nan), l, hover, f_max, 0.0);
+  EXPECT_NEAR(c.thrust * std::cos(c.pitch) * std::cos(c.roll), hover, 1e-9);  // NaN lift: hover's
+}
+
+TEST(MpcCommand, AtTheRotorsLimitInTheLoopTheTiltGivesWayToLift) {
   // 1 kg on the 2 kg vehicle (29.4 N to hover, 38 N from the rotors), 4 m below and 6 m beside
-  // the reference: the plan asks for more lift than the rotors give at its tilt. The command
-  // leans in the plan's direction by less, down to a 0.3 rad reserve for the horizontal, lifts
-  // what the rotors give at that lean, and never asks them for more than they have.
+  // the reference: the plan asks for more lift than the rotors give at its tilt.
   model::VehicleParams v;
   v.payload_mass = 1.0;
   MpcController mpc(v, fastSettings());
@@ -217,34 +278,14 @@ TEST(MpcCommand, AtTheRotorsLimitTheTiltGivesWayToLift) {
   const MpcOutput out = mpc.update(in);
   ASSERT_EQ(out.status, Status::Ok);
   const model::Input& u0 = mpc.solution().u[0];
-  const double f_max = v.maxThrust();
   const double planned_tilt = std::acos(std::cos(u0(0)) * std::cos(u0(1)));
-  ASSERT_GT(planned_tilt, 0.4);
-  ASSERT_GT(u0(2), f_max * std::cos(planned_tilt));  // the plan's tilt and lift are out of reach
-  EXPECT_LE(out.command.thrust, f_max);
-  const double tilt = std::acos(std::cos(out.command.pitch) * std::cos(out.command.roll));
-  EXPECT_LT(tilt, planned_tilt - 0.05);
-  EXPECT_NEAR(tilt, std::max(std::acos(std::min(u0(2) / f_max, 1.0)), 0.3), 0.01);
-  const double lift = modelInputOf(out.command)(2);
-  EXPECT_NEAR(lift, std::min(u0(2), f_max * std::cos(tilt)), 1e-9);
-  EXPECT_NEAR(out.command.pitch * u0(1), out.command.roll * u0(0), 1e-12);  // same direction
-  EXPECT_GE(out.command.pitch * u0(0), 0.0);
-}
-
-TEST(MpcCommand, BelowTheRotorsLimitTheTiltIsThePlans) {
-  // The same offset on the 0.5 kg vehicle: lift to spare, so nothing gives way.
-  const model::VehicleParams v;
-  MpcController mpc(v, fastSettings());
-  const ReferenceTrajectory ref = holdReference(v, Eigen::Vector3d(6, 3, 0));
-  MpcInput in;
-  in.reference = &ref;
-  const MpcOutput out = mpc.update(in);
-  ASSERT_EQ(out.status, Status::Ok);
-  const model::Input& u0 = mpc.solution().u[0];
-  ASSERT_GT(std::hypot(u0(0), u0(1)), 0.3);
-  EXPECT_DOUBLE_EQ(out.command.pitch, u0(0));
-  EXPECT_DOUBLE_EQ(out.command.roll, u0(1));
-  EXPECT_LT(out.command.thrust, v.maxThrust());
+  ASSERT_GT(u0(2), mpc.thrustMax() * std::cos(planned_tilt));  // out of reach at the plan's tilt
+  const Command expected = commandForInput(u0, mpc.tuning().limits, v.hoverThrust(), mpc.thrustMax(), out.frame_yaw);
+  EXPECT_DOUBLE_EQ(out.command.pitch, expected.pitch);
+  EXPECT_DOUBLE_EQ(out.command.roll, expected.roll);
+  EXPECT_DOUBLE_EQ(out.command.thrust, expected.thrust);
+  EXPECT_LT(std::acos(std::cos(out.command.pitch) * std::cos(out.command.roll)), planned_tilt - 0.05);
+  EXPECT_LE(out.command.thrust, v.maxThrust());
 }
 
 TEST(MpcLimits, ThrustNeverAboveTheRotorsCapacity) {
@@ -519,6 +560,10 @@ TEST(MpcTuning, InvalidTuningRejectedWithFieldName) {
   t.limits.tilt_max = std::nan("");
   EXPECT_FALSE(mpc.setTuning(t, &why));
   EXPECT_NE(why.find("limits.tilt_max"), std::string::npos) << why;
+  t = mpc.tuning();
+  t.limits.tilt_reserve = -0.1;
+  EXPECT_FALSE(mpc.setTuning(t, &why));
+  EXPECT_NE(why.find("limits.tilt_reserve = -0.1 is out of range: must be in [0, 1.2] rad"), std::string::npos) << why;
   MpcSettings s = fastSettings();
   s.horizon = 1;
   try {

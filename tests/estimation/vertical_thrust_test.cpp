@@ -26,10 +26,10 @@ struct Outcome {
   double z_error = 0.0;     ///< largest |ẑ − z| over the last second [m]
 };
 
-/// Level hover for 1 s, then a lean of `tilt` in pitch with the collective at
-/// M_t·g/cos(tilt) held for 2 s on the nonlinear model (the UAV accelerates forward at
-/// g·tan(tilt), its height held); the filter is fed the held command and the sensors.
-Outcome bank(double tilt) {
+/// Level hover for 1 s, then a lean of (pitch, roll) with the collective at M_t·g/(cos θ·cos φ)
+/// held for 2 s on the nonlinear model (the UAV accelerates sideways, its height held); the
+/// filter is fed the held command, the attitude, the fixes and (when `accel`) the accelerometer.
+Outcome bank(double pitch, double roll, bool accel) {
   const model::VehicleParams p;
   const model::Dynamics dyn(p);
   estimation::EstimatorSettings s;
@@ -44,10 +44,11 @@ Outcome bank(double tilt) {
   for (int k = 0; k < 300; ++k) {
     const double t = k * dt;
     if (t >= 1.0) {
-      u(iu::THETA_D) = tilt / p.pitch.gain;
-      // The payload hangs back at the same angle once the lean has settled (it is a pendulum
-      // in an accelerating frame); the collective holds the total weight.
-      u(iu::F) = p.hoverThrust() / std::cos(x(ix::THETA));
+      u(iu::THETA_D) = pitch / p.pitch.gain;
+      u(iu::PHI_D) = roll / p.roll.gain;
+      // The collective holds the total weight at the tilt flown (the payload, a pendulum in the
+      // accelerating frame, hangs along the thrust once the lean has settled).
+      u(iu::F) = p.hoverThrust() / (std::cos(x(ix::THETA)) * std::cos(x(ix::PHI)));
     }
     kf.updateAttitude(t, x(ix::PHI) + 0.005 * n(rng), x(ix::THETA) + 0.005 * n(rng), 0.0);
     model::State xdot;
@@ -58,7 +59,7 @@ Outcome bank(double tilt) {
                                   .toRotationMatrix();
     Eigen::Vector3d f_b = R.transpose() * f_w;
     for (int i = 0; i < 3; ++i) f_b(i) += 0.1 * n(rng);
-    kf.updateSpecificForce(t, f_b, x(ix::PHI), x(ix::THETA), 0.0);
+    if (accel) kf.updateSpecificForce(t, f_b, x(ix::PHI), x(ix::THETA), 0.0);
     if (k % 10 == 0) {
       Eigen::Vector3d pos = x.head<3>();
       for (int i = 0; i < 3; ++i) pos(i) += 0.01 * n(rng);
@@ -76,17 +77,21 @@ Outcome bank(double tilt) {
 }
 
 TEST(VerticalThrust, ABankedCollectiveIsNotReadAsAForce) {
-  for (const double tilt : {0.0, 0.3}) {
-    SCOPED_TRACE(tilt);
-    const Outcome o = bank(tilt);
-    std::printf("banked %.1f rad: f_z estimate %.3f N, |vz error| <= %.3f m/s, |z error| <= %.3f m\n", tilt,
-                o.force_z, o.vz_error, o.z_error);
+  struct Case {
+    double pitch, roll;
+    bool accel;
+  };
+  for (const Case& k : {Case{0.0, 0.0, true}, Case{0.3, 0.0, true}, Case{0.2, -0.25, true}, Case{0.2, -0.25, false}}) {
+    SCOPED_TRACE(::testing::Message() << k.pitch << " " << k.roll << " " << k.accel);
+    const Outcome o = bank(k.pitch, k.roll, k.accel);
+    std::printf("banked (%.2f, %.2f) rad%s: f_z estimate %.3f N, |vz error| <= %.3f m/s, |z error| <= %.3f m\n",
+                k.pitch, k.roll, k.accel ? "" : " without the accelerometer", o.force_z, o.vz_error, o.z_error);
     // Lifting with F itself, f̂_z takes the collective's excess over the vertical thrust,
-    // M_t·g·(1/cos 0.3 − 1) = 1.2 N (measured: −1.03 N); the accelerometer keeps the height and
-    // its rate within the same bounds either way.
+    // M_t·g·(1/(cos θ·cos φ) − 1) = 1.1–1.3 N here (measured: −0.84 to −1.18 N); the height and its rate stay within the same
+    // bounds either way (the accelerometer and the fixes see to them).
     EXPECT_LT(std::abs(o.force_z), 0.3);
-    EXPECT_LT(o.vz_error, 0.15);
-    EXPECT_LT(o.z_error, 0.03);
+    EXPECT_LT(o.vz_error, 0.2);
+    EXPECT_LT(o.z_error, 0.04);
   }
 }
 

@@ -55,6 +55,7 @@ TEST(MpcYaml, ShippedF450HoldsTheDefaults) {
   EXPECT_EQ(s.mpc.tuning.limits.speed_max, 5.0);
   EXPECT_EQ(s.mpc.tuning.limits.thrust_min_ratio, m.tuning.limits.thrust_min_ratio);
   EXPECT_EQ(s.mpc.tuning.limits.thrust_max_ratio, m.tuning.limits.thrust_max_ratio);
+  EXPECT_EQ(s.mpc.tuning.limits.tilt_reserve, m.tuning.limits.tilt_reserve);
   EXPECT_EQ(s.mpc.tuning.limits.soft_quadratic, m.tuning.limits.soft_quadratic);
   EXPECT_EQ(s.mpc.tuning.limits.soft_linear, m.tuning.limits.soft_linear);
   EXPECT_EQ(s.mpc.use_disturbance, m.use_disturbance);
@@ -117,7 +118,7 @@ TEST(MpcYaml, EveryKeyReachesItsField) {
       "    r: {theta_d: 20, phi_d: 21, thrust: 0.5}\n"
       "    terminal_scale: 0\n"
       "  limits: {tilt_max: 0.4, speed_max: 3, thrust_min_ratio: 0.2, thrust_max_ratio: 1.4,\n"
-      "           soft_quadratic: 500, soft_linear: 200}\n"
+      "           tilt_reserve: 0.25, soft_quadratic: 500, soft_linear: 200}\n"
       "  use_disturbance: false\n"
       "  warm_start: false\n"
       "  max_iterations: 40\n"
@@ -159,6 +160,7 @@ TEST(MpcYaml, EveryKeyReachesItsField) {
   EXPECT_EQ(s.mpc.tuning.limits.speed_max, 3.0);
   EXPECT_EQ(s.mpc.tuning.limits.thrust_min_ratio, 0.2);
   EXPECT_EQ(s.mpc.tuning.limits.thrust_max_ratio, 1.4);
+  EXPECT_EQ(s.mpc.tuning.limits.tilt_reserve, 0.25);
   EXPECT_EQ(s.mpc.tuning.limits.soft_quadratic, 500.0);
   EXPECT_EQ(s.mpc.tuning.limits.soft_linear, 200.0);
   EXPECT_FALSE(s.mpc.use_disturbance);

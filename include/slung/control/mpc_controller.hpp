@@ -79,8 +79,20 @@ struct MpcOutput {
   double frame_yaw = 0.0;  ///< yaw of the frame H the command refers to [rad]
 };
 
+/// The flight controller's command for a hover-model input u = (θ_d, φ_d, F) in the frame of
+/// yaw frame_yaw [rad] (F: the vertical thrust [N]). Tilts clamped to ±tilt_max, F to
+/// [thrust_min_ratio·hover_thrust, thrust_max], non-finite entries replaced by level and
+/// hover_thrust. The command's thrust is the collective F/(cos θ·cos φ), at most thrust_max
+/// [N]; where that would exceed it, the tilt is reduced in its own azimuth to
+/// max(acos(F/thrust_max), min(tilt, tilt_reserve)) and the thrust is the most it may be.
+/// noexcept, always finite (docs/mpc.md, "Command thrust").
+Command commandForInput(const model::Input& u, const MpcLimits& limits, double hover_thrust, double thrust_max,
+                        double frame_yaw) noexcept;
+
 class MpcController {
  public:
+  /// Hard thrust limit [N]: thrust_max_ratio·M_t·g, at most the rotors' capacity maxThrust().
+  double thrustMax() const noexcept;
   /// Throws ValidationError (slung/common/validation.hpp) when the settings or the vehicle are
   /// invalid.
   MpcController(const model::VehicleParams& vehicle, const MpcSettings& settings = {});
@@ -116,17 +128,13 @@ class MpcController {
 
  private:
   void applyTuning() noexcept;
-  /// Hard thrust limit [N]: thrust_max_ratio·M_t·g, at most the rotors' capacity maxThrust().
-  double thrustMax() const noexcept;
   void rotateStateToFrame(const model::State& w, double frame_yaw, model::State& h) const noexcept;
   bool buildProblem(const MpcInput& in, double frame_yaw) noexcept;
   /// Moves the last solve's primal-dual point (sol_, knot times from warm_t_, frame warm_yaw_)
   /// onto the grid of a solve at time t in frame frame_yaw; false when it does not reach it
   /// (t before the last solve or past its horizon: solve cold).
   bool shiftWarmStart(double t, double frame_yaw) noexcept;
-  /// The flight controller's command for the model input u (θ_d, φ_d in the frame, F the vertical
-  /// thrust of the hover model [N]): tilts clamped to tilt_max, the collective thrust
-  /// tilt-compensated, and the tilt shrunk where the rotors cannot give F at it.
+  /// commandForInput on this controller's limits, hover thrust and thrustMax().
   Command clampCommand(const model::Input& u, double frame_yaw) const noexcept;
   MpcOutput fallback(const MpcInput& in, bool state_ok, MpcOutput out) noexcept;
 

@@ -34,6 +34,12 @@ struct MpcLimits {
   /// Default 0.3–1.5: the simulated F450 gives 38 N at most, 1.55 × its 24.5 N hover thrust.
   double thrust_min_ratio = 0.3;
   double thrust_max_ratio = 1.5;
+  /// Tilt the command keeps where the thrust limit cannot lift the plan's vertical thrust at the
+  /// plan's tilt [rad], in [0, 1.2] (above tilt_max: all of the tilt, which tilt_max bounds);
+  /// default 0.3 (the vertical keeps cos 0.3 = 96 % of the
+  /// limit): a reserve for the horizontal and the swing damping, as a flight controller's xy
+  /// thrust margin (docs/mpc.md, "Command thrust").
+  double tilt_reserve = 0.3;
   /// Quadratic weight Z of every soft row's slack, > 0; default 1e3 (1e4 made the interior
   /// point stall on long steps).
   double soft_quadratic = 1e3;

@@ -87,8 +87,9 @@ class SwingEstimator {
   void reset() noexcept;
 
   /// Time update to t [s] with the input held since the previous call, then holds `u` from t on.
-  /// u = (θ_W,d, φ_W,d, F): world-aligned tilt command [rad] and absolute thrust [N]
-  /// (commandToInput converts a flight-controller command). The first call only sets the time.
+  /// u = (θ_W,d, φ_W,d, F): world-aligned tilt command [rad] and collective thrust along body z [N]
+  /// (the filter lifts with its vertical component at the estimated tilt; commandToInput converts
+  /// a flight-controller command). The first call only sets the time.
   /// Same t as the filter's time: just replaces the held input.
   EstimatorStatus predict(double t, const model::Input& u) noexcept;
   /// Time update to t [s] with the held input.
@@ -244,8 +245,8 @@ class SwingEstimator {
   AugState z_ = AugState::Zero();
   Covariance P_ = Covariance::Zero();
   model::Input u_ = model::Input::Zero();  // held input; F is the collective thrust [N]
-  /// u_ with F replaced by its vertical component at the estimated tilt: the hover model's F.
-  model::Input heldInput() const noexcept;
+  /// u_ with F replaced by its vertical component at the tilt of z: the hover model's F.
+  model::Input heldInput(const AugState& z) const noexcept;
   double t_ = 0.0;
   double t_position_ = 0.0;
   double t_attitude_ = 0.0;
