@@ -21,7 +21,7 @@ vehicle:
 # Swing estimator (Kalman filter) tuning: io/include/slung/io/estimator_yaml.hpp and
 # docs/estimation.md. Every key is optional; these are the defaults except the latency.
 estimator:
-  process_std: [0.001, 0.001, 0.001, 0.001, 0.001, 0.03, 0.03, 0.1, 0.05, 0.05, 0.05, 0.05]
+  process_std: [0.001, 0.001, 0.001, 0.001, 0.001, 0.03, 0.03, 0.03, 0.05, 0.05, 0.05, 0.05]
   position_std: [0.01, 0.01, 0.01]   # RTK GPS [m]
   attitude_std: [0.005, 0.005]       # (pitch, roll) [rad]
   position_latency: 0.05             # RTK GPS fix age when it arrives [s]

@@ -23,8 +23,11 @@ struct EstimatorSettings {
   /// as in the thesis); attitude: inner-loop mismatch.
   /// The swing rates' 0.05 is for smooth flight; knocks are left to the kick detector below.
   /// Near hover the horizontal velocity noise is scaled down (hover_* below).
+  /// ż as ẋ, ẏ: the vertical is predicted from the thrust's vertical component and read by the
+  /// accelerometer; with 0.1 each 10 Hz fix's noise went into ż, and the stiff vertical loop flew
+  /// it as thrust chatter (envelope median |dF/dt| 45–60 N/s against 19–38 at 0.03).
   model::State process_std = (model::State() << 1e-3, 1e-3, 1e-3, 1e-3, 1e-3,  //
-                              0.03, 0.03, 0.1, 0.05, 0.05, 0.05, 0.05).finished();
+                              0.03, 0.03, 0.03, 0.05, 0.05, 0.05, 0.05).finished();
 
   /// Position fix noise per axis [m], > 0 (RTK GPS ≈ 0.01, motion capture ≈ 0.001).
   Eigen::Vector3d position_std = Eigen::Vector3d::Constant(0.01);
