@@ -23,7 +23,7 @@
 //       r: {theta_d: 50, phi_d: 50, thrust: 0.01}                # > 0
 //       terminal_scale: 1.0     # P = scale · DARE solution, >= 0
 //     limits: {tilt_max: 0.5, speed_max: 5.0, thrust_min_ratio: 0.3, thrust_max_ratio: 1.5,
-//              soft_quadratic: 1000, soft_linear: 1000}
+//              tilt_reserve: 0.3, soft_quadratic: 1000, soft_linear: 1000}
 //     use_disturbance: true     # filter's force estimate in the prediction (offset-free)
 //     warm_start: true          # from the last tick's solution, moved to this tick's grid
 //     max_iterations: 30        # QP iterations per tick, [1, 1000]
