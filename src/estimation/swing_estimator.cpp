@@ -18,6 +18,13 @@ namespace slung::estimation {
 namespace ix = model::ix;
 namespace iu = model::iu;
 
+namespace {
+/// The share cos θ·cos φ of a collective thrust that lifts at the tilt of z [-].
+double liftShare(const SwingEstimator::AugState& z) noexcept {
+  return std::cos(z(ix::THETA)) * std::cos(z(ix::PHI));
+}
+}  // namespace
+
 SwingEstimator::SwingEstimator(const model::VehicleParams& params, const EstimatorSettings& settings)
     : params_(model::requireValid(params)), settings_(requireValid(settings)) {
 
@@ -249,7 +256,7 @@ void SwingEstimator::thrustTiltCorrection(double dt, const AugState& z_before) n
   // The thrust that tilts is the collective F = F_v + F·(1 − cos θ̂·cos φ̂), where the hover model
   // lifts with F_v (heldInput) against M_t·g − f̂_z: F/(M_t·g) − 1, as the accelerometer's
   // prediction has it, with f̂_z's slow estimate in place of F's tick-to-tick chatter.
-  const double lost_lift = u_(iu::F) - heldInput(z_before)(iu::F);
+  const double lost_lift = u_(iu::F) * (1.0 - liftShare(z_before));
   const double ratio =
       std::clamp((lost_lift - z_before(iz::FZ)) / params_.hoverThrust(), -0.5, 0.5) * (1.0 - flightBlend());
   if (ratio == 0.0) return;
@@ -493,20 +500,18 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   Eigen::Vector3d y = R * f_body;
   y.z() -= params_.gravity;
   setOffsetColumns();  // the heading may have changed since the last time update
-  Eigen::Vector3d predicted = Hf_ * z_ + Df_ * heldInput(z_) + cf_;
-  // The hover model tilts the hover thrust; the thrust actually held tilts by the same angle
-  // (the time update has the same term, thrustTiltCorrection).
-  const double thrust_ratio = u_(iu::F) / params_.hoverThrust() - 1.0;
-  predicted(0) += thrust_ratio * Hf_(0, ix::THETA) * z_(ix::THETA);
-  predicted(1) += thrust_ratio * Hf_(1, ix::PHI) * z_(ix::PHI);
   learnCableTension(t, y.z() + params_.gravity, roll, pitch);
   // The cable pulls the UAV with its tension, which the hover model takes as the told payload
   // weight m_l·g: scale the swing's columns by what the cable is seen to carry.
   Eigen::Matrix<double, 3, kNumStates> H = Hf_;
   H(0, ix::THETA_L) *= tension_ratio_;
   H(1, ix::PHI_L) *= tension_ratio_;
-  predicted(0) += (tension_ratio_ - 1.0) * Hf_(0, ix::THETA_L) * z_(ix::THETA_L);
-  predicted(1) += (tension_ratio_ - 1.0) * Hf_(1, ix::PHI_L) * z_(ix::PHI_L);
+  Eigen::Vector3d predicted = H * z_ + Df_ * heldInput(z_) + cf_;
+  // The hover model tilts the hover thrust; the thrust actually held tilts by the same angle
+  // (the time update has the same term, thrustTiltCorrection).
+  const double thrust_ratio = u_(iu::F) / params_.hoverThrust() - 1.0;
+  predicted(0) += thrust_ratio * Hf_(0, ix::THETA) * z_(ix::THETA);
+  predicted(1) += thrust_ratio * Hf_(1, ix::PHI) * z_(ix::PHI);
   const Eigen::Vector3d innovation = y - predicted;
   // Horizontally from specific_force_start_delay after ready (default at once: the at-rest start
   // keeps the swing covariance small; a wide start lets the fixes narrow it first, or a sample
@@ -528,7 +533,7 @@ model::Input SwingEstimator::heldInput(const AugState& z) const noexcept {
   // that is the vertical thrust it planned). Without it the force estimate carried the banked
   // thrust's lost lift, which moves at the manoeuvre's pace and not the force's.
   model::Input u = u_;
-  u(iu::F) *= std::cos(z(ix::THETA)) * std::cos(z(ix::PHI));
+  u(iu::F) *= liftShare(z);
   return u;
 }
 
