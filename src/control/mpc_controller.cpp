@@ -32,7 +32,7 @@ qp::OcpQpSettings solverSettingsFor(const MpcSettings& s) {
   // The warm start's floor on slacks and multipliers below the complementarity tolerance: a
   // floor above it would push a last-tick point that already meets the test back out (two
   // iterations per tick instead of one on the figure-8).
-  q.warm_start_min = std::min(q.warm_start_min, 0.1 * s.tolerance);
+  q.warm_start_min = std::min(1e-5, 0.1 * s.tolerance);
   return q;
 }
 

@@ -144,12 +144,16 @@ struct TrajectoryGeneratorSettings {
   double yaw_rate_max = 1.0;  ///< heading reference rate limit [rad/s], > 0; default 1
   /// How the hover model is discretised; default model::kDefaultDiscretization.
   model::Discretization discretization = model::kDefaultDiscretization;
-  /// Interior-point settings; default OcpQpSettings with max_iterations raised to 100.
+  /// Interior-point settings; default OcpQpSettings with max_iterations raised to 100 and
+  /// warm_start_min 1e-5.
   qp::OcpQpSettings solver{};
   /// Waypoints kept at most [-] (setWaypoints rejects longer lists), in [1, 100000]; default 10000.
   int max_waypoints = 10000;
 
-  TrajectoryGeneratorSettings() { solver.max_iterations = 100; }
+  TrajectoryGeneratorSettings() {
+    solver.max_iterations = 100;
+    solver.warm_start_min = 1e-5;
+  }
 };
 
 /// Every setting outside its range (slung/common/validation.hpp); empty when valid. q and r

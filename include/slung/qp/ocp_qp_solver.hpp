@@ -49,8 +49,10 @@ struct OcpQpSettings {
   /// mu0); > 0, finite; default 1e3 (docs/qp.md gives the iteration counts it leads to).
   double mu0 = 1e3;
   /// Warm start: multipliers and slacks closer than this to 0 are pushed to it; > 0, finite;
-  /// default 1e-5 (smaller keeps more of the previous point, larger gives the IPM more room; docs/qp.md).
-  double warm_start_min = 1e-5;
+  /// default 1e-9, a tenth of the default tol_comp: a floor above tol_comp pushes a point that
+  /// already meets the stop test back out of it (smaller keeps more of the previous point,
+  /// larger gives the IPM more room; docs/qp.md).
+  double warm_start_min = 1e-9;
   /// Smallest fraction of the way to the boundary of t, lam > 0 a step takes; in (0, 1);
   /// default 0.995. The fraction used is max(this, 1 − mu) (IPOPT's rule), so the last
   /// iterations are not held to a 1/(1 − this) reduction each. Should the larger fraction break the
