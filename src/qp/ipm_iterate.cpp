@@ -249,33 +249,67 @@ void Core<NX, NU>::move(double a) {
 
 template <int NX, int NU>
 void Core<NX, NU>::writeSolution(OcpQpSolution& sol) const {
-  for (int k = 0; k <= N_; ++k)
-    for (int i = 0; i < nx_; ++i) sol.x[k][xs_[i]] = x_[k][i];
-  for (int k = 0; k < N_; ++k) {
-    for (int i = 0; i < nu_; ++i) sol.u[k][us_[i]] = u_[k][i];
-    for (int i = 0; i < nx_; ++i) sol.pi[k][xs_[i]] = pi_[k][i];
-  }
+  // As initWarm reads it: compile-time sizes where the core has them, one pointer per vector of
+  // a stage.
+  const int nx = NX != Eigen::Dynamic ? NX : nx_, nu = NU != Eigen::Dynamic ? NU : nu_;
+  const int* SLUNG_RESTRICT xs = xs_.data();
+  const int* SLUNG_RESTRICT us = us_.data();
   for (int k = 0; k <= N_; ++k) {
+    const double* SLUNG_RESTRICT from = x_[k].data();
+    double* SLUNG_RESTRICT to = sol.x[k].data();
+    for (int i = 0; i < nx; ++i) to[xs[i]] = from[i];
+  }
+  for (int k = 0; k < N_; ++k) {
+    const double* SLUNG_RESTRICT fu = u_[k].data();
+    const double* SLUNG_RESTRICT fp = pi_[k].data();
+    double* SLUNG_RESTRICT tu = sol.u[k].data();
+    double* SLUNG_RESTRICT tp = sol.pi[k].data();
+    for (int i = 0; i < nu; ++i) tu[us[i]] = fu[i];
+    for (int i = 0; i < nx; ++i) tp[xs[i]] = fp[i];
+  }
+  const double* SLUNG_RESTRICT ml = ml_.data();
+  const double* SLUNG_RESTRICT mu = mu_.data();
+  const int* SLUNG_RESTRICT src = src_.data();
+  const int* SLUNG_RESTRICT ssrc = ssrc_.data();
+  const double* SLUNG_RESTRICT tl = t_l_.data();
+  const double* SLUNG_RESTRICT tu = t_u_.data();
+  const double* SLUNG_RESTRICT laml = lam_l_.data();
+  const double* SLUNG_RESTRICT lamu = lam_u_.data();
+  const double* SLUNG_RESTRICT sl = s_l_.data();
+  const double* SLUNG_RESTRICT su = s_u_.data();
+  const double* SLUNG_RESTRICT lamsl = lam_sl_.data();
+  const double* SLUNG_RESTRICT lamsu = lam_su_.data();
+  for (int k = 0; k <= N_; ++k) {
+    double* SLUNG_RESTRICT fll = sol.lam_lb[k].data();
+    double* SLUNG_RESTRICT flu = sol.lam_ub[k].data();
+    double* SLUNG_RESTRICT ftl = sol.t_lb[k].data();
+    double* SLUNG_RESTRICT ftu = sol.t_ub[k].data();
     forStageRows(k, [&](int i) {
-      const int j = src_[i];
-      sol.lam_lb[k][j] = lam_l_[i];
-      sol.lam_ub[k][j] = lam_u_[i];
-      sol.t_lb[k][j] = ml_[i] > 0 ? t_l_[i] : kInf;
-      sol.t_ub[k][j] = mu_[i] > 0 ? t_u_[i] : kInf;
+      const int j = src[i];
+      fll[j] = laml[i];
+      flu[j] = lamu[i];
+      ftl[j] = ml[i] > 0 ? tl[i] : kInf;
+      ftu[j] = mu[i] > 0 ? tu[i] : kInf;
     });
+    double* SLUNG_RESTRICT fsl = sol.sl[k].data();
+    double* SLUNG_RESTRICT fsu = sol.su[k].data();
+    double* SLUNG_RESTRICT fls = sol.lam_ls[k].data();
+    double* SLUNG_RESTRICT fus = sol.lam_us[k].data();
+    double* SLUNG_RESTRICT fts = sol.t_ls[k].data();
+    double* SLUNG_RESTRICT ftus = sol.t_us[k].data();
     for (int i = soff_[k]; i < soff_[k + 1]; ++i) {
-      const int j = ssrc_[i];
-      sol.sl[k][j] = s_l_[i];
-      sol.su[k][j] = s_u_[i];
-      sol.lam_ls[k][j] = lam_sl_[i];
-      sol.lam_us[k][j] = lam_su_[i];
-      sol.t_ls[k][j] = s_l_[i];
-      sol.t_us[k][j] = s_u_[i];
+      const int j = ssrc[i];
+      fsl[j] = sl[i];
+      fsu[j] = su[i];
+      fls[j] = lamsl[i];
+      fus[j] = lamsu[i];
+      fts[j] = sl[i];
+      ftus[j] = su[i];
     }
   }
   // This slice's block of K0 (the caller zeroes the coupling blocks of a decomposed problem).
-  for (int j = 0; j < nx_; ++j)
-    for (int i = 0; i < nu_; ++i) sol.K0(us_[i], xs_[j]) = K_[0](i, j);
+  for (int j = 0; j < nx; ++j)
+    for (int i = 0; i < nu; ++i) sol.K0(us[i], xs[j]) = K_[0](i, j);
 }
 
 

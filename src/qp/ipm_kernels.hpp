@@ -13,6 +13,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -22,6 +24,20 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// No other pointer of the function reaches the same elements (the row loops' arrays).
 #define SLUNG_RESTRICT __restrict
+
+/// True unless one of p[0 … n−1] is ±∞ or NaN. On the bits, so that the loop is a vector
+/// integer reduction (a floating-point one could not be reordered): the exponent field is all
+/// ones exactly for the non-finite values, and adding 2⁵² to it then carries into the sign bit.
+inline bool allFiniteFlat(const double* p, int n) {
+  constexpr std::uint64_t kExp = 0x7ff0000000000000ULL, kCarry = 1ULL << 52;
+  std::uint64_t bad = 0;
+  for (int i = 0; i < n; ++i) {
+    std::uint64_t b;
+    std::memcpy(&b, p + i, sizeof b);
+    bad |= (b & kExp) + kCarry;
+  }
+  return (bad >> 63) == 0;
+}
 
 /// v resized to n elements, each V::Zero(rows) (setup only: allocates).
 template <class V>

@@ -100,24 +100,37 @@ OcpQpSolution::OcpQpSolution(const OcpQpDims& d) {
   K0 = Eigen::MatrixXd::Zero(d.nu, d.nx);
 }
 
+namespace {
+
+/// v[k] takes v[k + 1]'s values for k = 0 … last − 1 wherever the two have the same size, v[last]
+/// keeps its own. Along each run of equal sizes the vectors' storage is rotated by swaps (no
+/// copy, no allocation) and the run's last element copied once.
+void shiftStages(std::vector<Eigen::VectorXd>& v, std::size_t last) {
+  std::size_t a = 0;
+  while (a < last) {
+    std::size_t b = a;
+    while (b < last && v[b + 1].size() == v[a].size()) ++b;
+    if (b > a) {
+      for (std::size_t k = a; k < b; ++k) v[k].swap(v[k + 1]);
+      v[b] = v[b - 1];
+    }
+    a = b + 1;
+  }
+}
+
+}  // namespace
+
 void shiftSolution(OcpQpSolution& s) {
   const std::size_t N = s.u.size();
   if (N == 0) return;
-  // x[0] is overwritten by the next x0 anyway; shift everything else one stage forward.
-  for (std::size_t k = 0; k + 1 < N; ++k) {
-    s.u[k] = s.u[k + 1];
-    s.pi[k] = s.pi[k + 1];
-  }
-  for (std::size_t k = 0; k < N; ++k) {
-    s.x[k] = s.x[k + 1];
-    // Bound rows of stage k+1 move to stage k only where the layouts agree (same counts).
-    auto shiftIf = [&](std::vector<Eigen::VectorXd>& v) {
-      if (v[k].size() == v[k + 1].size()) v[k] = v[k + 1];
-    };
-    for (auto* v : {&s.sl, &s.su, &s.lam_lb, &s.lam_ub, &s.lam_ls, &s.lam_us, &s.t_lb, &s.t_ub,
-                    &s.t_ls, &s.t_us})
-      shiftIf(*v);
-  }
+  // x[0] is overwritten by the next x0 anyway; shift everything else one stage forward. Bound
+  // rows of stage k+1 move to stage k only where the layouts agree (same counts).
+  shiftStages(s.u, N - 1);
+  shiftStages(s.pi, N - 1);
+  shiftStages(s.x, N);
+  for (auto* v : {&s.sl, &s.su, &s.lam_lb, &s.lam_ub, &s.lam_ls, &s.lam_us, &s.t_lb, &s.t_ub,
+                  &s.t_ls, &s.t_us})
+    shiftStages(*v, N);
 }
 
 // ---- input checks ---------------------------------------------------------------------------
