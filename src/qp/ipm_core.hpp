@@ -95,6 +95,7 @@ class Core final : public CoreBase {
   /// the row's position among the full problem's rows / soft rows of its stage.
   struct RowCursor {
     int row = 0, srow = 0, pos = 0, spos = 0;
+    int flat = 0;             // the box entry's position among all of the problem's (row_of_)
     bool infeasible = false;  // an empty hard box was met
   };
   /// Step lengths of one iteration: the one taken, and the one τ_min would give.
@@ -126,6 +127,13 @@ class Core final : public CoreBase {
   void gatherSlice(const OcpQp& qp, bool matrices);
   bool stageHasNaN(const OcpQp& qp, int k, bool matrices) const;
   Load loadStageRows(const OcpQp& qp, int k, RowCursor& c);
+  /// The bounds and soft weights of the rows a good load laid out, where every box holds the
+  /// indices it held then: the layout (which entry is which row, their components, the
+  /// pointers at_*) is kept and only the values are read. changed: an index differs (nothing
+  /// returned is meaningful; the full load must run).
+  Load loadRowValues(const OcpQp& qp, bool matrices, bool& changed);
+  /// Aᵀ and Sᵀ of every stage (blocked path only) where matrices.
+  void transposeMatrices(const OcpQp& qp, bool matrices);
   /// Appends the rows of one box (this slice's components only); false on a bad index or NaN.
   bool addRows(const Eigen::VectorXi& idx, const Eigen::VectorXd& lo, const Eigen::VectorXd& up,
                int count, int n, bool isU, const SoftBox* soft, RowCursor& c);
@@ -249,6 +257,11 @@ class Core final : public CoreBase {
   std::vector<int> ssrc_;   // soft row → position among the full problem's soft rows of its stage
   std::vector<double> lb_, ub_, ml_, mu_;  // bounds and open-side masks (1: bound present)
   std::vector<double> Zl_, Zu_, zl_, zu_;  // per soft row
+  // Every box entry of the full problem (stage by stage; bu, bx, su, sx) as the last good load
+  // found it: its index, and the row it became (≥ 0: hard row; −2 − s: soft row s; −1: another
+  // slice's). rows_known_: they describe the current layout (loadRowValues may take it).
+  std::vector<int> idx_seen_, row_of_;
+  bool rows_known_ = false;
 
   // Iterate.
   std::vector<VX> x_, pi_;

@@ -26,6 +26,15 @@ Load Core<NX, NU>::load(const OcpQp& qp, bool matrices) {
   if (std::isnan(qp.constant)) return Load::Nan;
   if (!full_) gatherSlice(qp, matrices);
   if (x0v(qp).hasNaN()) return Load::Nan;
+  if (rows_known_) {
+    bool changed = false;
+    const Load l = loadRowValues(qp, matrices, changed);
+    if (!changed) {
+      if (l == Load::Ok || l == Load::Infeasible) transposeMatrices(qp, matrices);
+      return l;
+    }
+  }
+  rows_known_ = false;  // until this load has laid out every row
   npairs_ = 0;
   RowCursor c;
   // Stage by stage, so the first bad stage decides between invalid and nan.
@@ -64,6 +73,13 @@ Load Core<NX, NU>::load(const OcpQp& qp, bool matrices) {
       at_h_[i] = u ? &dR_[k][j] : &dQ_[k][j];
     });
   }
+  rows_known_ = true;
+  transposeMatrices(qp, matrices);
+  return c.infeasible ? Load::Infeasible : Load::Ok;
+}
+
+template <int NX, int NU>
+void Core<NX, NU>::transposeMatrices(const OcpQp& qp, bool matrices) {
   if constexpr (kBlockedStage<NX, NU>) {
     // Aᵀ and Sᵀ for the blocked kernels, once per change of the matrices rather than once per
     // factorisation: the products S + Aᵀ(PB), Aᵀw, S·x and Sᵀu then run down columns.
@@ -74,7 +90,65 @@ Load Core<NX, NU>::load(const OcpQp& qp, bool matrices) {
       }
     }
   }
-  return c.infeasible ? Load::Infeasible : Load::Ok;
+}
+
+template <int NX, int NU>
+Load Core<NX, NU>::loadRowValues(const OcpQp& qp, bool matrices, bool& changed) {
+  // The full load's checks in the same order within each stage (its vectors, then its rows);
+  // no index can be bad, as each equals one a good load accepted.
+  const auto& d = qp.dims;
+  const int* SLUNG_RESTRICT seen = idx_seen_.data();
+  const int* SLUNG_RESTRICT row_of = row_of_.data();
+  double* SLUNG_RESTRICT lb = lb_.data();
+  double* SLUNG_RESTRICT ub = ub_.data();
+  double* SLUNG_RESTRICT ml = ml_.data();
+  double* SLUNG_RESTRICT mu = mu_.data();
+  int p = 0, npairs = 0;
+  bool infeasible = false;
+  changed = false;
+  const auto box = [&](const Eigen::VectorXi& idx, const Eigen::VectorXd& lo,
+                       const Eigen::VectorXd& up, int count, const SoftBox* soft) {
+    for (int j = 0; j < count; ++j, ++p) {
+      if (idx[j] != seen[p]) {
+        changed = true;
+        return false;
+      }
+      int r = row_of[p];
+      if (r == -1) continue;  // another slice's row
+      const int si = soft ? -2 - r : -1;
+      if (soft) r = nhard_ + si;
+      const double l = lo[j], u = up[j];
+      lb[r] = l;
+      ub[r] = u;
+      ml[r] = std::isfinite(l) ? 1.0 : 0.0;
+      mu[r] = std::isfinite(u) ? 1.0 : 0.0;
+      npairs += static_cast<int>(ml[r] + mu[r]);
+      if (soft) {
+        Zl_[si] = soft->Zl[j];
+        Zu_[si] = soft->Zu[j];
+        zl_[si] = soft->zl[j];
+        zu_[si] = soft->zu[j];
+        if (!std::isfinite(Zl_[si] + Zu_[si] + zl_[si] + zu_[si])) return false;
+        npairs += 2;
+      } else if (l > u) {
+        infeasible = true;  // an empty box: no point can satisfy it
+      }
+      if (std::isnan(l) || std::isnan(u)) return false;
+    }
+    return true;
+  };
+  for (int k = 0; k <= N_; ++k) {
+    if (stageHasNaN(qp, k, matrices)) return Load::Nan;
+    const auto& s = qp.stage[k];
+    const bool ok = box(s.bu.idx, s.bu.lower, s.bu.upper, d.nbu[k], nullptr) &&
+                    box(s.bx.idx, s.bx.lower, s.bx.upper, d.nbx[k], nullptr) &&
+                    box(s.su.idx, s.su.lower, s.su.upper, d.nsu[k], &s.su) &&
+                    box(s.sx.idx, s.sx.lower, s.sx.upper, d.nsx[k], &s.sx);
+    if (changed) return Load::Invalid;
+    if (!ok) return Load::Nan;
+  }
+  npairs_ = npairs;
+  return infeasible ? Load::Infeasible : Load::Ok;
 }
 
 template <int NX, int NU>
@@ -131,9 +205,11 @@ bool Core<NX, NU>::addRows(const Eigen::VectorXi& idx, const Eigen::VectorXd& lo
                            const Eigen::VectorXd& up, int count, int n, bool isU,
                            const SoftBox* soft, RowCursor& c) {
   const std::vector<int>& loc = isU ? uloc_ : xloc_;
-  for (int j = 0; j < count; ++j, ++c.pos) {
+  for (int j = 0; j < count; ++j, ++c.pos, ++c.flat) {
     if (idx[j] < 0 || idx[j] >= n) return false;
     const int comp = loc[idx[j]];
+    idx_seen_[c.flat] = idx[j];
+    row_of_[c.flat] = comp < 0 ? -1 : soft ? -2 - c.srow : c.row;
     if (comp < 0) {  // another slice's row
       if (soft) ++c.spos;
       continue;

@@ -67,6 +67,8 @@ Core<NX, NU>::Core(const OcpQpDims& dims, std::vector<int> xs, std::vector<int> 
   ub_.assign(nr, kInf);
   ml_.assign(nr, 0.0);
   mu_.assign(nr, 0.0);
+  idx_seen_.assign(nr, -1);
+  row_of_.assign(nr, -1);
   Zl_.assign(ns, 0.0);
   Zu_.assign(ns, 0.0);
   zl_.assign(ns, 0.0);

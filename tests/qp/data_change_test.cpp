@@ -148,6 +148,88 @@ TEST(DataChange, NewMatricesAreReadWhenNotVouchedFor) {
   }
 }
 
+TEST(DataChange, BoxesWhoseIndicesOrValuesChangeAreReadAgain) {
+  // A load after a good one keeps the bound rows' layout where every box holds the indices it
+  // held then and reads only the values: a change of index must lay the rows out again, and
+  // bounds opened or closed, an empty box, NaN in a bound or a soft weight must each be what a
+  // fresh solver finds, on the split and the coupled path, told Any or VectorsOnly.
+  const OcpQp base = io::loadQpProblem(kProblem);
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<OcpQp> seq;
+  seq.push_back(base);
+  {
+    OcpQp q = base;  // the inputs' box in another order, the soft speed rows on other states
+    for (int k = 0; k < q.dims.N; k += 3) {
+      HardBox& b = q.stage[k].bu;
+      b.idx.reverseInPlace();
+      b.lower.reverseInPlace();
+      b.upper.reverseInPlace();
+    }
+    for (int k = 1; k <= q.dims.N; k += 4) {
+      q.stage[k].sx.idx << 8, 2;  // dphi_l (y-chain), z (z-chain)
+      q.stage[k].sx.lower.setConstant(-2.0);
+      q.stage[k].sx.upper.setConstant(2.0);
+    }
+    seq.push_back(q);
+  }
+  {
+    OcpQp q = base;  // sides opened and closed
+    for (int k = 0; k < q.dims.N; k += 2) q.stage[k].bu.upper[0] = inf;
+    for (int k = 1; k < q.dims.N; k += 5) q.stage[k].bu.lower[1] = -inf;
+    for (int k = 2; k <= q.dims.N; k += 3) q.stage[k].sx.lower[1] = -inf;
+    seq.push_back(q);
+  }
+  seq.push_back(base);
+  {
+    OcpQp q = base;  // an empty box
+    q.stage[40].bu.lower[1] = q.stage[40].bu.upper[1] + 1.0;
+    seq.push_back(q);
+  }
+  seq.push_back(base);
+  {
+    OcpQp q = base;  // NaN in a bound
+    q.stage[60].bu.upper[2] = std::numeric_limits<double>::quiet_NaN();
+    seq.push_back(q);
+  }
+  seq.push_back(base);
+  {
+    OcpQp q = base;  // NaN in a soft weight
+    q.stage[70].sx.Zu[0] = std::numeric_limits<double>::quiet_NaN();
+    seq.push_back(q);
+  }
+  seq.push_back(movedVectors(base, 0.01));
+  for (const bool decompose : {true, false}) {
+    for (const DataChange change : {DataChange::Any, DataChange::VectorsOnly}) {
+      SCOPED_TRACE(std::string(decompose ? "split" : "coupled") +
+                   (change == DataChange::Any ? ", any" : ", vectors only"));
+      OcpQpSettings set;
+      set.decompose = decompose;
+      OcpQpSolver told(base.dims, set);
+      OcpQpSolution sol(base.dims);
+      for (std::size_t i = 0; i < seq.size(); ++i) {
+        SCOPED_TRACE("problem " + std::to_string(i));
+        OcpQpSolver fresh(base.dims, set);
+        OcpQpSolution ref(base.dims);
+        const SolveInfo a = told.solve(seq[i], sol, change);
+        const SolveInfo b = fresh.solve(seq[i], ref);
+        const SolveStatus expected = i == 4   ? SolveStatus::Infeasible
+                                     : i == 6 || i == 8 ? SolveStatus::NanInData
+                                                        : SolveStatus::Solved;
+        EXPECT_EQ(a.status, expected) << toString(a.status);
+        EXPECT_EQ(b.status, expected) << toString(b.status);
+        if (b.status != SolveStatus::Solved) continue;
+        EXPECT_EQ(a.iterations, b.iterations);
+        EXPECT_EQ(a.objective, b.objective);
+        expectIdentical(sol, ref, base.dims.N);
+      }
+    }
+  }
+  // The problems differ: the layouts and values above are not all the same one.
+  OcpQpSolver s1(base.dims), s2(base.dims);
+  OcpQpSolution a(base.dims), b(base.dims);
+  EXPECT_NE(s1.solve(seq[1], a).objective, s2.solve(seq[2], b).objective);
+}
+
 TEST(DataChange, TheSplitIsKeptOnlyWhereItWasFound) {
   const OcpQp qp = io::loadQpProblem(kProblem);
   OcpQpSettings set;
