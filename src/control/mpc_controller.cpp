@@ -40,12 +40,31 @@ qp::OcpQpSettings solverSettingsFor(const MpcSettings& s) {
 /// psi = the yaw of the target frame. For a tilt-like pair (θ, φ) — the small-angle vector
 /// (θ, −φ) of the thrust or cable direction's horizontal part, whose φ sign reverses the sense —
 /// psi = yaw_from − yaw_to.
-inline void rotateXY(double& a, double& b, double psi) noexcept {
-  const double c = std::cos(psi), s = std::sin(psi);
+inline void rotateXY(double& a, double& b, double c, double s) noexcept {
   const double x = c * a + s * b;
   const double y = -s * a + c * b;
   a = x;
   b = y;
+}
+inline void rotateXY(double& a, double& b, double psi) noexcept {
+  rotateXY(a, b, std::cos(psi), std::sin(psi));
+}
+
+/// cos and sin of a frame's yaw ψ and of −ψ, once for the many vectors turned into that frame.
+struct FrameTurn {
+  double c, s, cn, sn;
+  explicit FrameTurn(double psi) noexcept
+      : c(std::cos(psi)), s(std::sin(psi)), cn(std::cos(-psi)), sn(std::sin(-psi)) {}
+};
+
+/// MpcController::rotateStateToFrame on the turn's cos and sin.
+void turnState(const model::State& w, const FrameTurn& f, model::State& h) noexcept {
+  h = w;
+  rotateXY(h(ix::X), h(ix::Y), f.c, f.s);
+  rotateXY(h(ix::VX), h(ix::VY), f.c, f.s);
+  rotateXY(h(ix::THETA_L), h(ix::PHI_L), f.cn, f.sn);
+  rotateXY(h(ix::DTHETA_L), h(ix::DPHI_L), f.cn, f.sn);
+  rotateXY(h(ix::THETA), h(ix::PHI), f.cn, f.sn);
 }
 
 }  // namespace
@@ -168,23 +187,19 @@ double MpcController::thrustMax() const noexcept {
 
 void MpcController::rotateStateToFrame(const model::State& w, double frame_yaw,
                                        model::State& h) const noexcept {
-  h = w;
-  rotateXY(h(ix::X), h(ix::Y), frame_yaw);
-  rotateXY(h(ix::VX), h(ix::VY), frame_yaw);
-  rotateXY(h(ix::THETA_L), h(ix::PHI_L), -frame_yaw);
-  rotateXY(h(ix::DTHETA_L), h(ix::DPHI_L), -frame_yaw);
-  rotateXY(h(ix::THETA), h(ix::PHI), -frame_yaw);
+  turnState(w, FrameTurn(frame_yaw), h);
 }
 
 bool MpcController::buildProblem(const MpcInput& in, double frame_yaw) noexcept {
   const int N = settings_.horizon;
   const ReferenceTrajectory& ref = *in.reference;
+  const FrameTurn turn(frame_yaw);
   model::State xh;
-  rotateStateToFrame(in.x, frame_yaw, xh);
+  turnState(in.x, turn, xh);
   qp_.x0 = xh;
   model::State dh = model::State::Zero();
   if (settings_.use_disturbance && in.disturbance.allFinite())
-    rotateStateToFrame(in.disturbance, frame_yaw, dh);
+    turnState(in.disturbance, turn, dh);
   for (int k = 0; k <= N; ++k) {
     const double tk = k == 0 ? in.t : in.t + settings_.tick + (k - 1) * td_;
     knot_t_[k] = tk;
@@ -193,10 +208,10 @@ bool MpcController::buildProblem(const MpcInput& in, double frame_yaw) noexcept 
     double yr = 0.0;
     ref.sample(tk, xr, ur, yr);
     model::State& xh_ref = ref_x_[k];
-    rotateStateToFrame(xr, frame_yaw, xh_ref);
+    turnState(xr, turn, xh_ref);
     model::Input& uh = ref_u_[k];
     uh = ur;
-    rotateXY(uh(iu::THETA_D), uh(iu::PHI_D), -frame_yaw);
+    rotateXY(uh(iu::THETA_D), uh(iu::PHI_D), turn.cn, turn.sn);
     if (!xh_ref.allFinite() || !uh.allFinite()) return false;
   }
   // The disturbance's effect over one stage: the same for every stage after the first.
@@ -260,16 +275,17 @@ bool MpcController::shiftWarmStart(double t, double frame_yaw) noexcept {
   // dynamics are rotated like the states they price; the soft speed rows keep theirs).
   const double dyaw = frame_yaw - warm_yaw_;
   if (dyaw != 0.0) {
+    const FrameTurn turn(dyaw);
     model::State w, h;
     for (int k = 0; k <= N; ++k) {
       w = sol_.x[k];
-      rotateStateToFrame(w, dyaw, h);
+      turnState(w, turn, h);
       sol_.x[k] = h;
       if (k == N) break;
       w = sol_.pi[k];
-      rotateStateToFrame(w, dyaw, h);
+      turnState(w, turn, h);
       sol_.pi[k] = h;
-      rotateXY(sol_.u[k](iu::THETA_D), sol_.u[k](iu::PHI_D), -dyaw);
+      rotateXY(sol_.u[k](iu::THETA_D), sol_.u[k](iu::PHI_D), turn.cn, turn.sn);
     }
   }
   return true;
