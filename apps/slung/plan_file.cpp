@@ -57,7 +57,7 @@ PlanInput loadPlanInput(const std::string& path) {
   }
   if (auto s = p.optionalMap("settings")) {
     s->allowOnly({"swing_weight", "tilt_max", "speed_max", "step", "horizon", "arrival_weight",
-                  "tilt_rate_weight", "hold_weight", "soft_linear", "soft_quadratic", "terminal_scale", "solver_mu0",
+                  "arrival_ramp", "tilt_rate_weight", "hold_weight", "soft_linear", "soft_quadratic", "terminal_scale", "solver_mu0",
                   "solver_max_iterations", "solver_tol"});
     auto& st = in.settings;
     if (s->has("swing_weight"))
@@ -67,6 +67,7 @@ PlanInput loadPlanInput(const std::string& path) {
     st.step = s->get<double>("step", st.step);
     st.horizon = s->get<int>("horizon", st.horizon);
     st.arrival_weight = s->get<double>("arrival_weight", st.arrival_weight);
+    st.arrival_ramp = s->get<double>("arrival_ramp", st.arrival_ramp);
     st.tilt_rate_weight = s->get<double>("tilt_rate_weight", st.tilt_rate_weight);
     st.hold_weight = s->get<double>("hold_weight", st.hold_weight);
     st.soft_linear = s->get<double>("soft_linear", st.soft_linear);

@@ -64,7 +64,7 @@ control::MpcSettings readMpcSettings(const YamlMap& m, const control::MpcSetting
 control::TrajectoryGeneratorSettings readGeneratorSettings(const YamlMap& m,
                                                            const control::TrajectoryGeneratorSettings& base) {
   m.allowOnly({"horizon", "step", "step_min", "step_max", "q", "r", "terminal_scale",
-               "terminal_rate_weight", "arrival_weight", "tilt_rate_weight", "hold_weight", "start_radius", "tilt_max", "speed_max", "swing_max",
+               "terminal_rate_weight", "arrival_weight", "arrival_ramp", "tilt_rate_weight", "hold_weight", "start_radius", "tilt_max", "speed_max", "swing_max",
                "thrust_min_ratio", "thrust_max_ratio", "soft_linear", "soft_quadratic", "retime_accel",
                "retime_settle", "vz_nominal", "yaw_rate_max", "max_waypoints", "max_iterations",
                "discretization", "planner"});
@@ -78,6 +78,7 @@ control::TrajectoryGeneratorSettings readGeneratorSettings(const YamlMap& m,
   m.read("terminal_scale", s.terminal_scale);
   m.read("terminal_rate_weight", s.terminal_rate_weight);
   m.read("arrival_weight", s.arrival_weight);
+  m.read("arrival_ramp", s.arrival_ramp);
   m.read("tilt_rate_weight", s.tilt_rate_weight);
   m.read("hold_weight", s.hold_weight);
   m.read("start_radius", s.start_radius);

@@ -21,6 +21,7 @@ namespace iu = model::iu;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMoveEps = 1e-6;  // [m] a segment shorter than this is a hold
+constexpr double kRestSpeed = 0.25;  // [m/s] horizontal speed below which a vehicle starts from rest
 
 double wrapAngle(double a) {
   a = std::remainder(a, 2.0 * std::numbers::pi);
@@ -54,6 +55,8 @@ FieldErrors validate(const TrajectoryGeneratorSettings& s) {
   c.nonNegative("terminal_scale", s.terminal_scale);
   c.nonNegative("terminal_rate_weight", s.terminal_rate_weight);
   c.nonNegative("arrival_weight", s.arrival_weight, "1/m^2");
+  c.check("arrival_ramp", s.arrival_ramp, s.arrival_ramp >= 0.0 && s.arrival_ramp <= 10.0, "in [0, 10]",
+          "pendulum periods");
   c.nonNegative("tilt_rate_weight", s.tilt_rate_weight, "1/rad^2");
   c.nonNegative("hold_weight", s.hold_weight, "1/m^2");
   c.nonNegative("start_radius", s.start_radius, "m");
@@ -247,6 +250,7 @@ void TrajectoryGenerator::retime(double t_start) noexcept {
     t_prev = 0.0;  // set below
   }
   last_move_start_ = -kInf;
+  first_move_start_ = kInf;
   // Rest at both ends (the first leg and one after a hold start from rest; the last leg and
   // one before a hold end at rest): a smoothed rest-to-rest profile. Else the leg passes
   // through at constant speed.
@@ -282,6 +286,7 @@ void TrajectoryGenerator::retime(double t_start) noexcept {
     arrival_[i] = g.t0 + std::max(duration, 0.0);
     g.t1 = arrival_[i];
     if (moves) last_move_start_ = g.t0;
+    if (moves) first_move_start_ = std::min(first_move_start_, g.t0);
   }
 }
 
@@ -421,16 +426,23 @@ void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d
   // Arrival costs ½·w_a·|p(x_k) − p(t_k)|²: each (re-timed) arrival t_i shares w_a between the
   // two knots around it by how near each is (s = (t_i − t)/dt, k0 = ⌊s⌋, α = s − k0: 1 − α on
   // k0, α on k0 + 1), aimed at the timed path there, which passes p_i at t_i. A waypoint between
-  // two knots then pulls the plan neither early nor late, whatever the re-plans' phase.
+  // two knots then pulls the plan neither early nor late, whatever the re-plans' phase. A waypoint
+  // passed through gets a smoothstep of w_a over the entry after the first move (arrival_ramp).
   std::fill(arrival_weight_.begin(), arrival_weight_.end(), 0.0);
   if (s_.arrival_weight > 0.0) {
+    const double entry_time = s_.arrival_ramp * model::pendulumPeriod(vehicle_);
     for (std::size_t i = 0; i < waypoints_.size(); ++i) {
       const double s = (arrival_[i] - t) / dt;
       if (!(s > 0.0) || s > n) continue;  // already past, or beyond the horizon
+      double w_a = s_.arrival_weight;
+      if (entry_from_rest_ && s_.arrival_ramp > 0.0 && legs_[i].d > kMoveEps && !legs_[i].smooth) {
+        const double x = std::clamp((arrival_[i] - first_move_start_) / entry_time, 0.0, 1.0);
+        w_a *= x * x * (3.0 - 2.0 * x);
+      }
       const int k0 = static_cast<int>(std::floor(s));
       const double alpha = s - k0;
-      if (k0 >= 1) arrival_weight_[static_cast<std::size_t>(k0)] += (1.0 - alpha) * s_.arrival_weight;
-      if (k0 + 1 <= n) arrival_weight_[static_cast<std::size_t>(k0) + 1] += alpha * s_.arrival_weight;
+      if (k0 >= 1) arrival_weight_[static_cast<std::size_t>(k0)] += (1.0 - alpha) * w_a;
+      if (k0 + 1 <= n) arrival_weight_[static_cast<std::size_t>(k0) + 1] += alpha * w_a;
     }
   }
   // The path's v and a by central differences over one knot step: a waypoint path is piecewise
@@ -521,6 +533,9 @@ PlanInfo TrajectoryGenerator::plan(double t, const model::State& x0, double yaw0
     // Hovering at the first waypoint, within the fix's noise: there (start_radius).
     if ((waypoints_.front().position - anchor_).norm() <= s_.start_radius) anchor_ = waypoints_.front().position;
     anchor_yaw_ = yaw0;
+    // The entry ramp is for a vehicle that starts the path from rest; one already flying when new
+    // waypoints arrive (a stream of them) keeps the full arrival costs.
+    entry_from_rest_ = x0.segment<2>(ix::VX).norm() <= kRestSpeed;
     anchored_ = true;
     retime_t_ = t;
     retime(t);

@@ -119,11 +119,11 @@ TEST(TrajectoryGenerator, PreviewLowersPeakSwingAndTilt) {
 }
 
 /// A figure-8 announced 2 s ahead, as the sim writes it: the centre (0, 0, 5) at 0 and 2 s, then
-/// a knot every 0.1 s of the 10 x 5 m figure (period 15.5 s) with a 3 s speed ramp.
-std::vector<Waypoint> announcedFigure8() {
+/// a knot every 0.1 s of the 10 x 5 m figure (period [s]) with a 3 s speed ramp, for `knots`.
+std::vector<Waypoint> announcedFigure8(double period = 15.5, int knots = 80) {
   std::vector<Waypoint> wps{{0.0, {0, 0, 5}, 0.0}};
-  const double period = 15.5, ramp = 3.0, w = 2.0 * M_PI / period;
-  for (int k = 0; k <= 80; ++k) {
+  const double ramp = 3.0, w = 2.0 * M_PI / period;
+  for (int k = 0; k <= knots; ++k) {
     const double tau = 0.1 * k;
     const double s = tau < ramp ? 0.5 * tau - ramp / (2.0 * M_PI) * std::sin(M_PI * tau / ramp) : tau - 0.5 * ramp;
     wps.push_back({2.0 + tau, {10.0 * std::sin(w * s), 5.0 * std::sin(2.0 * w * s), 5.0}, 0.0});
@@ -134,9 +134,10 @@ std::vector<Waypoint> announcedFigure8() {
 // A figure-8 announced 2 s ahead (the sim's form: the centre at 0 and 2 s, then a knot every
 // 0.1 s of the 10 x 5 m figure with a 3 s speed ramp), on a 2.8 m cable. The plan holds: before
 // the reference moves the UAV stays within centimetres and the payload hangs still, and the tilt
-// commands do not bang from knot to knot. Without hold_weight and tilt_rate_weight the same plan
-// pre-swings the long cable to meet the figure's first acceleration (measured: 0.15 rad, 0.9 m,
-// commands ±0.3 rad knot to knot), which the test checks too: the settings are what holds it.
+// commands do not bang from knot to knot. Without hold_weight, tilt_rate_weight and arrival_ramp
+// the same plan pre-swings the long cable to meet the figure's first acceleration (measured:
+// 0.10 rad, 0.7 m, commands ±0.3 rad knot to knot; 0.06 rad with arrival_ramp alone), which the
+// test checks too: the settings are what holds it.
 TEST(TrajectoryGenerator, AHoldBeforeAnAnnouncedMoveIsHeld) {
   model::VehicleParams vp;
   vp.cable_length = 2.76;
@@ -145,10 +146,11 @@ TEST(TrajectoryGenerator, AHoldBeforeAnAnnouncedMoveIsHeld) {
   struct Before {
     double swing = 0, offset = 0, command_step = 0;
   };
-  const auto before = [&](double hold, double rate) {
+  const auto before = [&](double hold, double rate, double ramp) {
     TrajectoryGeneratorSettings s;
     s.hold_weight = hold;
     s.tilt_rate_weight = rate;
+    s.arrival_ramp = ramp;
     TrajectoryGenerator tg(vp, s);
     EXPECT_TRUE(tg.setWaypoints(wps, 0.0));
     EXPECT_TRUE(tg.plan(0.0, hoverAt({0, 0, 5})).ok());
@@ -162,15 +164,75 @@ TEST(TrajectoryGenerator, AHoldBeforeAnAnnouncedMoveIsHeld) {
     return b;
   };
   const TrajectoryGeneratorSettings defaults;
-  const Before held = before(defaults.hold_weight, defaults.tilt_rate_weight);
-  const Before free = before(0.0, 0.0);
+  const Before held = before(defaults.hold_weight, defaults.tilt_rate_weight, defaults.arrival_ramp);
+  const Before free = before(0.0, 0.0, 0.0);
   std::printf("before the move: swing %.3f / %.3f rad, offset %.3f / %.3f m, command step %.3f / %.3f rad (held / free)\n",
               held.swing, free.swing, held.offset, free.offset, held.command_step, free.command_step);
   EXPECT_LT(held.swing, 0.05);  // the quiet-start criterion's 0.05 rad (docs/sweep.md)
   EXPECT_LT(held.offset, 0.15);
   EXPECT_LT(held.command_step, 0.3);
-  EXPECT_GT(free.swing, 0.1);
+  EXPECT_GT(free.swing, 0.08);
   EXPECT_GT(free.command_step, 0.4);
+}
+
+// The same figure entered from the hold, slow (period 28 s) on a 2.6 m cable: its 3 s speed ramp
+// asks for more acceleration than the figure itself, a quasi-static swing atan(|a|/g) of about
+// 0.16 rad. The payload cannot lean into the moving path at once, so the plan lags it at first;
+// with full arrival costs on the first waypoints it then catches up with more acceleration than
+// the path asks and swings the payload 37 % beyond the demand (arrival_ramp 0: 0.224 rad). The
+// entry ramp of the arrival costs makes the lag up over the entry: 20 % (0.197 rad).
+TEST(TrajectoryGenerator, AFigureEnteredFromAHoldSwingsNoMoreThanItAsks) {
+  model::VehicleParams vp;
+  vp.cable_length = 2.6;
+  vp.payload_mass = 0.6;
+  const std::vector<Waypoint> wps = announcedFigure8(28.0, 240);
+  const double t_move = 2.0, t_entry = t_move + 2.5;
+  double demand = 0.0;  // the path's own quasi-static swing over the entry
+  for (std::size_t i = 2; i + 1 < wps.size(); ++i) {
+    if (wps[i].t >= t_entry) break;
+    const Eigen::Vector3d a = (wps[i + 1].position - 2.0 * wps[i].position + wps[i - 1].position) / (0.1 * 0.1);
+    demand = std::max(demand, std::atan(a.head<2>().norm() / vp.gravity));
+  }
+  const auto entrySwing = [&](double ramp) {
+    TrajectoryGeneratorSettings s;
+    s.arrival_ramp = ramp;
+    TrajectoryGenerator tg(vp, s);
+    EXPECT_TRUE(tg.setWaypoints(wps, 0.0));
+    EXPECT_TRUE(tg.plan(0.0, hoverAt({0, 0, 5})).ok());
+    const auto& tr = tg.trajectory();
+    double peak = 0.0;
+    for (int k = 0; k < tr.count && tr.t0 + k * tr.dt < t_entry; ++k) peak = std::max(peak, model::swing(tr.x[k]));
+    return peak;
+  };
+  const double ramped = entrySwing(TrajectoryGeneratorSettings{}.arrival_ramp), full = entrySwing(0.0);
+  std::printf("entry: the path asks %.3f rad; the plan swings %.3f rad (arrival_ramp 0: %.3f)\n", demand, ramped, full);
+  EXPECT_GT(demand, 0.14);
+  EXPECT_LT(ramped, 1.25 * demand);
+  EXPECT_LT(ramped, full - 0.02);
+  EXPECT_GT(full, 1.3 * demand);
+  // A vehicle already flying when the waypoints arrive (here 1 m/s) is not entering from rest:
+  // its plan keeps the full arrival costs, the same as without the ramp.
+  const auto flyingPlan = [&](double ramp) {
+    TrajectoryGeneratorSettings s;
+    s.arrival_ramp = ramp;
+    TrajectoryGenerator tg(vp, s);
+    EXPECT_TRUE(tg.setWaypoints(wps, 0.0));
+    model::State x0 = hoverAt({0, 0, 5});
+    x0(ix::VX) = 1.0;
+    EXPECT_TRUE(tg.plan(0.0, x0).ok());
+    return tg.trajectory();
+  };
+  const control::ReferenceTrajectory ramped_flying = flyingPlan(2.0), full_flying = flyingPlan(0.0);
+  ASSERT_EQ(ramped_flying.count, full_flying.count);
+  for (int k = 0; k < full_flying.count; ++k) EXPECT_EQ(ramped_flying.x[k], full_flying.x[k]) << k;
+  for (const double bad : {-0.5, 10.5, std::numeric_limits<double>::quiet_NaN()}) {
+    TrajectoryGeneratorSettings s;
+    s.arrival_ramp = bad;
+    const FieldErrors errors = control::validate(s);
+    ASSERT_EQ(errors.size(), 1u) << bad;
+    EXPECT_EQ(errors[0].field, "arrival_ramp");
+    EXPECT_NE(errors[0].message.find("in [0, 10]"), std::string::npos) << errors[0].message;
+  }
 }
 
 TEST(TrajectoryGenerator, AStartMillimetresOffTheFirstWaypointIsAHold) {

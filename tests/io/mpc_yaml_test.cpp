@@ -74,6 +74,7 @@ TEST(MpcYaml, ShippedF450HoldsTheDefaults) {
   EXPECT_EQ(s.generator.terminal_scale, g.terminal_scale);
   EXPECT_EQ(s.generator.terminal_rate_weight, g.terminal_rate_weight);
   EXPECT_EQ(s.generator.arrival_weight, g.arrival_weight);
+  EXPECT_EQ(s.generator.arrival_ramp, g.arrival_ramp);
   EXPECT_EQ(s.generator.tilt_max, 0.3);  // Table 5.4, the generator's stricter limits
   EXPECT_EQ(s.generator.speed_max, 4.0);
   EXPECT_EQ(s.generator.swing_max, g.swing_max);
@@ -135,6 +136,7 @@ TEST(MpcYaml, EveryKeyReachesItsField) {
       "  terminal_scale: 5\n"
       "  terminal_rate_weight: 50\n"
       "  arrival_weight: 10\n"
+      "  arrival_ramp: 1.5\n"
       "  tilt_max: 0.25\n"
       "  speed_max: 3.5\n"
       "  swing_max: 0.2\n"
@@ -180,6 +182,7 @@ TEST(MpcYaml, EveryKeyReachesItsField) {
   EXPECT_EQ(s.generator.terminal_scale, 5.0);
   EXPECT_EQ(s.generator.terminal_rate_weight, 50.0);
   EXPECT_EQ(s.generator.arrival_weight, 10.0);
+  EXPECT_EQ(s.generator.arrival_ramp, 1.5);
   EXPECT_EQ(s.generator.tilt_max, 0.25);
   EXPECT_EQ(s.generator.speed_max, 3.5);
   EXPECT_EQ(s.generator.swing_max, 0.2);

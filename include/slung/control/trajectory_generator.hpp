@@ -97,6 +97,17 @@ struct TrajectoryGeneratorSettings {
   double terminal_rate_weight = 100.0;
   /// w_a [1/m²] on the position at each waypoint's arrival knot, ≥ 0; default 30.
   double arrival_weight = 30.0;
+  /// Entry after the first move [pendulum periods T_l of the told cable], ≥ 0: the arrival cost
+  /// of a waypoint the path passes through (not the end of a rest-to-rest leg) arriving τ after
+  /// the first move starts is w_a·s(τ / (arrival_ramp·T_l)), s the smoothstep 3x² − 2x³. From a
+  /// hold the payload cannot enter a moving path at once: the plan lags it by the time the cable
+  /// needs to lean, and full arrival costs make it catch up with more acceleration than the path
+  /// asks, the first seconds then swinging harder than the rest (on the envelope's figure-8s of
+  /// period 14–30 s, 18 of 60 by more than 0.02 rad; 8 with 2, 5 with 3). The lag is made up over
+  /// the entry instead; the position error there grows (figure-8 mean +2 % with 2). Rest-to-rest
+  /// legs (steps, timed moves) keep their arrival, and so does a vehicle already moving faster
+  /// than 0.25 m/s when the waypoints are set. Default 2; 0: no entry.
+  double arrival_ramp = 2.0;
   /// w_t [1/rad²] on (θ_d − θ)² + (φ_d − φ)² at every knot, ≥ 0: the step the inner loop is
   /// asked to make, i.e. the tilt rate times its time constant. Without it the tilt commands
   /// cost almost nothing (R's 0.01) and the plan may bang them ±tilt_max from knot to knot where
@@ -268,8 +279,10 @@ class TrajectoryGenerator {
   Eigen::Vector3d anchor_ = Eigen::Vector3d::Zero();
   double anchor_yaw_ = 0.0;
   bool anchored_ = false;
+  bool entry_from_rest_ = true;  // horizontal speed ≤ 0.25 m/s when anchored: arrival_ramp applies
   double retime_t_ = 0.0;       // time the arrivals were re-timed from
-  double last_move_start_ = 0.0;  // start of the last leg that moves (-inf: none), set by retime
+  double last_move_start_ = 0.0;
+  double first_move_start_ = 0.0;  // start of the first leg that moves (+inf: none), set by retime
   double current_dt_ = 0.0;     // step the QP dynamics are discretised for (0: none yet)
   bool have_prev_ = false;      // sol_prev_ valid for warm start
   double prev_t0_ = 0.0, prev_dt_ = 0.0;

@@ -40,7 +40,7 @@
 //     max_iterations: 100       # interior-point iterations per plan (OcpQpSettings)
 //     discretization: zoh       # or euler
 //     planner: {mode: threaded, replan_period: 1.0, latency: 0.0}   # mode: threaded | synchronous
-//   and step_min, step_max, terminal_scale, terminal_rate_weight, arrival_weight, swing_max,
+//   and step_min, step_max, terminal_scale, terminal_rate_weight, arrival_weight, arrival_ramp, swing_max,
 //   thrust_min_ratio, thrust_max_ratio, soft_linear, soft_quadratic, retime_accel,
 //   retime_settle, vz_nominal, yaw_rate_max, max_waypoints: the fields of
 //   TrajectoryGeneratorSettings of the same name (config/f450.yaml lists them all with units).
