@@ -37,6 +37,53 @@ TEST(Allocation, SolveAndWarmSolveAllocateNothing) {
   }
 }
 
+TEST(WarmStart, ShiftSolutionMovesEachStageOneForwardWithoutAllocating) {
+  // Stage k takes stage k+1's values, the last keeps its own; a bound-row vector only where
+  // stage k+1 has as many rows (here the counts change at stages 3 and 5), without allocating.
+  OcpQpDims d = OcpQpDims::uniform(7, 3, 2, /*nbu*/ 1, /*nbx*/ 0, /*nsu*/ 0, /*nsx*/ 2);
+  d.nbx[3] = 2;
+  d.nbu[5] = 2;
+  OcpQpSolution s(d);
+  const auto fill = [](std::vector<Eigen::VectorXd>& v, double tag) {
+    for (std::size_t k = 0; k < v.size(); ++k)
+      for (Eigen::Index i = 0; i < v[k].size(); ++i)
+        v[k][i] = tag + 10.0 * static_cast<double>(k) + static_cast<double>(i);
+  };
+  std::vector<std::vector<Eigen::VectorXd>*> all = {&s.x, &s.u, &s.pi, &s.sl, &s.su, &s.lam_lb,
+                                                    &s.lam_ub, &s.lam_ls, &s.lam_us, &s.t_lb,
+                                                    &s.t_ub, &s.t_ls, &s.t_us};
+  for (std::size_t f = 0; f < all.size(); ++f) fill(*all[f], 1000.0 * static_cast<double>(f));
+  const OcpQpSolution before = s;
+  {
+    slung::test::AllocationScope scope;
+    shiftSolution(s);
+    EXPECT_EQ(scope.count(), 0u);
+  }
+  const std::vector<const std::vector<Eigen::VectorXd>*> old = {
+      &before.x,      &before.u,      &before.pi,     &before.sl,   &before.su,
+      &before.lam_lb, &before.lam_ub, &before.lam_ls, &before.lam_us, &before.t_lb,
+      &before.t_ub,   &before.t_ls,   &before.t_us};
+  for (std::size_t f = 0; f < all.size(); ++f) {
+    const auto& now = *all[f];
+    const auto& was = *old[f];
+    const std::size_t last = now.size() - 1;
+    for (std::size_t k = 0; k <= last; ++k) {
+      const bool moves = k < last && was[k + 1].size() == was[k].size();
+      EXPECT_EQ(now[k], moves ? was[k + 1] : was[k]) << "field " << f << ", stage " << k;
+    }
+  }
+  // Rows per stage 1, 3, 3, 5, 3, 4, 3, 2: only stage 1 takes its successor's; the soft rows
+  // (0, then 2 per stage) move from stage 1 on.
+  EXPECT_EQ(s.lam_lb[1], before.lam_lb[2]);
+  for (int k : {0, 2, 3, 4, 5, 6, 7}) EXPECT_EQ(s.lam_lb[k], before.lam_lb[k]) << k;
+  EXPECT_EQ(s.sl[0].size(), 0);
+  for (int k = 1; k < 7; ++k) EXPECT_EQ(s.sl[k], before.sl[k + 1]) << k;
+  EXPECT_EQ(s.x[6], before.x[7]);
+  EXPECT_EQ(s.x[7], before.x[7]);
+  EXPECT_EQ(s.u[5], before.u[6]);
+  EXPECT_EQ(s.u[6], before.u[6]);
+}
+
 TEST(WarmStart, RecedingHorizonConvergesInFewIterations) {
   // Closed loop on the nominal model: apply u_0, shift, warm start. The warm solves must reach
   // the same optimum as cold solves, in fewer iterations.
