@@ -57,5 +57,8 @@ file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOUR
 foreach(dir IN LISTS test_dirs)
   if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
+    # Every test is labelled with its module, the folder: `ctest -L '^qp$'`.
+    get_filename_component(module ${dir} NAME)
+    set_property(DIRECTORY ${dir} PROPERTY LABELS ${module})
   endif()
 endforeach()
