@@ -76,7 +76,7 @@ generator:
   terminal_scale: 10        # Q_N = scale * Q + terminal_rate_weight on the rates [-]
   terminal_rate_weight: 100 # the plan ends at rest
   arrival_weight: 30        # on the position at each waypoint's arrival [1/m^2]
-  arrival_ramp: 2           # pass-through arrivals ramp in over this many pendulum periods after the first move [-]
+  arrival_ramp: 2           # a sampled path's arrival costs ramp in over this many pendulum periods of its entry from rest [-]
   tilt_rate_weight: 1       # on (theta_d - theta)^2 + (phi_d - phi)^2: smooth tilt commands [1/rad^2]
   hold_weight: 300          # on position and payload offset while the path holds before a move [1/m^2]
   start_radius: 0.1         # a first waypoint this close to the vehicle counts as reached [m]

@@ -250,7 +250,7 @@ void TrajectoryGenerator::retime(double t_start) noexcept {
     t_prev = 0.0;  // set below
   }
   last_move_start_ = -kInf;
-  first_move_start_ = kInf;
+  double stretch_start = kNoEntry;  // start of the current stretch of moving legs, if from rest
   // Rest at both ends (the first leg and one after a hold start from rest; the last leg and
   // one before a hold end at rest): a smoothed rest-to-rest profile. Else the leg passes
   // through at constant speed.
@@ -285,8 +285,15 @@ void TrajectoryGenerator::retime(double t_start) noexcept {
     }
     arrival_[i] = g.t0 + std::max(duration, 0.0);
     g.t1 = arrival_[i];
-    if (moves) last_move_start_ = g.t0;
-    if (moves) first_move_start_ = std::min(first_move_start_, g.t0);
+    g.entry = kNoEntry;
+    if (moves) {
+      // A stretch of moving legs starts from rest after a hold that follows a move, the first
+      // one when the vehicle was at rest at the anchor.
+      const bool moved_before = last_move_start_ != -kInf;
+      if (rest_before) stretch_start = (moved_before || anchored_at_rest_) ? g.t0 : kNoEntry;
+      if (!g.smooth && g.t1 - g.t0 < 0.5 * t_l) g.entry = stretch_start;  // a path's sample
+      last_move_start_ = g.t0;
+    }
   }
 }
 
@@ -426,8 +433,8 @@ void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d
   // Arrival costs ½·w_a·|p(x_k) − p(t_k)|²: each (re-timed) arrival t_i shares w_a between the
   // two knots around it by how near each is (s = (t_i − t)/dt, k0 = ⌊s⌋, α = s − k0: 1 − α on
   // k0, α on k0 + 1), aimed at the timed path there, which passes p_i at t_i. A waypoint between
-  // two knots then pulls the plan neither early nor late, whatever the re-plans' phase. A waypoint
-  // passed through gets a smoothstep of w_a over the entry after the first move (arrival_ramp).
+  // two knots then pulls the plan neither early nor late, whatever the re-plans' phase. A path's
+  // sample gets a smoothstep of w_a over the entry of its stretch (arrival_ramp, PathLeg::entry).
   std::fill(arrival_weight_.begin(), arrival_weight_.end(), 0.0);
   if (s_.arrival_weight > 0.0) {
     const double entry_time = s_.arrival_ramp * model::pendulumPeriod(vehicle_);
@@ -435,8 +442,8 @@ void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d
       const double s = (arrival_[i] - t) / dt;
       if (!(s > 0.0) || s > n) continue;  // already past, or beyond the horizon
       double w_a = s_.arrival_weight;
-      if (entry_from_rest_ && s_.arrival_ramp > 0.0 && legs_[i].d > kMoveEps && !legs_[i].smooth) {
-        const double x = std::clamp((arrival_[i] - first_move_start_) / entry_time, 0.0, 1.0);
+      if (s_.arrival_ramp > 0.0 && legs_[i].entry != kNoEntry) {
+        const double x = std::clamp((arrival_[i] - legs_[i].entry) / entry_time, 0.0, 1.0);
         w_a *= x * x * (3.0 - 2.0 * x);
       }
       const int k0 = static_cast<int>(std::floor(s));
@@ -535,7 +542,7 @@ PlanInfo TrajectoryGenerator::plan(double t, const model::State& x0, double yaw0
     anchor_yaw_ = yaw0;
     // The entry ramp is for a vehicle that starts the path from rest; one already flying when new
     // waypoints arrive (a stream of them) keeps the full arrival costs.
-    entry_from_rest_ = x0.segment<2>(ix::VX).norm() <= kRestSpeed;
+    anchored_at_rest_ = x0.segment<2>(ix::VX).norm() <= kRestSpeed;
     anchored_ = true;
     retime_t_ = t;
     retime(t);

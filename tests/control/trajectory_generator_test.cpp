@@ -119,14 +119,15 @@ TEST(TrajectoryGenerator, PreviewLowersPeakSwingAndTilt) {
 }
 
 /// A figure-8 announced 2 s ahead, as the sim writes it: the centre (0, 0, 5) at 0 and 2 s, then
-/// a knot every 0.1 s of the 10 x 5 m figure (period [s]) with a 3 s speed ramp, for `knots`.
-std::vector<Waypoint> announcedFigure8(double period = 15.5, int knots = 80) {
+/// a knot every 0.1 s of the 10 x 5 m figure (period [s]) with a 3 s speed ramp, for `knots`
+/// (`start`: when the figure starts instead of 2 s [s]).
+std::vector<Waypoint> announcedFigure8(double period = 15.5, int knots = 80, double start = 2.0) {
   std::vector<Waypoint> wps{{0.0, {0, 0, 5}, 0.0}};
   const double ramp = 3.0, w = 2.0 * M_PI / period;
   for (int k = 0; k <= knots; ++k) {
     const double tau = 0.1 * k;
     const double s = tau < ramp ? 0.5 * tau - ramp / (2.0 * M_PI) * std::sin(M_PI * tau / ramp) : tau - 0.5 * ramp;
-    wps.push_back({2.0 + tau, {10.0 * std::sin(w * s), 5.0 * std::sin(2.0 * w * s), 5.0}, 0.0});
+    wps.push_back({start + tau, {10.0 * std::sin(w * s), 5.0 * std::sin(2.0 * w * s), 5.0}, 0.0});
   }
   return wps;
 }
@@ -136,8 +137,8 @@ std::vector<Waypoint> announcedFigure8(double period = 15.5, int knots = 80) {
 // the reference moves the UAV stays within centimetres and the payload hangs still, and the tilt
 // commands do not bang from knot to knot. Without hold_weight, tilt_rate_weight and arrival_ramp
 // the same plan pre-swings the long cable to meet the figure's first acceleration (measured:
-// 0.10 rad, 0.7 m, commands ±0.3 rad knot to knot; 0.06 rad with arrival_ramp alone), which the
-// test checks too: the settings are what holds it.
+// 0.10 rad, 0.7 m, commands ±0.6 rad knot to knot), which the test checks too: the settings are
+// what holds it.
 TEST(TrajectoryGenerator, AHoldBeforeAnAnnouncedMoveIsHeld) {
   model::VehicleParams vp;
   vp.cable_length = 2.76;
@@ -171,7 +172,7 @@ TEST(TrajectoryGenerator, AHoldBeforeAnAnnouncedMoveIsHeld) {
   EXPECT_LT(held.swing, 0.05);  // the quiet-start criterion's 0.05 rad (docs/sweep.md)
   EXPECT_LT(held.offset, 0.15);
   EXPECT_LT(held.command_step, 0.3);
-  EXPECT_GT(free.swing, 0.08);
+  EXPECT_GT(free.swing, 0.1);
   EXPECT_GT(free.command_step, 0.4);
 }
 
@@ -180,51 +181,72 @@ TEST(TrajectoryGenerator, AHoldBeforeAnAnnouncedMoveIsHeld) {
 // 0.16 rad. The payload cannot lean into the moving path at once, so the plan lags it at first;
 // with full arrival costs on the first waypoints it then catches up with more acceleration than
 // the path asks and swings the payload 37 % beyond the demand (arrival_ramp 0: 0.224 rad). The
-// entry ramp of the arrival costs makes the lag up over the entry: 20 % (0.197 rad).
+// entry ramp of the arrival costs makes the lag up over the entry: 20 % (0.197 rad), at a mean
+// distance to the path over the entry of 0.19 m against 0.10 m (arrival_ramp 10: 0.25 m).
 TEST(TrajectoryGenerator, AFigureEnteredFromAHoldSwingsNoMoreThanItAsks) {
   model::VehicleParams vp;
   vp.cable_length = 2.6;
   vp.payload_mass = 0.6;
+  struct Entry {
+    double swing = 0, error = 0;  // peak plan swing [rad], mean distance to the path [m]
+  };
+  // Plans wps from hover at `from`, moving at vx [m/s]; the entry is the 2.5 s after t_move.
+  const auto entry = [&](const std::vector<Waypoint>& wps, double t_move, double ramp,
+                         const Eigen::Vector3d& from, double vx = 0.0) {
+    TrajectoryGeneratorSettings s;
+    s.arrival_ramp = ramp;
+    TrajectoryGenerator tg(vp, s);
+    EXPECT_TRUE(tg.setWaypoints(wps, 0.0));
+    model::State x0 = hoverAt(from);
+    x0(ix::VX) = vx;
+    EXPECT_TRUE(tg.plan(0.0, x0).ok());
+    const auto& tr = tg.trajectory();
+    Entry e;
+    int n = 0;
+    for (const Waypoint& w : wps) {  // the knots fall on the waypoints (both every 0.1 s)
+      if (w.t < t_move || w.t >= t_move + 2.5) continue;
+      e.swing = std::max(e.swing, model::swing(tr.x[static_cast<std::size_t>(std::lround(w.t / tr.dt))]));
+      e.error += (positionAt(tr, w.t) - w.position).norm();
+      ++n;
+    }
+    e.error /= std::max(n, 1);
+    return std::pair{e, tg.trajectory()};
+  };
   const std::vector<Waypoint> wps = announcedFigure8(28.0, 240);
-  const double t_move = 2.0, t_entry = t_move + 2.5;
   double demand = 0.0;  // the path's own quasi-static swing over the entry
-  for (std::size_t i = 2; i + 1 < wps.size(); ++i) {
-    if (wps[i].t >= t_entry) break;
+  for (std::size_t i = 2; i + 1 < wps.size() && wps[i].t < 4.5; ++i) {
     const Eigen::Vector3d a = (wps[i + 1].position - 2.0 * wps[i].position + wps[i - 1].position) / (0.1 * 0.1);
     demand = std::max(demand, std::atan(a.head<2>().norm() / vp.gravity));
   }
-  const auto entrySwing = [&](double ramp) {
-    TrajectoryGeneratorSettings s;
-    s.arrival_ramp = ramp;
-    TrajectoryGenerator tg(vp, s);
-    EXPECT_TRUE(tg.setWaypoints(wps, 0.0));
-    EXPECT_TRUE(tg.plan(0.0, hoverAt({0, 0, 5})).ok());
-    const auto& tr = tg.trajectory();
-    double peak = 0.0;
-    for (int k = 0; k < tr.count && tr.t0 + k * tr.dt < t_entry; ++k) peak = std::max(peak, model::swing(tr.x[k]));
-    return peak;
-  };
-  const double ramped = entrySwing(TrajectoryGeneratorSettings{}.arrival_ramp), full = entrySwing(0.0);
-  std::printf("entry: the path asks %.3f rad; the plan swings %.3f rad (arrival_ramp 0: %.3f)\n", demand, ramped, full);
+  const double dflt = TrajectoryGeneratorSettings{}.arrival_ramp;
+  const Entry ramped = entry(wps, 2.0, dflt, {0, 0, 5}).first, full = entry(wps, 2.0, 0.0, {0, 0, 5}).first;
+  std::printf("entry: the path asks %.3f rad; the plan swings %.3f rad, %.3f m off the path (arrival_ramp 0: %.3f rad, %.3f m)\n",
+              demand, ramped.swing, ramped.error, full.swing, full.error);
   EXPECT_GT(demand, 0.14);
-  EXPECT_LT(ramped, 1.25 * demand);
-  EXPECT_LT(ramped, full - 0.02);
-  EXPECT_GT(full, 1.3 * demand);
-  // A vehicle already flying when the waypoints arrive (here 1 m/s) is not entering from rest:
-  // its plan keeps the full arrival costs, the same as without the ramp.
-  const auto flyingPlan = [&](double ramp) {
-    TrajectoryGeneratorSettings s;
-    s.arrival_ramp = ramp;
-    TrajectoryGenerator tg(vp, s);
-    EXPECT_TRUE(tg.setWaypoints(wps, 0.0));
-    model::State x0 = hoverAt({0, 0, 5});
-    x0(ix::VX) = 1.0;
-    EXPECT_TRUE(tg.plan(0.0, x0).ok());
-    return tg.trajectory();
+  EXPECT_LT(ramped.swing, 1.25 * demand);
+  EXPECT_LT(ramped.swing, full.swing - 0.02);
+  EXPECT_GT(full.swing, 1.3 * demand);
+  EXPECT_LT(ramped.error, 0.22);  // the price: the lag, bounded
+
+  // After a 1 m move and a hold, the figure is entered from rest again: ramped as well.
+  std::vector<Waypoint> later{{0.0, {-1, 0, 5}, 0.0}, {3.0, {0, 0, 5}, 0.0}};
+  const std::vector<Waypoint> fig = announcedFigure8(28.0, 200, 6.0);
+  later.insert(later.end(), fig.begin() + 1, fig.end());
+  const Entry later_ramped = entry(later, 6.0, dflt, {-1, 0, 5}).first, later_full = entry(later, 6.0, 0.0, {-1, 0, 5}).first;
+  std::printf("entered after a move and a hold: %.3f rad (arrival_ramp 0: %.3f)\n", later_ramped.swing, later_full.swing);
+  EXPECT_LT(later_ramped.swing, later_full.swing - 0.02);
+
+  // Kept at full cost, so the plan is the same as without the ramp: a vehicle already flying
+  // when the waypoints arrive (here 1 m/s), and a timed path whose waypoints are seconds apart.
+  const auto same = [](const control::ReferenceTrajectory& a, const control::ReferenceTrajectory& b) {
+    ASSERT_EQ(a.count, b.count);
+    for (int k = 0; k < a.count; ++k) EXPECT_EQ(a.x[k], b.x[k]) << k;
   };
-  const control::ReferenceTrajectory ramped_flying = flyingPlan(2.0), full_flying = flyingPlan(0.0);
-  ASSERT_EQ(ramped_flying.count, full_flying.count);
-  for (int k = 0; k < full_flying.count; ++k) EXPECT_EQ(ramped_flying.x[k], full_flying.x[k]) << k;
+  same(entry(wps, 2.0, dflt, {0, 0, 5}, 1.0).second, entry(wps, 2.0, 0.0, {0, 0, 5}, 1.0).second);
+  const std::vector<Waypoint> timed{{0.0, {0, 0, 5}, 0.0}, {2.0, {0, 0, 5}, 0.0}, {4.5, {4, 0, 5}, 0.0},
+                                    {7.0, {8, 3, 5}, 0.0}, {10.0, {12, 3, 5}, 0.0}};
+  same(entry(timed, 2.0, dflt, {0, 0, 5}).second, entry(timed, 2.0, 0.0, {0, 0, 5}).second);
+
   for (const double bad : {-0.5, 10.5, std::numeric_limits<double>::quiet_NaN()}) {
     TrajectoryGeneratorSettings s;
     s.arrival_ramp = bad;
@@ -266,7 +288,7 @@ TEST(TrajectoryGenerator, AStartMillimetresOffTheFirstWaypointIsAHold) {
               exact.swing, near.swing, strict.swing, exact.delay, near.delay, strict.delay, radius * 100.0);
   EXPECT_LT(near.swing, 0.05);                    // held, as from the waypoint itself
   EXPECT_NEAR(near.delay, exact.delay, 1e-9);     // and on the same schedule
-  EXPECT_GT(strict.swing, 0.1);                   // a millimetre leg: a transfer, not a hold
+  EXPECT_GT(strict.swing, 10.0 * near.swing);     // a millimetre leg: a transfer, not a hold
   EXPECT_GT(strict.delay, exact.delay + 0.5);     // re-timed by most of a pendulum period
   TrajectoryGeneratorSettings bad;
   bad.start_radius = -0.1;

@@ -97,16 +97,17 @@ struct TrajectoryGeneratorSettings {
   double terminal_rate_weight = 100.0;
   /// w_a [1/m²] on the position at each waypoint's arrival knot, ≥ 0; default 30.
   double arrival_weight = 30.0;
-  /// Entry after the first move [pendulum periods T_l of the told cable], ≥ 0: the arrival cost
-  /// of a waypoint the path passes through (not the end of a rest-to-rest leg) arriving τ after
-  /// the first move starts is w_a·s(τ / (arrival_ramp·T_l)), s the smoothstep 3x² − 2x³. From a
-  /// hold the payload cannot enter a moving path at once: the plan lags it by the time the cable
-  /// needs to lean, and full arrival costs make it catch up with more acceleration than the path
-  /// asks, the first seconds then swinging harder than the rest (on the envelope's figure-8s of
-  /// period 14–30 s, 18 of 60 by more than 0.02 rad; 8 with 2, 5 with 3). The lag is made up over
-  /// the entry instead; the position error there grows (figure-8 mean +2 % with 2). Rest-to-rest
-  /// legs (steps, timed moves) keep their arrival, and so does a vehicle already moving faster
-  /// than 0.25 m/s when the waypoints are set. Default 2; 0: no entry.
+  /// Entry of a sampled path [pendulum periods T_l of the told cable], ≥ 0. A waypoint that
+  /// samples a path (its leg passes through, not rest-to-rest, and lasts less than T_l/2: dense
+  /// waypoints, a figure-8) arriving τ after its stretch of moving legs started from rest gets
+  /// the arrival cost w_a·s(τ / (arrival_ramp·T_l)), s the smoothstep 3x² − 2x³. From rest the
+  /// payload cannot enter a moving path at once: the plan lags it while the cable leans, and
+  /// full arrival costs make it catch up with more acceleration than the path asks, the first
+  /// seconds then swinging harder than the rest. The lag is made up over the entry instead, at
+  /// a larger position error there. A stretch starts from rest after a hold that follows a
+  /// move; the first one when the vehicle's horizontal speed at the first plan after
+  /// setWaypoints is ≤ 0.25 m/s (a vehicle already flying when new waypoints arrive keeps them).
+  /// Steps, timed moves and waypoints T_l/2 or more apart keep the full cost. Default 2; 0: none.
   double arrival_ramp = 2.0;
   /// w_t [1/rad²] on (θ_d − θ)² + (φ_d − φ)² at every knot, ≥ 0: the step the inner loop is
   /// asked to make, i.e. the tilt rate times its time constant. Without it the tilt commands
@@ -125,10 +126,10 @@ struct TrajectoryGeneratorSettings {
   /// A first waypoint within this distance of where the vehicle is at the first plan after
   /// setWaypoints [m], ≥ 0, is taken as reached: the timed path starts there, and the hold
   /// before a move is held. A vehicle hovering at its first waypoint is never exactly on it (a
-  /// 1 cm fix is off by millimetres), and without this a leg of those millimetres was a
-  /// rest-to-rest transfer: re-timed to a pendulum period (the whole reference 1.7 s late on a
-  /// 2.7 m cable) and not a hold, so the plan pre-swung the payload for the first move (figure-8
-  /// announced 2 s ahead: 0.15 rad before the target moved). The MPC removes the offset. Default
+  /// 1 cm fix is off by millimetres), and without this a leg of those millimetres is a
+  /// rest-to-rest transfer: re-timed to a pendulum period (the whole reference 1.8 s late on a
+  /// 2.8 m cable) and not a hold, so the plan pre-swings the payload for the first move (figure-8
+  /// announced 2 s ahead: 0.04 rad before the target moves, held 0.003). The MPC removes the offset. Default
   /// 0.1 (the settling and on-time tolerance); 0: only an exact match.
   double start_radius = 0.1;
   /// Hard limit on |θ_d|, |φ_d| and soft limit on |θ|, |φ| [rad], in (0, 1.2]; default 0.3.
@@ -243,11 +244,13 @@ class TrajectoryGenerator {
  private:
   /// One leg of the timed path, from the previous waypoint (or the anchor) at t0 to waypoint i
   /// at its arrival t1: a smoothed rest-to-rest profile, or constant speed through.
+  static constexpr double kNoEntry = -std::numeric_limits<double>::infinity();  // full arrival cost
   struct PathLeg {
     Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), p1 = Eigen::Vector3d::Zero();
     double t0 = 0.0, t1 = 0.0, d = 0.0;   // [s], [s], [m]
     double yaw0 = 0.0, yaw_change = 0.0;  // [rad]
     bool smooth = false;                  // rest-to-rest: trapezoid averaged over t_box
+    double entry = kNoEntry;  // [s] start of the entry its arrival cost ramps in over (arrival_ramp)
     double v_lim = 0.0, acc = 0.0, tau = 0.0, t_trap = 0.0, t_box = 0.0;
   };
   void fitTrapezoid(PathLeg& g, double T) noexcept;
@@ -283,10 +286,9 @@ class TrajectoryGenerator {
   Eigen::Vector3d anchor_ = Eigen::Vector3d::Zero();
   double anchor_yaw_ = 0.0;
   bool anchored_ = false;
-  bool entry_from_rest_ = true;  // horizontal speed ≤ 0.25 m/s when anchored: arrival_ramp applies
+  bool anchored_at_rest_ = true;  // horizontal speed ≤ 0.25 m/s at the anchoring plan
   double retime_t_ = 0.0;       // time the arrivals were re-timed from
-  double last_move_start_ = 0.0;
-  double first_move_start_ = 0.0;  // start of the first leg that moves (+inf: none), set by retime
+  double last_move_start_ = 0.0;  // start of the last leg that moves (-inf: none), set by retime
   double current_dt_ = 0.0;     // step the QP dynamics are discretised for (0: none yet)
   bool have_prev_ = false;      // sol_prev_ valid for warm start
   double prev_t0_ = 0.0, prev_dt_ = 0.0;
