@@ -421,7 +421,7 @@ void TrajectoryGenerator::discretiseModel(double dt) noexcept {
   current_dt_ = dt;
 }
 
-void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d& p0) noexcept {
+void TrajectoryGenerator::fillProblem(double t, double dt) noexcept {
   const int n = s_.horizon;
   if (dt != current_dt_) discretiseModel(dt);
   const model::Input u_h = model::hoverInput(vehicle_);
@@ -429,7 +429,6 @@ void TrajectoryGenerator::fillProblem(double t, double dt, const Eigen::Vector3d
   // (position, velocity) with the cable and the tilt at the angle a steady acceleration holds
   // them (θ_l = θ = a_x/g, φ_l = φ = −a_y/g): a state the hover model can follow, so the plan
   // tracks the path at every knot instead of trading position against swing.
-  (void)p0;
   // Arrival costs ½·w_a·|p(x_k) − p(t_k)|²: each (re-timed) arrival t_i shares w_a between the
   // two knots around it by how near each is (s = (t_i − t)/dt, k0 = ⌊s⌋, α = s − k0: 1 − α on
   // k0, α on k0 + 1), aimed at the timed path there, which passes p_i at t_i. A waypoint between
@@ -555,7 +554,7 @@ PlanInfo TrajectoryGenerator::plan(double t, const model::State& x0, double yaw0
   }
   const double dt = chooseStep(t);
   info.step = dt;
-  fillProblem(t, dt, x0.head<3>());
+  fillProblem(t, dt);
   qp_.x0 = x0;
 
   // Warm start: the previous plan shifted to t (same waypoints and step, not too old).

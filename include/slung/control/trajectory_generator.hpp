@@ -265,7 +265,7 @@ class TrajectoryGenerator {
   void retime(double t_start) noexcept;
   double chooseStep(double t) const noexcept;
   void discretiseModel(double dt) noexcept;  // A, B, b of every stage for step dt [s]
-  void fillProblem(double t, double dt, const Eigen::Vector3d& p0) noexcept;
+  void fillProblem(double t, double dt) noexcept;  // the stage costs of the plan from t [s], step dt [s]
   void writeTrajectory(double t, double dt, double yaw0) noexcept;
   int waypointIndexAt(double t) const noexcept;
 
