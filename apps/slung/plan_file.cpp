@@ -1,6 +1,7 @@
 #include "plan_file.hpp"
 
 #include "slung/io/file_kind.hpp"
+#include "slung/io/mpc_yaml.hpp"
 #include "slung/io/yaml_reader.hpp"
 #include "slung/model/helpers.hpp"
 #include "slung/model/state.hpp"
@@ -56,29 +57,10 @@ PlanInput loadPlanInput(const std::string& path) {
     in.vehicle.rotor_max_thrust = v->get<double>("rotor_max_thrust", in.vehicle.rotor_max_thrust);
   }
   if (auto s = p.optionalMap("settings")) {
-    s->allowOnly({"swing_weight", "tilt_max", "speed_max", "step", "horizon", "arrival_weight",
-                  "arrival_ramp", "tilt_rate_weight", "hold_weight", "soft_linear", "soft_quadratic", "terminal_scale", "solver_mu0",
-                  "solver_max_iterations", "solver_tol"});
-    auto& st = in.settings;
-    if (s->has("swing_weight"))
-      st.q(ix::PHI_L) = st.q(ix::THETA_L) = s->get<double>("swing_weight");
-    st.tilt_max = s->get<double>("tilt_max", st.tilt_max);
-    st.speed_max = s->get<double>("speed_max", st.speed_max);
-    st.step = s->get<double>("step", st.step);
-    st.horizon = s->get<int>("horizon", st.horizon);
-    st.arrival_weight = s->get<double>("arrival_weight", st.arrival_weight);
-    st.arrival_ramp = s->get<double>("arrival_ramp", st.arrival_ramp);
-    st.tilt_rate_weight = s->get<double>("tilt_rate_weight", st.tilt_rate_weight);
-    st.hold_weight = s->get<double>("hold_weight", st.hold_weight);
-    st.soft_linear = s->get<double>("soft_linear", st.soft_linear);
-    st.soft_quadratic = s->get<double>("soft_quadratic", st.soft_quadratic);
-    st.terminal_scale = s->get<double>("terminal_scale", st.terminal_scale);
-    st.solver.mu0 = s->get<double>("solver_mu0", st.solver.mu0);
-    st.solver.max_iterations = s->get<int>("solver_max_iterations", st.solver.max_iterations);
-    if (s->has("solver_tol")) {
-      const double tol = s->get<double>("solver_tol");
-      st.solver.tol_stat = st.solver.tol_eq = st.solver.tol_ineq = st.solver.tol_comp = tol;
-    }
+    // The vehicle file's generator: keys, read by the same reader. A plan is made once, so the
+    // planner's thread and re-plan period have nothing to act on here.
+    if (s->has("planner")) s->fail("planner", "a plan file plans once; the planner belongs to a vehicle file's generator: section");
+    in.settings = io::readGeneratorSettings(*s, in.settings);
   }
   return in;
 }
