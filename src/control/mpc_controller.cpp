@@ -50,21 +50,22 @@ inline void rotateXY(double& a, double& b, double psi) noexcept {
   rotateXY(a, b, std::cos(psi), std::sin(psi));
 }
 
-/// cos and sin of a frame's yaw ψ and of −ψ, once for the many vectors turned into that frame.
+/// cos and sin of a frame's yaw ψ, once for the many vectors turned into that frame (a
+/// tilt-like pair turns by −ψ: cos ψ, −sin ψ).
 struct FrameTurn {
-  double c, s, cn, sn;
-  explicit FrameTurn(double psi) noexcept
-      : c(std::cos(psi)), s(std::sin(psi)), cn(std::cos(-psi)), sn(std::sin(-psi)) {}
+  double c, s;
+  explicit FrameTurn(double psi) noexcept : c(std::cos(psi)), s(std::sin(psi)) {}
 };
 
-/// MpcController::rotateStateToFrame on the turn's cos and sin.
+/// A world-frame state w in the frame of yaw ψ [rad] (h: positions and velocities turned by ψ,
+/// the cable angles, their rates and the tilt by −ψ).
 void turnState(const model::State& w, const FrameTurn& f, model::State& h) noexcept {
   h = w;
   rotateXY(h(ix::X), h(ix::Y), f.c, f.s);
   rotateXY(h(ix::VX), h(ix::VY), f.c, f.s);
-  rotateXY(h(ix::THETA_L), h(ix::PHI_L), f.cn, f.sn);
-  rotateXY(h(ix::DTHETA_L), h(ix::DPHI_L), f.cn, f.sn);
-  rotateXY(h(ix::THETA), h(ix::PHI), f.cn, f.sn);
+  rotateXY(h(ix::THETA_L), h(ix::PHI_L), f.c, -f.s);
+  rotateXY(h(ix::DTHETA_L), h(ix::DPHI_L), f.c, -f.s);
+  rotateXY(h(ix::THETA), h(ix::PHI), f.c, -f.s);
 }
 
 }  // namespace
@@ -185,11 +186,6 @@ double MpcController::thrustMax() const noexcept {
   return std::min(tuning_.limits.thrust_max_ratio * vehicle_.hoverThrust(), vehicle_.maxThrust());
 }
 
-void MpcController::rotateStateToFrame(const model::State& w, double frame_yaw,
-                                       model::State& h) const noexcept {
-  turnState(w, FrameTurn(frame_yaw), h);
-}
-
 bool MpcController::buildProblem(const MpcInput& in, double frame_yaw) noexcept {
   const int N = settings_.horizon;
   const ReferenceTrajectory& ref = *in.reference;
@@ -211,7 +207,7 @@ bool MpcController::buildProblem(const MpcInput& in, double frame_yaw) noexcept 
     turnState(xr, turn, xh_ref);
     model::Input& uh = ref_u_[k];
     uh = ur;
-    rotateXY(uh(iu::THETA_D), uh(iu::PHI_D), turn.cn, turn.sn);
+    rotateXY(uh(iu::THETA_D), uh(iu::PHI_D), turn.c, -turn.s);
     if (!xh_ref.allFinite() || !uh.allFinite()) return false;
   }
   // The disturbance's effect over one stage: the same for every stage after the first.
@@ -285,7 +281,7 @@ bool MpcController::shiftWarmStart(double t, double frame_yaw) noexcept {
       w = sol_.pi[k];
       turnState(w, turn, h);
       sol_.pi[k] = h;
-      rotateXY(sol_.u[k](iu::THETA_D), sol_.u[k](iu::PHI_D), turn.cn, turn.sn);
+      rotateXY(sol_.u[k](iu::THETA_D), sol_.u[k](iu::PHI_D), turn.c, -turn.s);
     }
   }
   return true;
@@ -400,7 +396,7 @@ MpcOutput MpcController::fallback(const MpcInput& in, bool state_ok, MpcOutput o
     const double a = span > 0.0 ? std::clamp((in.t - plan_t_[j]) / span, 0.0, 1.0) : 0.0;
     const model::State xp = (1.0 - a) * plan_x_[j] + a * plan_x_[j + 1];
     model::State xh;
-    rotateStateToFrame(in.x, plan_frame_yaw_, xh);
+    turnState(in.x, FrameTurn(plan_frame_yaw_), xh);
     model::Input u = plan_u_[j];
     u.noalias() += plan_K0_ * (xh - xp);
     if (u.allFinite()) {
@@ -438,7 +434,7 @@ MpcOutput MpcController::fallback(const MpcInput& in, bool state_ok, MpcOutput o
     hover_yaw_ = in.yaw;
   }
   model::State xh, target = model::State::Zero();
-  rotateStateToFrame(x, hover_yaw_, xh);
+  turnState(x, FrameTurn(hover_yaw_), xh);
   target.head<3>() = hover_hold_;
   rotateXY(target(ix::X), target(ix::Y), hover_yaw_);
   model::Input u = u_hold;

@@ -128,7 +128,6 @@ class MpcController {
 
  private:
   void applyTuning() noexcept;
-  void rotateStateToFrame(const model::State& w, double frame_yaw, model::State& h) const noexcept;
   bool buildProblem(const MpcInput& in, double frame_yaw) noexcept;
   /// Moves the last solve's primal-dual point (sol_, knot times from warm_t_, frame warm_yaw_)
   /// onto the grid of a solve at time t in frame frame_yaw; false when it does not reach it
