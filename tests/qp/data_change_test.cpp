@@ -50,6 +50,15 @@ void expectIdentical(const OcpQpSolution& a, const OcpQpSolution& b, int N) {
   EXPECT_EQ(a.K0, b.K0);
 }
 
+/// The solve told (a, sol) gave exactly the fresh solver's answer (b, ref).
+void expectSameSolve(const SolveInfo& a, const SolveInfo& b, const OcpQpSolution& sol,
+                     const OcpQpSolution& ref, int N) {
+  EXPECT_EQ(a.components, b.components);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.objective, b.objective);
+  expectIdentical(sol, ref, N);
+}
+
 TEST(DataChange, VectorsOnlyGivesExactlyTheAnswerOfReadingEverything) {
   for (const bool decompose : {true, false}) {
     for (const OcpQp& qp : problems()) {
@@ -74,10 +83,7 @@ TEST(DataChange, VectorsOnlyGivesExactlyTheAnswerOfReadingEverything) {
         }
         const SolveInfo b = fresh.solveWarm(next, ref, DataChange::Any);
         ASSERT_EQ(a.status, SolveStatus::Solved) << toString(a.status);
-        EXPECT_EQ(a.components, b.components);
-        EXPECT_EQ(a.iterations, b.iterations);
-        EXPECT_EQ(a.objective, b.objective);
-        expectIdentical(sol, ref, qp.dims.N);
+        expectSameSolve(a, b, sol, ref, qp.dims.N);
       }
     }
   }
@@ -141,10 +147,7 @@ TEST(DataChange, NewMatricesAreReadWhenNotVouchedFor) {
     const SolveInfo a = solver.solve(changed, sol, DataChange::Any);
     const SolveInfo b = fresh.solve(changed, ref);
     ASSERT_EQ(a.status, SolveStatus::Solved) << toString(a.status);
-    EXPECT_EQ(a.components, b.components);
-    EXPECT_EQ(a.iterations, b.iterations);
-    EXPECT_EQ(a.objective, b.objective);
-    expectIdentical(sol, ref, qp.dims.N);
+    expectSameSolve(a, b, sol, ref, qp.dims.N);
   }
 }
 
@@ -218,9 +221,7 @@ TEST(DataChange, BoxesWhoseIndicesOrValuesChangeAreReadAgain) {
         EXPECT_EQ(a.status, expected) << toString(a.status);
         EXPECT_EQ(b.status, expected) << toString(b.status);
         if (b.status != SolveStatus::Solved) continue;
-        EXPECT_EQ(a.iterations, b.iterations);
-        EXPECT_EQ(a.objective, b.objective);
-        expectIdentical(sol, ref, base.dims.N);
+        expectSameSolve(a, b, sol, ref, base.dims.N);
       }
     }
   }
