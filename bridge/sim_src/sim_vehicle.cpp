@@ -9,6 +9,7 @@
 #include "slung/sim/disturbances.hpp"
 #include "slung/sim/inner_loop.hpp"
 #include "slung/sim/plant.hpp"
+#include "slung/sim/runner.hpp"
 #include "slung/sim/sensors.hpp"
 
 #include <algorithm>
@@ -457,10 +458,8 @@ SimVehicleResult Vehicle::run() {
         flown.back().t -= *result_.offboard_at;
       }
     }
-    sim::MetricsContext context;
-    context.start = start;
-    context.cable_length = s_.plant.cable_length;
-    context.gravity = s_.plant.gravity;
+    sim::MetricsContext context = sim::metricsContext(s_, start);
+    if (context.payload_impulse_time) *context.payload_impulse_time -= *result_.offboard_at;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_wall).count();
     if (!flown.empty()) result_.metrics = sim::computeMetrics(flown, s_.reference, context, wall);
   }

@@ -1,5 +1,7 @@
 #include "slung/sim/metrics.hpp"
 
+#include "slung/model/helpers.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -110,6 +112,8 @@ Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& referenc
   const Eigen::Vector3d move = p1 - (single ? start : reference.previousTarget());
   const bool has_move = move.norm() > 1e-9;
   const Eigen::Vector3d u = has_move ? Eigen::Vector3d(move.normalized()) : Eigen::Vector3d::Zero();
+  const Eigen::Vector2d& rest = context.rest_payload_angles;
+  const Eigen::Vector3d to_rest = cable_length * model::cableDirection(rest.x(), rest.y());
   std::optional<double> settled_since;
   double thrust_change = 0.0, thrust_time = 0.0;
   const LogRow* previous = nullptr;
@@ -122,7 +126,7 @@ Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& referenc
       previous = &r;
     }
     const Eigen::Vector3d p(r.x, r.y, r.z), target(r.target_x, r.target_y, r.target_z);
-    const Eigen::Vector3d hang(r.payload_x, r.payload_y, r.payload_z + cable_length);
+    const Eigen::Vector3d hang = Eigen::Vector3d(r.payload_x, r.payload_y, r.payload_z) - to_rest;
     err.push_back((p - target).norm());
     const double sw = std::hypot(r.phi_l, r.theta_l);
     swing.push_back(sw);
@@ -135,7 +139,8 @@ Metrics computeMetrics(const std::vector<LogRow>& log, const Reference& referenc
     m.min_altitude = std::min(m.min_altitude, r.z);
     if (r.t + 1e-9 >= t_change) {
       const bool ok = (p - target).norm() < c.position_tolerance &&
-                      (hang - target).norm() < c.position_tolerance && sw < c.swing_tolerance;
+                      (hang - target).norm() < c.position_tolerance &&
+                      std::hypot(r.phi_l - rest.x(), r.theta_l - rest.y()) < c.swing_tolerance;
       if (!ok) settled_since.reset();
       else if (!settled_since) settled_since = r.t;
       if (has_move) {

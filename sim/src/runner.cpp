@@ -100,13 +100,16 @@ void reportProgress(std::ostream& os, long k, long steps, double t_done, double 
   os << buf << std::flush;
 }
 
-/// What the metrics need besides the log: the start [m], the true cable and gravity, and the time
-/// of the first scripted impulse on the payload [s] (the estimator's convergence is timed from it).
+}  // namespace
+
 MetricsContext metricsContext(const Scenario& scenario, const Eigen::Vector3d& start) {
   MetricsContext context;
   context.start = start;
   context.cable_length = scenario.plant.cable_length;
   context.gravity = scenario.plant.gravity;
+  context.rest_payload_angles =
+      restingState(scenario.plant, scenario.wind.mean, scenario.reference.yaw(scenario.reference.lastChangeTime()))
+          .payload_angles;
   for (const auto& f : scenario.forces) {
     if (f.kind == ScriptedForce::Kind::Impulse && f.target == ScriptedForce::Target::Payload &&
         (!context.payload_impulse_time || f.start < *context.payload_impulse_time)) {
@@ -115,8 +118,6 @@ MetricsContext metricsContext(const Scenario& scenario, const Eigen::Vector3d& s
   }
   return context;
 }
-
-}  // namespace
 
 Result runScenario(const Scenario& scenario, control::Controller& controller,
                    const RunOptions& options) {

@@ -2,6 +2,10 @@
 // tg_solve_ms_max) on hand-made logs: the definitions in metrics.hpp, edge cases included.
 #include "slung/sim/metrics.hpp"
 
+#include "slung/model/helpers.hpp"
+#include "slung/sim/runner.hpp"
+#include "slung/sim/scenario_yaml.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -155,6 +159,81 @@ TEST(ThrustRate, MeanAbsoluteChangePerSecondOverFiniteCommands) {
   EXPECT_NEAR(m.thrust_rate_mean, 98.0 / 1.0, 1e-9);
   EXPECT_EQ(m.nan_commands, 1);
   EXPECT_NE(metricsJson(m).find("\"thrust_rate_mean\": 98."), std::string::npos) << metricsJson(m);
+}
+
+/// 0.01 s rows hovering on kHover's target (0, 0, 2), the payload on a cable of `l` at
+/// (φ_l, θ_l) = lean + (0, a(t)·sin(2πt)): a steady lean with a swing of amplitude a(t) about it.
+template <class Amplitude>
+std::vector<LogRow> leaningLog(Eigen::Vector2d lean, double l, Amplitude a) {
+  std::vector<LogRow> rows;
+  for (int k = 0; k <= 1500; ++k) {
+    LogRow r;
+    r.t = 0.01 * k;
+    r.z = 2.0;
+    r.target_z = 2.0;
+    r.phi_l = lean.x();
+    r.theta_l = lean.y() + a(r.t) * std::sin(2.0 * M_PI * r.t);
+    const Eigen::Vector3d payload = Eigen::Vector3d(r.x, r.y, r.z) + l * model::cableDirection(r.phi_l, r.theta_l);
+    r.payload_x = payload.x(); r.payload_y = payload.y(); r.payload_z = payload.z();
+    r.cmd_roll = r.cmd_pitch = r.cmd_yaw = 0.0;
+    r.cmd_thrust = 24.0;
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+// A steady wind's lean is where the payload comes to rest: settling measures the swing about it
+// and the hanging point along it. Judged against straight down, a 0.08 rad lean on a 2 m cable is
+// 0.08 rad of "swing" and a hanging point 0.16 m off, and never settles.
+TEST(SettleTime, MeasuresTheSwingAboutTheRestingLean) {
+  const Eigen::Vector2d lean(0.0, -0.08);
+  const auto rows = leaningLog(lean, 2.0, [](double t) { return t < 5.0 ? 0.04 : 0.01; });
+  MetricsContext c = context(std::nullopt);
+  c.cable_length = 2.0;
+  EXPECT_FALSE(computeMetrics(rows, kHover, c, 1.0).settle_time) << "still air: the lean is swing";
+  c.rest_payload_angles = lean;
+  const Metrics m = computeMetrics(rows, kHover, c, 1.0);
+  ASSERT_TRUE(m.settle_time.has_value());
+  // 0.04 rad about the lean is inside the 0.05 rad band and keeps the hanging point within
+  // 2 m · 0.04 = 0.08 m of the target: settled from the first tick.
+  EXPECT_NEAR(*m.settle_time, 0.0, 1e-12);
+  EXPECT_NEAR(m.swing_max, 0.12, 1e-3) << "the swing figures stay absolute";
+}
+
+TEST(SettleTime, ASwingAboutTheLeanAboveTheBandIsNotSettled) {
+  const Eigen::Vector2d lean(0.0, -0.08);
+  const auto rows = leaningLog(lean, 2.0, [](double t) { return t < 5.0 ? 0.08 : 0.02; });
+  MetricsContext c = context(std::nullopt);
+  c.cable_length = 2.0;
+  c.rest_payload_angles = lean;
+  const Metrics m = computeMetrics(rows, kHover, c, 1.0);
+  ASSERT_TRUE(m.settle_time.has_value());
+  // The last tick with |0.08·sin(2πt)| ≥ 0.05 or its hanging point ≥ 0.1 m off is just before 5 s.
+  EXPECT_GT(*m.settle_time, 4.8);
+  EXPECT_LT(*m.settle_time, 5.0 + 1e-9);
+  // A lean the other way is 0.16 rad from this one: never settled.
+  c.rest_payload_angles = -lean;
+  EXPECT_FALSE(computeMetrics(rows, kHover, c, 1.0).settle_time);
+  // Sideways (φ_l) instead: 0.11 rad from it.
+  c.rest_payload_angles = Eigen::Vector2d(0.08, 0.0);
+  EXPECT_FALSE(computeMetrics(rows, kHover, c, 1.0).settle_time);
+}
+
+// The runner's context: a wind along +x leans the payload downwind, θ_l < 0 (θ_l > 0 leaves it
+// behind in x), by the drag over the weight; still air hangs it straight down.
+TEST(SettleTime, TheRunnersContextHoldsTheRestingLeanOfTheMeanWind) {
+  ScenarioFile f = loadScenario(std::string(SLUNG_SOURCE_DIR) + "/scenarios/mpc_wind.yaml");
+  Scenario& s = f.scenario;
+  ASSERT_GT(s.wind.mean.x(), 1.0);
+  const MetricsContext windy = metricsContext(s, Eigen::Vector3d::Zero());
+  EXPECT_LT(windy.rest_payload_angles.y(), -0.005);
+  EXPECT_NEAR(windy.rest_payload_angles.x(), 0.0, 1e-12);
+  // ½·ρ·C_d·π·r²·w² against m_l·g.
+  const double r = s.plant.payload_radius, w = s.wind.mean.x();
+  const double drag = 0.5 * s.plant.air_density * s.plant.payload_drag_coeff * M_PI * r * r * w * w;
+  EXPECT_NEAR(std::tan(-windy.rest_payload_angles.y()), drag / (s.plant.payload_mass * s.plant.gravity), 1e-12);
+  s.wind.mean.setZero();
+  EXPECT_EQ(metricsContext(s, Eigen::Vector3d::Zero()).rest_payload_angles, Eigen::Vector2d::Zero());
 }
 
 }  // namespace

@@ -20,8 +20,11 @@ struct Metrics {
   double pos_err_mean = 0, pos_err_std = 0, pos_err_max = 0;  ///< |p_uav − target| [m]
   double swing_mean = 0, swing_std = 0, swing_max = 0;        ///< sqrt(φ_l² + θ_l²) [rad]
   /// Time after the last target change until, for good, the UAV is within the tolerance of the
-  /// target, the payload's hanging point (payload + l·e_z) likewise, and the swing is below its
-  /// tolerance [s]; empty if never (or not before the end).
+  /// target, the payload's hanging point likewise, and the swing about the resting lean is below
+  /// its tolerance [s]; empty if never (or not before the end). Hanging point: payload − l·n_rest,
+  /// n_rest the cable's direction at rest (MetricsContext::rest_payload_angles; straight down,
+  /// payload + l·e_z, in still air). A steady wind's lean is where the payload comes to rest, not
+  /// swing: judged as swing, 0.05 rad of lean (a 0.08 kg payload in 4 m/s) would never settle.
   std::optional<double> settle_time;
   /// Largest distance past the final target along the last move, UAV and payload hanging point
   /// [m] (≥ 0; 0 when there was no move).
@@ -63,6 +66,9 @@ struct MetricsContext {
   double gravity = 9.81;                            ///< [m/s²]
   /// Time of the first impulse on the payload [s] (est_converge_time), if any.
   std::optional<double> payload_impulse_time;
+  /// (φ_l, θ_l) of the payload at rest in the mean wind [rad] (sim::restingState; zero in still
+  /// air): settle_time measures the swing about it and the hanging point along it.
+  Eigen::Vector2d rest_payload_angles = Eigen::Vector2d::Zero();
 };
 
 /// Computes the metrics of a log; context.cable_length gives the payload's hanging point;

@@ -33,6 +33,11 @@ struct Result {
   bool waypoints_accepted = true;  ///< Controller::setWaypoints returned true
 };
 
+/// What the metrics need of `scenario` beside the log: `start` [m], the true cable and gravity,
+/// the time of the first scripted impulse on the payload [s] (the estimator's convergence is
+/// timed from it) and the payload's resting lean in the mean wind at the final heading.
+MetricsContext metricsContext(const Scenario& scenario, const Eigen::Vector3d& start);
+
 /// Runs `scenario` with `controller` (already constructed for scenario.vehicle). Validates the
 /// scenario first (throws std::invalid_argument); the run itself never throws.
 Result runScenario(const Scenario& scenario, control::Controller& controller,
