@@ -27,6 +27,8 @@ estimator:
   position_latency: 0.05             # RTK GPS fix age when it arrives [s]
   estimate_force: true
   force_std: [0.15, 0.15, 0.15]      # [N/sqrt(s)]
+  force_adapt_max_scale: 4           # gusts: the horizontal walk up to 4x as fast (1: off)
+  force_adapt_time: 3                # [s]
   estimate_attitude_bias: false
   # The offset of the flight controller's attitude estimate (body frame) that its inner loop
   # flies on: a force in W that turns with the UAV, told apart from the wind by a turn.

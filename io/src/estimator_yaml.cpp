@@ -25,7 +25,7 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e) {
 estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
                                                     const estimation::EstimatorSettings& base) {
   e.allowOnly({"process_std", "position_std", "attitude_std", "specific_force_std", "specific_force_std_z", "specific_force_start_delay", "specific_force_max_tilt", "cable_tension_from_accelerometer", "cable_tension_time_constant", "position_latency", "estimate_force",
-               "force_std", "estimate_attitude_bias", "attitude_bias_std", "estimate_attitude_offset",
+               "force_std", "force_adapt_max_scale", "force_adapt_time", "estimate_attitude_bias", "attitude_bias_std", "estimate_attitude_offset",
                "attitude_offset_std", "start_at_rest", "at_rest_std", "initial_std", "max_gap",
                "dt_reuse_tolerance", "discretization", "detect_kicks", "kick_threshold", "kick_window",
                "kick_confirm", "kick_holdoff", "kick_max_jump", "kick_max_tilt", "kick_max_speed", "hover_speed",
@@ -44,6 +44,8 @@ estimation::EstimatorSettings readEstimatorSettings(const YamlMap& e,
   e.read("position_latency", s.position_latency);
   s.estimate_force = e.get<bool>("estimate_force", s.estimate_force);
   readVector(e, "force_std", s.force_std);
+  e.read("force_adapt_max_scale", s.force_adapt_max_scale);
+  e.read("force_adapt_time", s.force_adapt_time);
   s.estimate_attitude_bias = e.get<bool>("estimate_attitude_bias", s.estimate_attitude_bias);
   readVector(e, "attitude_bias_std", s.attitude_bias_std);
   s.estimate_attitude_offset = e.get<bool>("estimate_attitude_offset", s.estimate_attitude_offset);

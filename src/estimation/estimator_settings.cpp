@@ -18,6 +18,8 @@ FieldErrors validate(const EstimatorSettings& s) {
   c.check("position_latency", s.position_latency,
           s.position_latency >= 0.0 && s.position_latency < 1.0, ">= 0 and < 1", "s");
   if (s.estimate_force) c.eachPositive("force_std", s.force_std, "N/sqrt(s)");
+  c.check("force_adapt_max_scale", s.force_adapt_max_scale, s.force_adapt_max_scale >= 1.0, ">= 1");
+  c.positive("force_adapt_time", s.force_adapt_time, "s");
   if (s.estimate_attitude_bias) c.eachPositive("attitude_bias_std", s.attitude_bias_std, "rad/sqrt(s)");
   if (s.estimate_attitude_offset)
     c.eachPositive("attitude_offset_std", s.attitude_offset_std, "rad/sqrt(s)");

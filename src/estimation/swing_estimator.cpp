@@ -60,6 +60,10 @@ SwingEstimator::SwingEstimator(const model::VehicleParams& params, const Estimat
   if (settings.estimate_attitude_offset)
     Qc_.diagonal().segment<2>(iz::O_THETA) = settings.attitude_offset_std.cwiseAbs2();
 
+  // The gust scale's share (forceNoiseScale()): the horizontal force walk alone.
+  if (settings.estimate_force)
+    Qc_force_.diagonal().segment<2>(iz::FX) = settings.force_std.head<2>().cwiseAbs2();
+
   Qc_hover_ = Qc_;
   const double v2 = settings.hover_velocity_scale * settings.hover_velocity_scale;
   Qc_hover_(ix::VX, ix::VX) *= v2;
@@ -141,6 +145,7 @@ void SwingEstimator::reset() noexcept {
   tension_ratio_ = 1.0;
   t_tension_ = 0.0;
   has_tension_ = false;
+  force_scale2_ = 1.0;
 }
 
 void SwingEstimator::markReady() noexcept {
@@ -216,6 +221,7 @@ void SwingEstimator::discretiseFor(double dt) noexcept {
   };
   integrate(Qc_, Qd_);
   integrate(Qc_hover_, Qd_hover_);
+  integrate(Qc_force_, Qd_force_);
   has_step_ = true;
 }
 
@@ -348,6 +354,7 @@ EstimatorStatus SwingEstimator::advance(double t) noexcept {
     P_ += Qd_hover_;
     if (blend > 0.0) P_ += blend * (Qd_ - Qd_hover_);
   }
+  if (force_scale2_ > 1.0) P_ += (force_scale2_ - 1.0) * Qd_force_;
   P_ = 0.5 * (P_ + P_.transpose()).eval();
   if (!covarianceHealthy()) {
     return resetCovariance();
@@ -376,10 +383,12 @@ bool SwingEstimator::covarianceHealthy() const noexcept {
 template <int M>
 bool SwingEstimator::fuse(const Eigen::Matrix<double, M, 1>& innovation,
                           const Eigen::Matrix<double, M, kNumStates>& H,
-                          const Eigen::Matrix<double, M, 1>& r_diag) noexcept {
+                          const Eigen::Matrix<double, M, 1>& r_diag,
+                          Eigen::Matrix<double, M, M>* S_out) noexcept {
   const Eigen::Matrix<double, kNumStates, M> PHt = P_.lazyProduct(H.transpose());
   Eigen::Matrix<double, M, M> S = H.lazyProduct(PHt);
   S.diagonal() += r_diag;
+  if (S_out) *S_out = S;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   if (llt.info() != Eigen::Success) return false;
   // K = P Hᵀ S⁻¹ (S symmetric): solve S Kᵀ = H P.
@@ -518,13 +527,27 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   // taken in a hard manoeuvre throws the swing estimate far). Vertically from the start: the
   // vertical channel has no swing in it.
   const bool horizontal = t - t_ready_ >= settings_.specific_force_start_delay;
-  const bool fused = horizontal ? fuse<3>(innovation, H, r_specific_force_)
+  Eigen::Matrix3d S;
+  const bool fused = horizontal ? fuse<3>(innovation, H, r_specific_force_, &S)
                                 : fuse<1>(innovation.tail<1>(), H.bottomRows<1>(), r_specific_force_.tail<1>());
   if (!fused || !covarianceHealthy()) {
     return count(resetCovariance());
   }
+  if (horizontal && accelerometerInUse())
+    adaptForceNoise(innovation.head<2>(), S.topLeftCorner<2, 2>(), t - t_specific_force_fused_);
   t_specific_force_fused_ = t;
   return count(s);
+}
+
+void SwingEstimator::adaptForceNoise(const Eigen::Vector2d& nu, const Eigen::Matrix2d& S_h, double dt) noexcept {
+  if (!settings_.estimate_force || settings_.force_adapt_max_scale <= 1.0) return;
+  const Eigen::LLT<Eigen::Matrix2d> llt(S_h);
+  if (llt.info() != Eigen::Success) return;
+  const double nis = nu.dot(llt.solve(nu));  // χ²(2), mean 2, when the filter models its world
+  if (!std::isfinite(nis)) return;
+  const double step = std::clamp(0.5 * (nis - 2.0), -1.0, 4.0) * dt / settings_.force_adapt_time;
+  const double max2 = settings_.force_adapt_max_scale * settings_.force_adapt_max_scale;
+  force_scale2_ = std::clamp(force_scale2_ * std::exp(step), 1.0, max2);
 }
 
 model::Input SwingEstimator::heldInput(const AugState& z) const noexcept {

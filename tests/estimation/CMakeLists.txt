@@ -2,7 +2,7 @@ slung_add_gtest(slung_estimation_tests
   SOURCES settings_test.cpp heading_test.cpp consistency_test.cpp convergence_test.cpp
           disturbance_test.cpp bad_input_test.cpp allocation_test.cpp observability_test.cpp
           specific_force_test.cpp jump_detector_test.cpp hover_tuning_test.cpp cable_tension_test.cpp
-          vertical_thrust_test.cpp
+          vertical_thrust_test.cpp gust_adaptation_test.cpp
   LIBS slung::estimation
   ALLOC_COUNTER
   FLAKY_PRONE KickDetector.NoFalseKickInQuietHover JumpDetector.WithoutAJumpTheStatisticIsChiSquare)  # seeds

@@ -32,6 +32,8 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
       "  position_latency: 0.02\n"
       "  estimate_force: false\n"
       "  force_std: [1, 1, 1]\n"
+      "  force_adapt_max_scale: 2.5\n"
+      "  force_adapt_time: 4\n"
       "  estimate_attitude_bias: true\n"
       "  attitude_bias_std: [0.003, 0.004]\n"
       "  start_at_rest: false\n"
@@ -56,6 +58,8 @@ TEST(EstimatorYaml, EveryKeyIsRead) {
   EXPECT_DOUBLE_EQ(s.attitude_std(1), 0.02);
   EXPECT_DOUBLE_EQ(s.position_latency, 0.02);
   EXPECT_FALSE(s.estimate_force);
+  EXPECT_DOUBLE_EQ(s.force_adapt_max_scale, 2.5);
+  EXPECT_DOUBLE_EQ(s.force_adapt_time, 4.0);
   EXPECT_TRUE(s.estimate_attitude_bias);
   EXPECT_DOUBLE_EQ(s.attitude_bias_std(1), 0.004);
   EXPECT_FALSE(s.start_at_rest);

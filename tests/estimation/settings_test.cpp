@@ -50,6 +50,16 @@ TEST(Settings, TheTensionsTimeConstantIsRangeChecked) {
   EXPECT_THAT(errors[0].message, HasSubstr("cable_tension_time_constant = 0 is out of range: must be > 0 s"));
 }
 
+TEST(Settings, TheGustScaleIsRangeChecked) {
+  EstimatorSettings s;
+  s.force_adapt_max_scale = 0.5;
+  s.force_adapt_time = 0.0;
+  const auto errors = validate(s);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_THAT(errors[0].message, HasSubstr("force_adapt_max_scale = 0.5 is out of range: must be >= 1"));
+  EXPECT_THAT(errors[1].message, HasSubstr("force_adapt_time = 0 is out of range: must be > 0 s"));
+}
+
 TEST(Settings, DisabledDisturbanceNoiseIsNotChecked) {
   EstimatorSettings s;
   s.estimate_force = false;

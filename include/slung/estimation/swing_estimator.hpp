@@ -53,6 +53,7 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -154,6 +155,9 @@ class SwingEstimator {
   /// EstimatorSettings::cable_tension_time_constant (1 before the accelerometer's first sample,
   /// and with cable_tension_from_accelerometer off; clamped to [0.3, 3]).
   double cableTensionRatio() const noexcept { return tension_ratio_; }
+  /// The horizontal force walk's intensity over force_std [-], in [1, force_adapt_max_scale]
+  /// (EstimatorSettings::force_adapt_max_scale): above 1 in gusts.
+  double forceNoiseScale() const noexcept { return std::sqrt(force_scale2_); }
   /// Filter time [s] (NaN before the first call).
   double time() const noexcept { return t_; }
   /// True once a position fix and an attitude sample have been fused.
@@ -200,11 +204,16 @@ class SwingEstimator {
   /// states on.
   bool watchingForKicks() const noexcept;
   void resetSwingAndVelocity() noexcept;
-  /// Returns false when S is not positive definite.
+  /// Returns false when S is not positive definite; `S_out` (if given) receives the innovation's
+  /// covariance S = H P Hᵀ + R before the update.
   template <int M>
   bool fuse(const Eigen::Matrix<double, M, 1>& innovation,
             const Eigen::Matrix<double, M, kNumStates>& H,
-            const Eigen::Matrix<double, M, 1>& r_diag) noexcept;
+            const Eigen::Matrix<double, M, 1>& r_diag,
+            Eigen::Matrix<double, M, M>* S_out = nullptr) noexcept;
+  /// Moves forceNoiseScale() by one accelerometer sample's horizontal innovation ν (covariance
+  /// S_h, the horizontal block of its S) over dt [s] since the previous one.
+  void adaptForceNoise(const Eigen::Vector2d& nu, const Eigen::Matrix2d& S_h, double dt) noexcept;
   /// First time ready(): the start is like a kick (large covariance, one-signed innovations).
   void markReady() noexcept;
   /// Kick detector (EstimatorSettings::detect_kicks): applies the most likely swing-rate jump
@@ -228,6 +237,9 @@ class SwingEstimator {
   Covariance Qd_ = Covariance::Zero();  // discrete process noise for step_.dt
   Covariance Qc_hover_ = Covariance::Zero();  // the same near hover (hover_* scales)
   Covariance Qd_hover_ = Covariance::Zero();
+  Covariance Qc_force_ = Covariance::Zero();  // the horizontal force walk's share of Qc_
+  Covariance Qd_force_ = Covariance::Zero();  // ... discretised for step_.dt
+  double force_scale2_ = 1.0;                 // forceNoiseScale()²
   Covariance P0_ = Covariance::Zero();       // nothing known: after a gap or a covariance reset
   Covariance P_start_ = Covariance::Zero();  // the start (start_at_rest: hovering at rest)
   Covariance tmp_ = Covariance::Zero();

@@ -11,6 +11,8 @@
 //     position_latency: 0.05             # [s]
 //     estimate_force: true
 //     force_std: [0.15, 0.15, 0.15]      # [N/sqrt(s)]
+//     force_adapt_max_scale: 4           # gusts: up to this x force_std horizontally (1: off)
+//     force_adapt_time: 3                # [s]
 //     estimate_attitude_bias: false
 //     attitude_bias_std: [0.002, 0.002]  # [rad/sqrt(s)]
 //     estimate_attitude_offset: true     # the offset the flight controller flies on, body frame
