@@ -459,7 +459,11 @@ SimVehicleResult Vehicle::run() {
       }
     }
     sim::MetricsContext context = sim::metricsContext(s_, start);
-    if (context.payload_impulse_time) *context.payload_impulse_time -= *result_.offboard_at;
+    // Scripted forces run on the simulator's clock; a knock before the take-over is not flown.
+    if (context.payload_impulse_time) {
+      *context.payload_impulse_time -= *result_.offboard_at;
+      if (*context.payload_impulse_time < 0.0) context.payload_impulse_time.reset();
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_wall).count();
     if (!flown.empty()) result_.metrics = sim::computeMetrics(flown, s_.reference, context, wall);
   }

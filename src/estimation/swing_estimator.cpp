@@ -370,6 +370,7 @@ EstimatorStatus SwingEstimator::resetCovariance() noexcept {
   P_ = P0_;
   if (!z_.allFinite()) z_.setZero();
   kicks_.clear();  // the hypotheses followed the covariance just dropped
+  force_scale2_ = 1.0;  // it was learned on the innovations of the covariance just dropped
   return EstimatorStatus::CovarianceReset;
 }
 
@@ -527,7 +528,7 @@ EstimatorStatus SwingEstimator::updateSpecificForce(double t, const Eigen::Vecto
   // taken in a hard manoeuvre throws the swing estimate far). Vertically from the start: the
   // vertical channel has no swing in it.
   const bool horizontal = t - t_ready_ >= settings_.specific_force_start_delay;
-  Eigen::Matrix3d S;
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
   const bool fused = horizontal ? fuse<3>(innovation, H, r_specific_force_, &S)
                                 : fuse<1>(innovation.tail<1>(), H.bottomRows<1>(), r_specific_force_.tail<1>());
   if (!fused || !covarianceHealthy()) {
@@ -545,7 +546,8 @@ void SwingEstimator::adaptForceNoise(const Eigen::Vector2d& nu, const Eigen::Mat
   if (llt.info() != Eigen::Success) return;
   const double nis = nu.dot(llt.solve(nu));  // χ²(2), mean 2, when the filter models its world
   if (!std::isfinite(nis)) return;
-  const double step = std::clamp(0.5 * (nis - 2.0), -1.0, 4.0) * dt / settings_.force_adapt_time;
+  // ≥ −1 by construction (nis ≥ 0); capped above so that a knock's few samples move it little.
+  const double step = std::min(0.5 * (nis - 2.0), 4.0) * dt / settings_.force_adapt_time;
   const double max2 = settings_.force_adapt_max_scale * settings_.force_adapt_max_scale;
   force_scale2_ = std::clamp(force_scale2_ * std::exp(step), 1.0, max2);
 }

@@ -72,7 +72,7 @@ TEST(GustScale, StaysNearOneWhereTheForceWalksAsTold) {
   for (unsigned seed : {11u, 12u, 13u}) {
     const GustRun r = hover(0.15, 4.0, false, seed);
     std::printf("seed %u, force walk as told: scale %.3f at the end, %.3f at most\n", seed, r.scale_end, r.scale_max);
-    EXPECT_LT(r.scale_max, 1.15);
+    EXPECT_LT(r.scale_max, 1.1);
   }
 }
 
@@ -95,9 +95,11 @@ TEST(GustScale, RisesWhereTheForceWalksFasterAndTheEstimatesGain) {
 }
 
 TEST(GustScale, AKnockMovesItLittle) {
-  const GustRun r = hover(0.15, 4.0, true);
-  std::printf("a knock of 1 rad/s: scale %.3f at most\n", r.scale_max);
-  EXPECT_LT(r.scale_max, 1.15);
+  for (unsigned seed : {11u, 12u, 13u}) {
+    const GustRun r = hover(0.15, 4.0, true, seed);
+    std::printf("seed %u, a knock of 1 rad/s: scale %.3f at most\n", seed, r.scale_max);
+    EXPECT_LT(r.scale_max, 1.1);
+  }
 }
 
 }  // namespace

@@ -54,10 +54,15 @@ TEST(Settings, TheGustScaleIsRangeChecked) {
   EstimatorSettings s;
   s.force_adapt_max_scale = 0.5;
   s.force_adapt_time = 0.0;
-  const auto errors = validate(s);
+  auto errors = validate(s);
   ASSERT_EQ(errors.size(), 2u);
   EXPECT_THAT(errors[0].message, HasSubstr("force_adapt_max_scale = 0.5 is out of range: must be >= 1"));
   EXPECT_THAT(errors[1].message, HasSubstr("force_adapt_time = 0 is out of range: must be > 0 s"));
+  s.force_adapt_max_scale = s.force_adapt_time = std::numeric_limits<double>::infinity();
+  errors = validate(s);  // every check wants a finite value
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_THAT(errors[0].message, HasSubstr("force_adapt_max_scale = inf is out of range: must be a finite number >= 1"));
+  EXPECT_EQ(errors[1].field, "force_adapt_time");
 }
 
 TEST(Settings, DisabledDisturbanceNoiseIsNotChecked) {

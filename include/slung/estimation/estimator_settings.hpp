@@ -72,21 +72,22 @@ struct EstimatorSettings {
   /// Random-walk intensity of that force (x, y, z) [N/√s], > 0 when enabled.
   Eigen::Vector3d force_std = Eigen::Vector3d(0.15, 0.15, 0.15);
   /// Gusts: the horizontal force walk's intensity is scaled by up to this factor [-], ≥ 1
-  /// (1: off), while the accelerometer's horizontal innovations are larger than the filter
-  /// predicts (their normalised square ν'S⁻¹ν is χ²(2), mean 2, in a filter that models its
-  /// world). Gusts move the force on the UAV faster than force_std's walk follows (σ 1 m/s with
-  /// 2 s of correlation is a few N/√s on the F450), and what the force does not take the swing
-  /// estimate takes; a walk that fast in calm air takes a knock's first samples as force and the
-  /// kick detector finds it late (at a fixed 0.3 N/√s the hover-impulse estimate's error stayed
-  /// at 0.27 rad half a second after the knock). So the pace rises only while the innovations say
-  /// so, and falls back when they no longer do. Only with the accelerometer fused and
-  /// estimate_force on; the vertical walk keeps force_std.
+  /// (1: off), while the accelerometer's horizontal innovations are larger than the
+  /// filter predicts (their normalised square ν'S⁻¹ν is χ²(2), mean 2, in a filter that models
+  /// its world). Gusts move the force on the UAV faster than force_std's walk follows (σ 1 m/s
+  /// with 2 s of correlation is a few N/√s on the F450), and what the force does not take the
+  /// swing estimate takes; a walk that fast in calm air takes a knock's first samples as force
+  /// and the kick detector finds it late (docs/estimation.md). So the pace rises only while the
+  /// innovations say so, and falls back when they no longer do. It cannot tell gusts from an
+  /// accelerometer noisier than specific_force_std: tell the filter the sensor's real noise.
+  /// Only with the accelerometer fused and estimate_force on; the vertical walk keeps force_std.
+  /// A gap keeps the scale (the air is the same), a covariance reset returns it to 1.
   double force_adapt_max_scale = 4.0;
-  /// Time constant of that scale [s], > 0: log(scale²) moves by (ν'S⁻¹ν − 2)/2 per this long,
-  /// one sample's term capped at [−1, 4], so that a knock (a few large innovations before the
-  /// kick detector fits it) moves it little. 3 s: on the filter's linear model with the force
-  /// walking 4× faster than told, the scale reaches about 2 in a minute (10 s: 1.4); in calm air
-  /// and after a knock it stays below 1.07.
+  /// Time constant of that scale [s], > 0: log(scale²) moves by (ν'S⁻¹ν − 2)/2 per
+  /// this long (≥ −1 as ν'S⁻¹ν ≥ 0), one sample's term capped at 4 so that a knock (a few
+  /// large innovations before the kick detector fits it) moves it little. 3 s: on the filter's
+  /// linear model with the force walking 4× faster than told the scale reaches about 2 in a
+  /// minute (10 s: 1.4); in calm air and after a knock it stays below 1.07.
   double force_adapt_time = 3.0;
   /// Estimate a constant bias of the reported attitude (θ, φ) relative to the attitude the
   /// inner loop achieves (reported = true + bias) [rad]. Off by default.

@@ -237,7 +237,8 @@ class SwingEstimator {
   Covariance Qd_ = Covariance::Zero();  // discrete process noise for step_.dt
   Covariance Qc_hover_ = Covariance::Zero();  // the same near hover (hover_* scales)
   Covariance Qd_hover_ = Covariance::Zero();
-  Covariance Qc_force_ = Covariance::Zero();  // the horizontal force walk's share of Qc_
+  // The horizontal force walk's share of Qc_, apart: the gust scale multiplies it alone.
+  Covariance Qc_force_ = Covariance::Zero();
   Covariance Qd_force_ = Covariance::Zero();  // ... discretised for step_.dt
   double force_scale2_ = 1.0;                 // forceNoiseScale()²
   Covariance P0_ = Covariance::Zero();       // nothing known: after a gap or a covariance reset
